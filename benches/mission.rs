@@ -1,0 +1,38 @@
+//! Benchmarks of whole missions, no IO.
+//!
+//! Throughput is reported in vehicle-steps per second (criterion's "elements").
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use shoal::scenario;
+use shoal::sim::NoObserver;
+
+fn thesis(c: &mut Criterion) {
+    let p = scenario::preset("thesis").unwrap();
+    let loaded = scenario::load(p.toml, "preset thesis", "thesis", &[]).unwrap();
+    let sc = loaded.scenario;
+    // One run to learn the mission's size.
+    let steps = shoal::run::run_metrics_only(&sc).unwrap().steps;
+    let mut g = c.benchmark_group("thesis_mission");
+    g.throughput(Throughput::Elements(steps * sc.vehicles.len() as u64));
+    g.bench_function("step_loop", |b| {
+        b.iter_batched(
+            || scenario::build(&sc).unwrap().world,
+            |mut world| world.run(&mut NoObserver).unwrap(),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    g.bench_function("step_loop_with_metrics", |b| {
+        b.iter_batched(
+            || scenario::build(&sc).unwrap(),
+            |mut built| built.world.run(&mut built.metrics).unwrap(),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    g.bench_function("build_and_run_metrics_only", |b| {
+        b.iter(|| shoal::run::run_metrics_only(&sc).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, thesis);
+criterion_main!(benches);

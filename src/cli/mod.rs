@@ -1,0 +1,102 @@
+//! Command-line parsing (clap) and the subcommands.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+
+/// shoal: formations of AUVs that keep station with forward-looking sonar.
+///
+/// With no command, runs the thesis scenario (`shoal run thesis`).
+#[derive(Debug, Parser)]
+#[command(name = "shoal", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+/// Scenario selection shared by the commands.
+#[derive(Debug, clap::Args, Clone)]
+pub struct ScenarioArgs {
+    /// A scenario TOML file or a preset name (see `shoal presets`).
+    #[arg(default_value = "thesis")]
+    pub scenario: String,
+    /// Override a scenario key by its dotted path, e.g. `--set current.north=0.2`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scenario and write trace.csv, summary.json and plots.
+    Run {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Output directory (default: out/<scenario name>).
+        #[arg(long, value_name = "DIR")]
+        out: Option<std::path::PathBuf>,
+        /// Record every Nth step in the trace (overrides output.record_every).
+        #[arg(long, value_name = "N")]
+        every: Option<u64>,
+        /// Do not draw plots.
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Print each vehicle's model: A, B, open-loop poles, gains k, sliding surface S, steady turns.
+    Model {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+    },
+    /// Validate a scenario without running it.
+    Check {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+    },
+    /// List the built-in scenarios.
+    Presets,
+    /// Print a built-in scenario as TOML, to copy and edit.
+    Show {
+        /// Preset name.
+        preset: String,
+    },
+}
+
+/// Parses the command line and runs; returns the process exit code
+/// (0 success, 1 the simulation failed, 2 bad input or usage).
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        None => commands::run(
+            &ScenarioArgs {
+                scenario: "thesis".into(),
+                set: vec![],
+            },
+            None,
+            None,
+            false,
+        ),
+        Some(Command::Run {
+            scenario,
+            out,
+            every,
+            no_plots,
+        }) => commands::run(&scenario, out, every, no_plots),
+        Some(Command::Model { scenario }) => commands::model(&scenario),
+        Some(Command::Check { scenario }) => commands::check(&scenario),
+        Some(Command::Presets) => commands::presets(),
+        Some(Command::Show { preset }) => commands::show(&preset),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {}", e.message);
+            e.code
+        }
+    }
+}

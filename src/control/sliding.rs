@@ -1,0 +1,192 @@
+//! Sliding-mode heading control (thesis Ch. IV.C, Eqs. 32-36, as coded in
+//! Appendix A).
+//!
+//! With `k` from pole placement (one pole at 0) the closed loop `Ac = A - B k`
+//! has a left null vector S (`S' Ac = 0`, the eigenvector of `Ac'` for eigenvalue
+//! 0). The appendix's rudder law is
+//!
+//! ```text
+//! sigma = S2 (r_com - r) + S3 psi_err
+//! delta = -k2 r - eta tanh(sigma / phi),   |delta| <= delta_max
+//! ```
+//!
+//! (the v terms are multiplied by zero in the appendix and dropped; the text's
+//! Eq. 36 is a typo). Sliding is stable only when `S . B < 0`, so the sign of S is
+//! chosen by that rule, not by whatever an eigen solver returns.
+
+use nalgebra::{Matrix3, RowVector3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::pole_placement::{ControlDesignError, ackermann};
+use crate::angle::deg_to_rad;
+
+/// The unit left null vector S of `Ac = A - B k`, signed so that `S . B < 0`.
+///
+/// Found from the SVD of `Ac'`: the right singular vector of its smallest
+/// singular value, which must be (numerically) zero.
+pub fn sliding_surface(
+    a: &Matrix3<f64>,
+    b: &Vector3<f64>,
+    k: &RowVector3<f64>,
+) -> Result<Vector3<f64>, ControlDesignError> {
+    let ac = a - b * k;
+    let svd = ac.transpose().svd(false, true);
+    let v_t = svd
+        .v_t
+        .ok_or_else(|| ControlDesignError::NoSlidingSurface("SVD failed".into()))?;
+    let (imin, smin) = svd
+        .singular_values
+        .iter()
+        .copied()
+        .enumerate()
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .expect("three singular values");
+    let smax = svd.singular_values.max();
+    if smin > 1e-9 * smax.max(1.0) {
+        return Err(ControlDesignError::NoSlidingSurface(format!(
+            "the closed loop has no pole at 0 (smallest singular value {smin:.3e}); \
+             one of the poles must be 0"
+        )));
+    }
+    let mut s: Vector3<f64> = v_t.row(imin).transpose();
+    s /= s.norm();
+    let sb = s.dot(b);
+    if sb == 0.0 {
+        return Err(ControlDesignError::NoSlidingSurface(
+            "S is orthogonal to B: the rudder cannot act on the sliding surface".into(),
+        ));
+    }
+    if sb > 0.0 {
+        s = -s;
+    }
+    Ok(s)
+}
+
+/// The heading autopilot's design parameters, as a scenario gives them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SlidingModeParams {
+    /// Closed-loop poles for [v, r, psi], rad/s; one must be 0 (the sliding
+    /// constraint). Appendix: [-1.4, -1.45, 0.0].
+    pub poles: [f64; 3],
+    /// Switching gain eta, rad (appendix `Eta_FlightHeading` = 0.5).
+    pub eta: f64,
+    /// Boundary-layer thickness phi (appendix `Phi_FlightHeading` = 0.1).
+    pub phi: f64,
+    /// Commanded yaw rate r_com, rad/s (appendix: 0).
+    pub r_com_radps: f64,
+    /// Rudder saturation, degrees (appendix `sat` = 9).
+    pub rudder_limit_deg: f64,
+}
+
+impl Default for SlidingModeParams {
+    fn default() -> Self {
+        SlidingModeParams {
+            poles: [-1.4, -1.45, 0.0],
+            eta: 0.5,
+            phi: 0.1,
+            r_com_radps: 0.0,
+            rudder_limit_deg: 9.0,
+        }
+    }
+}
+
+/// A designed sliding-mode heading controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlidingModeHeading {
+    /// Pole-placement gain k for [v, r, psi].
+    pub k: RowVector3<f64>,
+    /// Sliding surface vector S (unit, S . B < 0).
+    pub s: Vector3<f64>,
+    /// Switching gain.
+    pub eta: f64,
+    /// Boundary layer.
+    pub phi: f64,
+    /// Commanded yaw rate, rad/s.
+    pub r_com_radps: f64,
+    /// Rudder limit, rad.
+    pub rudder_limit_rad: f64,
+}
+
+impl SlidingModeHeading {
+    /// Designs k and S from the model's A, B.
+    pub fn design(
+        a: &Matrix3<f64>,
+        b: &Vector3<f64>,
+        p: &SlidingModeParams,
+    ) -> Result<Self, ControlDesignError> {
+        let k = ackermann(a, b, p.poles)?;
+        let s = sliding_surface(a, b, &k)?;
+        Ok(SlidingModeHeading {
+            k,
+            s,
+            eta: p.eta,
+            phi: p.phi,
+            r_com_radps: p.r_com_radps,
+            rudder_limit_rad: deg_to_rad(p.rudder_limit_deg),
+        })
+    }
+
+    /// Sliding variable `sigma = S2 (r_com - r) + S3 psi_err`.
+    #[inline]
+    pub fn sigma(&self, r: f64, psi_err: f64) -> f64 {
+        self.s[1] * (self.r_com_radps - r) + self.s[2] * psi_err
+    }
+
+    /// Rudder `delta = -k2 r - eta tanh(sigma/phi)`, saturated at the limit.
+    #[inline]
+    pub fn rudder(&self, r: f64, psi_err: f64) -> f64 {
+        let sigma = self.sigma(r, psi_err);
+        let d = -self.k[1] * r - self.eta * (sigma / self.phi).tanh();
+        if d.abs() > self.rudder_limit_rad {
+            self.rudder_limit_rad * d.signum()
+        } else {
+            d
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{SteeringModel, SteeringParams};
+
+    #[test]
+    fn thesis_sliding_surface() {
+        let m = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        let c = SlidingModeHeading::design(&m.a, &m.b, &SlidingModeParams::default()).unwrap();
+        // Independent figure (thesis-notes): S = [0.044194, 0.500421, 0.864653].
+        assert!((c.s[0] - 0.044194).abs() < 5e-6, "{}", c.s);
+        assert!((c.s[1] - 0.500421).abs() < 5e-6, "{}", c.s);
+        assert!((c.s[2] - 0.864653).abs() < 5e-6, "{}", c.s);
+        assert!(c.s.dot(&m.b) < 0.0);
+        // S' Ac = 0.
+        let ac = m.a - m.b * c.k;
+        assert!((c.s.transpose() * ac).norm() < 1e-12);
+    }
+
+    #[test]
+    fn rudder_saturates_at_the_limit() {
+        let m = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        let c = SlidingModeHeading::design(&m.a, &m.b, &SlidingModeParams::default()).unwrap();
+        assert_eq!(c.rudder(0.0, 3.0), c.rudder_limit_rad);
+        assert_eq!(c.rudder(0.0, -3.0), -c.rudder_limit_rad);
+        // A positive heading error (target to starboard) needs a starboard turn,
+        // r > 0, which for REMUS (B2 < 0) is a negative rudder... the sign comes
+        // out of S . B < 0: sigma > 0 gives delta < 0 gives rdot > 0.
+        assert!(c.rudder(0.0, 0.01) < 0.0);
+    }
+
+    #[test]
+    fn no_zero_pole_means_no_surface() {
+        let m = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        let p = SlidingModeParams {
+            poles: [-1.4, -1.45, -0.5],
+            ..Default::default()
+        };
+        assert!(matches!(
+            SlidingModeHeading::design(&m.a, &m.b, &p),
+            Err(ControlDesignError::NoSlidingSurface(_))
+        ));
+    }
+}

@@ -1,0 +1,302 @@
+//! The thesis's range/bearing follower (Eqs. 45 and 49, as coded in Appendix A).
+//!
+//! Speed from range (Eq. 45 as coded):
+//!
+//! ```text
+//! U = (-sign(R - R_com) R + Uo cos(psi) (Xf - X) + Uo sin(psi) (Yf - Y))
+//!     / (cos(psi) (Xf - X) + sin(psi) (Yf - Y)),   clipped to [U_min, U_max]
+//! ```
+//!
+//! where psi is the **leader's** heading in the appendix (the text says the
+//! follower's). With the leader dead ahead this is `Uo + sign(R - R_com)/cos(.)`,
+//! so in practice it is bang-bang between the limits.
+//!
+//! Rudder from bearing (Eq. 49): `delta = -k_b (B - B_com) + k_r r_f`, with the
+//! bearing error wrapped once and no saturation in the appendix.
+
+use serde::{Deserialize, Serialize};
+
+use crate::angle::{AngleWrap, deg_to_rad};
+use crate::model::{Command, VehicleState};
+use crate::sonar::Contact;
+
+/// Whose heading the speed law (Eq. 45) projects the separation on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpeedHeading {
+    /// The target's true heading, as the appendix codes it. An FLS cannot
+    /// measure it: this reads it from the simulation, like a modem would.
+    #[default]
+    Target,
+    /// The follower's own heading, as the text's Eq. 45 writes it.
+    Own,
+}
+
+/// A follower's formation parameters as a scenario gives them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FollowParams {
+    /// Name of the vehicle to follow.
+    pub target: String,
+    /// Commanded range R_com, m (appendix: 10).
+    #[serde(default = "d_range")]
+    pub range_m: f64,
+    /// Commanded bearing B_com relative to the follower's heading, degrees
+    /// (appendix: 0).
+    #[serde(default)]
+    pub bearing_deg: f64,
+    /// Heading used in the speed law.
+    #[serde(default)]
+    pub speed_heading: SpeedHeading,
+    /// Nominal speed Uo in the speed law, m/s (appendix: 1.543).
+    #[serde(default = "d_nominal")]
+    pub nominal_speed_mps: f64,
+    /// Minimum speed, m/s (appendix: 1).
+    #[serde(default = "d_min")]
+    pub min_speed_mps: f64,
+    /// Maximum speed, m/s (appendix: 2).
+    #[serde(default = "d_max")]
+    pub max_speed_mps: f64,
+    /// Bearing gain k_b, rad of rudder per rad of bearing error (appendix: 5).
+    #[serde(default = "d_kb")]
+    pub bearing_gain: f64,
+    /// Yaw-rate gain k_r, rad of rudder per rad/s (appendix: 10).
+    #[serde(default = "d_kr")]
+    pub yaw_rate_gain: f64,
+    /// Rudder saturation, degrees; absent means none (the appendix).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rudder_limit_deg: Option<f64>,
+}
+
+fn d_range() -> f64 {
+    10.0
+}
+fn d_nominal() -> f64 {
+    1.543
+}
+fn d_min() -> f64 {
+    1.0
+}
+fn d_max() -> f64 {
+    2.0
+}
+fn d_kb() -> f64 {
+    5.0
+}
+fn d_kr() -> f64 {
+    10.0
+}
+
+/// MATLAB's `sign`: -1, 0 or 1 (Rust's `signum` gives 1 for +0).
+#[inline]
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// The built follower law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeBearingFollower {
+    range_cmd_m: f64,
+    bearing_cmd_rad: f64,
+    speed_heading: SpeedHeading,
+    nominal_speed_mps: f64,
+    min_speed_mps: f64,
+    max_speed_mps: f64,
+    bearing_gain: f64,
+    yaw_rate_gain: f64,
+    rudder_limit_rad: f64,
+    wrap: AngleWrap,
+    last_speed_mps: f64,
+}
+
+impl RangeBearingFollower {
+    /// Builds the law; `wrap` is how bearing errors are wrapped.
+    pub fn new(p: &FollowParams, wrap: AngleWrap) -> Self {
+        RangeBearingFollower {
+            range_cmd_m: p.range_m,
+            bearing_cmd_rad: deg_to_rad(p.bearing_deg),
+            speed_heading: p.speed_heading,
+            nominal_speed_mps: p.nominal_speed_mps,
+            min_speed_mps: p.min_speed_mps,
+            max_speed_mps: p.max_speed_mps,
+            bearing_gain: p.bearing_gain,
+            yaw_rate_gain: p.yaw_rate_gain,
+            rudder_limit_rad: p.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad),
+            wrap,
+            last_speed_mps: p.nominal_speed_mps.clamp(p.min_speed_mps, p.max_speed_mps),
+        }
+    }
+
+    /// Commanded range, m.
+    pub fn range_cmd_m(&self) -> f64 {
+        self.range_cmd_m
+    }
+
+    /// Commanded bearing, rad.
+    pub fn bearing_cmd_rad(&self) -> f64 {
+        self.bearing_cmd_rad
+    }
+
+    /// Wrapped bearing error of a contact.
+    #[inline]
+    pub fn bearing_error(&self, bearing_rad: f64) -> f64 {
+        self.wrap.error(bearing_rad - self.bearing_cmd_rad)
+    }
+
+    /// The command for this step.
+    ///
+    /// `own_trig` and `target_trig` are (cos, sin) of the follower's and the
+    /// target's headings, computed once per step by the caller. With no contact the
+    /// follower holds its last speed and steers with the yaw-rate term alone
+    /// (bearing error taken as zero): it keeps its heading until it sees again.
+    #[inline]
+    pub fn command(
+        &mut self,
+        own: &VehicleState,
+        own_trig: (f64, f64),
+        target_trig: (f64, f64),
+        contact: Option<&Contact>,
+    ) -> Command {
+        let Some(c) = contact else {
+            return Command {
+                rudder_rad: self.saturate(self.yaw_rate_gain * own.r_radps),
+                speed_mps: self.last_speed_mps,
+            };
+        };
+        let (cos_psi, sin_psi) = match self.speed_heading {
+            SpeedHeading::Target => target_trig,
+            SpeedHeading::Own => own_trig,
+        };
+        // (Xf - X, Yf - Y): follower minus target.
+        let (fx, fy) = (-c.dx_m, -c.dy_m);
+        let uo = self.nominal_speed_mps;
+        let num =
+            -sign(c.range_m - self.range_cmd_m) * c.range_m + uo * cos_psi * fx + uo * sin_psi * fy;
+        let den = cos_psi * fx + sin_psi * fy;
+        let mut u = num / den;
+        // The law is singular when the target is abeam of the projection heading;
+        // the clip below would pass a NaN through, so choose the slow limit.
+        if u.is_nan() {
+            u = self.min_speed_mps;
+        }
+        if u < self.min_speed_mps {
+            u = self.min_speed_mps;
+        }
+        if u > self.max_speed_mps {
+            u = self.max_speed_mps;
+        }
+        self.last_speed_mps = u;
+        let b_err = self.bearing_error(c.bearing_rad);
+        let rudder = -self.bearing_gain * b_err + self.yaw_rate_gain * own.r_radps;
+        Command {
+            rudder_rad: self.saturate(rudder),
+            speed_mps: u,
+        }
+    }
+
+    #[inline]
+    fn saturate(&self, d: f64) -> f64 {
+        if d.abs() > self.rudder_limit_rad {
+            self.rudder_limit_rad * d.signum()
+        } else {
+            d
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> FollowParams {
+        toml::from_str("target = \"leader\"").unwrap()
+    }
+
+    fn follower_at(x: f64, y: f64) -> VehicleState {
+        VehicleState {
+            x_m: x,
+            y_m: y,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_appendix_values() {
+        let p = params();
+        assert_eq!(
+            (p.range_m, p.bearing_deg, p.min_speed_mps, p.max_speed_mps),
+            (10.0, 0.0, 1.0, 2.0)
+        );
+        assert_eq!(
+            (p.bearing_gain, p.yaw_rate_gain, p.rudder_limit_deg),
+            (5.0, 10.0, None)
+        );
+    }
+
+    #[test]
+    fn far_behind_goes_fast_too_close_goes_slow() {
+        let mut law = RangeBearingFollower::new(&params(), AngleWrap::Appendix);
+        let leader = VehicleState {
+            x_m: 30.0,
+            ..Default::default()
+        };
+        let f = follower_at(0.0, 0.0);
+        let c = Contact::between(&f, &leader);
+        let cmd = law.command(&f, (1.0, 0.0), (1.0, 0.0), Some(&c));
+        // U = Uo + sign(R - Rc) * R / R = 2.543, clipped to 2.
+        assert_eq!(cmd.speed_mps, 2.0);
+        assert_eq!(cmd.rudder_rad, 0.0);
+        let c = Contact::between(
+            &f,
+            &VehicleState {
+                x_m: 5.0,
+                ..Default::default()
+            },
+        );
+        assert_eq!(
+            law.command(&f, (1.0, 0.0), (1.0, 0.0), Some(&c)).speed_mps,
+            1.0
+        );
+    }
+
+    #[test]
+    fn thesis_first_rudder_command_is_unsaturated() {
+        let mut law = RangeBearingFollower::new(&params(), AngleWrap::Appendix);
+        let f = follower_at(-25.0, 125.0);
+        let c = Contact::between(&f, &follower_at(0.0, 100.0));
+        let cmd = law.command(&f, (1.0, 0.0), (1.0, 0.0), Some(&c));
+        // -5 * (-45 deg) = 3.93 rad (thesis-notes).
+        assert!((cmd.rudder_rad - 5.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+        let mut limited = RangeBearingFollower::new(
+            &FollowParams {
+                rudder_limit_deg: Some(9.0),
+                ..params()
+            },
+            AngleWrap::Appendix,
+        );
+        assert_eq!(
+            limited
+                .command(&f, (1.0, 0.0), (1.0, 0.0), Some(&c))
+                .rudder_rad,
+            deg_to_rad(9.0)
+        );
+    }
+
+    #[test]
+    fn no_contact_holds_speed_and_damps_yaw() {
+        let mut law = RangeBearingFollower::new(&params(), AngleWrap::Appendix);
+        let f = VehicleState {
+            r_radps: 0.1,
+            ..Default::default()
+        };
+        let cmd = law.command(&f, (1.0, 0.0), (1.0, 0.0), None);
+        assert_eq!(cmd.speed_mps, 1.543);
+        assert!((cmd.rudder_rad - 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,57 @@
+//! # shoal
+//!
+//! A simulator for formations of autonomous underwater vehicles that keep station
+//! on each other with forward-looking sonar. It starts from J. Grabelle's 2005 NPS
+//! thesis "Follow the Leader: formation control of multiple AUVs using forward
+//! looking sonar" and reproduces its MATLAB appendix exactly (the `thesis`
+//! preset), with every departure from textbook form a named, documented choice.
+//!
+//! ## Architecture
+//!
+//! Data flows one way:
+//!
+//! ```text
+//! scenario (TOML, presets, --set) -> validated Scenario -> World --step--> Observers -> writers
+//!        (edge: scenario)                                  (core: sim)    (core)      (edge: output)
+//! ```
+//!
+//! The core does no IO and reads no clock:
+//! - [`model`]: REMUS horizontal-plane steering model from its coefficients (Ch. II);
+//! - [`control`]: pole placement, sliding surface, sliding-mode heading autopilot (Ch. IV.C);
+//! - [`guidance`]: waypoint missions with line-of-sight guidance (Ch. IV.D);
+//! - [`formation`]: the follower's range/bearing law (Ch. IV.E);
+//! - [`sonar`]: what a follower's forward-looking sonar reports (Ch. III, V.C);
+//! - [`ocean`]: currents;
+//! - [`sim`]: the [`World`](sim::World) arena, integration schemes, the fixed-step loop;
+//! - [`metrics`]: statistics computed as the run goes.
+//!
+//! The edges: [`scenario`] (files, presets, overrides, validation) and [`output`]
+//! (trace CSV, summary JSON, plots, atomic writes). The binary `shoal` is the
+//! command line, the only place that prints or exits.
+//!
+//! ## Example
+//!
+//! ```
+//! use shoal::scenario;
+//! let p = scenario::preset("thesis").unwrap();
+//! let loaded = scenario::load(p.toml, "preset thesis", "thesis", &[]).unwrap();
+//! let mut built = scenario::build(&loaded.scenario).unwrap();
+//! let stop = built.world.run(&mut built.metrics).unwrap();
+//! assert_eq!(built.world.steps(), 8690);
+//! assert_eq!(stop, shoal::sim::StopReason::MissionComplete);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod angle;
+pub mod control;
+pub mod formation;
+pub mod guidance;
+pub mod metrics;
+pub mod model;
+pub mod ocean;
+pub mod output;
+pub mod run;
+pub mod scenario;
+pub mod sim;
+pub mod sonar;

@@ -1,0 +1,235 @@
+//! Statistics computed from a run as it goes (an [`Observer`]), for the summary.
+//!
+//! Every step is counted, whatever the trace records.
+
+use serde::Serialize;
+
+use crate::angle::rad_to_deg;
+use crate::sim::{Observer, StepView};
+
+/// What the metrics need to know about a follower.
+#[derive(Debug, Clone)]
+pub struct FollowerSpec {
+    /// Arena index of the follower.
+    pub vehicle: usize,
+    /// Its name.
+    pub name: String,
+    /// Its target's name.
+    pub target: String,
+    /// Commanded range, m.
+    pub range_cmd_m: f64,
+    /// Commanded bearing, rad.
+    pub bearing_cmd_rad: f64,
+}
+
+/// Online statistics of one follower's range and bearing.
+#[derive(Debug, Clone)]
+struct FollowerAcc {
+    spec: FollowerSpec,
+    initial_range_m: f64,
+    initial_bearing_rad: f64,
+    converged_at_s: Option<f64>,
+    n: u64,
+    sum_range: f64,
+    sum_range_err2: f64,
+    min_range: f64,
+    max_range: f64,
+    sum_bearing_err: f64,
+    sum_bearing_err2: f64,
+    max_abs_bearing_err: f64,
+    steps: u64,
+    steps_in_contact: u64,
+}
+
+/// Per-follower summary figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FollowerSummary {
+    /// Follower name.
+    pub name: String,
+    /// Target name.
+    pub target: String,
+    /// Commanded range, m.
+    pub range_cmd_m: f64,
+    /// Commanded bearing, degrees.
+    pub bearing_cmd_deg: f64,
+    /// Range at the first step, m.
+    pub initial_range_m: f64,
+    /// Bearing at the first step, degrees.
+    pub initial_bearing_deg: f64,
+    /// Tolerance used for convergence, m.
+    pub converge_tol_m: f64,
+    /// First time the range was within the tolerance of its command, s.
+    pub time_to_converge_s: Option<f64>,
+    /// Statistics from convergence to the end (None if it never converged).
+    pub after_convergence: Option<RangeBearingStats>,
+    /// Share of steps in which the sensor reported the target, 0..1.
+    pub contact_fraction: f64,
+}
+
+/// Range and bearing statistics over a stretch of the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RangeBearingStats {
+    /// Steps counted.
+    pub steps: u64,
+    /// Mean range, m.
+    pub range_mean_m: f64,
+    /// RMS of range minus commanded range, m.
+    pub range_rms_error_m: f64,
+    /// Minimum range, m.
+    pub range_min_m: f64,
+    /// Maximum range, m.
+    pub range_max_m: f64,
+    /// Mean bearing error (wrapped), degrees.
+    pub bearing_mean_error_deg: f64,
+    /// RMS bearing error, degrees.
+    pub bearing_rms_error_deg: f64,
+    /// Largest absolute bearing error, degrees.
+    pub bearing_max_abs_error_deg: f64,
+}
+
+/// Waypoint arrivals of one mission vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WaypointLog {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Time of the step in which each waypoint was reached (start of that step), s.
+    pub reached_s: Vec<f64>,
+}
+
+/// The run's statistics, fed by the loop.
+#[derive(Debug, Clone)]
+pub struct Metrics {
+    tol_m: f64,
+    followers: Vec<FollowerAcc>,
+    /// Arena index -> waypoint log slot.
+    waypoint_slot: Vec<Option<usize>>,
+    waypoints: Vec<WaypointLog>,
+}
+
+impl Metrics {
+    /// Metrics for these followers and mission vehicles (arena index, name);
+    /// `converge_tol_m` defines convergence; `n_vehicles` sizes the arena map and
+    /// `expected_waypoints` preallocates the logs.
+    pub fn new(
+        n_vehicles: usize,
+        followers: Vec<FollowerSpec>,
+        missions: Vec<(usize, String, usize)>,
+        converge_tol_m: f64,
+    ) -> Metrics {
+        let mut waypoint_slot = vec![None; n_vehicles];
+        let waypoints = missions
+            .into_iter()
+            .enumerate()
+            .map(|(slot, (i, name, n_wp))| {
+                waypoint_slot[i] = Some(slot);
+                WaypointLog {
+                    vehicle: name,
+                    reached_s: Vec::with_capacity(n_wp),
+                }
+            })
+            .collect();
+        Metrics {
+            tol_m: converge_tol_m,
+            followers: followers
+                .into_iter()
+                .map(|spec| FollowerAcc {
+                    spec,
+                    initial_range_m: f64::NAN,
+                    initial_bearing_rad: f64::NAN,
+                    converged_at_s: None,
+                    n: 0,
+                    sum_range: 0.0,
+                    sum_range_err2: 0.0,
+                    min_range: f64::INFINITY,
+                    max_range: f64::NEG_INFINITY,
+                    sum_bearing_err: 0.0,
+                    sum_bearing_err2: 0.0,
+                    max_abs_bearing_err: 0.0,
+                    steps: 0,
+                    steps_in_contact: 0,
+                })
+                .collect(),
+            waypoint_slot,
+            waypoints,
+        }
+    }
+
+    /// Waypoint logs, one per mission vehicle.
+    pub fn waypoints(&self) -> &[WaypointLog] {
+        &self.waypoints
+    }
+
+    /// The per-follower summaries.
+    pub fn followers(&self) -> Vec<FollowerSummary> {
+        self.followers
+            .iter()
+            .map(|f| {
+                let after = (f.n > 0).then(|| {
+                    let n = f.n as f64;
+                    RangeBearingStats {
+                        steps: f.n,
+                        range_mean_m: f.sum_range / n,
+                        range_rms_error_m: (f.sum_range_err2 / n).sqrt(),
+                        range_min_m: f.min_range,
+                        range_max_m: f.max_range,
+                        bearing_mean_error_deg: rad_to_deg(f.sum_bearing_err / n),
+                        bearing_rms_error_deg: rad_to_deg((f.sum_bearing_err2 / n).sqrt()),
+                        bearing_max_abs_error_deg: rad_to_deg(f.max_abs_bearing_err),
+                    }
+                });
+                FollowerSummary {
+                    name: f.spec.name.clone(),
+                    target: f.spec.target.clone(),
+                    range_cmd_m: f.spec.range_cmd_m,
+                    bearing_cmd_deg: rad_to_deg(f.spec.bearing_cmd_rad),
+                    initial_range_m: f.initial_range_m,
+                    initial_bearing_deg: rad_to_deg(f.initial_bearing_rad),
+                    converge_tol_m: self.tol_m,
+                    time_to_converge_s: f.converged_at_s,
+                    after_convergence: after,
+                    contact_fraction: if f.steps > 0 {
+                        f.steps_in_contact as f64 / f.steps as f64
+                    } else {
+                        0.0
+                    },
+                }
+            })
+            .collect()
+    }
+}
+
+impl Observer for Metrics {
+    fn on_step(&mut self, view: &StepView<'_>) {
+        for f in &mut self.followers {
+            let tel = &view.telemetry[f.spec.vehicle];
+            let range = tel.range_m;
+            let b_err = crate::angle::ssa(tel.bearing_rad - f.spec.bearing_cmd_rad);
+            if f.steps == 0 {
+                f.initial_range_m = range;
+                f.initial_bearing_rad = crate::angle::ssa(tel.bearing_rad);
+            }
+            f.steps += 1;
+            f.steps_in_contact += tel.contact as u64;
+            let err = range - f.spec.range_cmd_m;
+            if f.converged_at_s.is_none() && err.abs() <= self.tol_m {
+                f.converged_at_s = Some(view.t_s);
+            }
+            if f.converged_at_s.is_some() {
+                f.n += 1;
+                f.sum_range += range;
+                f.sum_range_err2 += err * err;
+                f.min_range = f.min_range.min(range);
+                f.max_range = f.max_range.max(range);
+                f.sum_bearing_err += b_err;
+                f.sum_bearing_err2 += b_err * b_err;
+                f.max_abs_bearing_err = f.max_abs_bearing_err.max(b_err.abs());
+            }
+        }
+    }
+
+    fn on_waypoint(&mut self, vehicle: usize, _waypoint: usize, t_s: f64) {
+        if let Some(slot) = self.waypoint_slot.get(vehicle).copied().flatten() {
+            self.waypoints[slot].reached_s.push(t_s);
+        }
+    }
+}

@@ -1,0 +1,534 @@
+//! Plots of a run as PNG and SVG, after the thesis's figures:
+//! tracks with east horizontal and north vertical (Figs. 7 and 13), the initial
+//! rendezvous (Fig. 8), range and bearing against time (Figs. 9-10, 16-17) and,
+//! for runs with a current, close-ups of a straight leg and a turn that show the
+//! vehicles crabbing (Figs. 14-15).
+
+use std::error::Error;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::angle::{rad_to_deg, ssa};
+use crate::run::{Summary, TraceRow};
+
+type PlotResult = Result<(), Box<dyn Error>>;
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+fn register_font() {
+    use std::sync::Once;
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(200, 30, 30),
+    RGBColor(20, 140, 60),
+    RGBColor(30, 80, 200),
+    RGBColor(220, 140, 0),
+    RGBColor(140, 40, 160),
+    RGBColor(0, 150, 160),
+];
+
+/// One vehicle's recorded series.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    /// Vehicle name.
+    pub name: String,
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// North, m.
+    pub x: Vec<f64>,
+    /// East, m.
+    pub y: Vec<f64>,
+    /// Heading, rad.
+    pub psi: Vec<f64>,
+    /// Range to target, m (NaN for none).
+    pub range: Vec<f64>,
+    /// Bearing to target, rad.
+    pub bearing: Vec<f64>,
+}
+
+/// Splits trace rows into per-vehicle series.
+pub fn series(rows: &[TraceRow], names: &[String]) -> Vec<Series> {
+    let mut out: Vec<Series> = names
+        .iter()
+        .map(|n| Series {
+            name: n.clone(),
+            ..Default::default()
+        })
+        .collect();
+    for r in rows {
+        let s = &mut out[r.vehicle as usize];
+        s.t.push(r.t_s);
+        s.x.push(r.state.x_m);
+        s.y.push(r.state.y_m);
+        s.psi.push(r.state.psi_rad);
+        s.range.push(r.telemetry.range_m);
+        s.bearing.push(r.telemetry.bearing_rad);
+    }
+    out
+}
+
+/// What the plots need besides the trace.
+#[derive(Debug, Clone)]
+pub struct PlotInput<'a> {
+    /// Scenario name for titles.
+    pub title: &'a str,
+    /// Per-vehicle series.
+    pub series: Vec<Series>,
+    /// Waypoints of each mission vehicle, [x north, y east].
+    pub waypoints: Vec<Vec<[f64; 2]>>,
+    /// Commanded range and bearing (rad) per follower, by vehicle index.
+    pub commands: Vec<Option<(f64, f64)>>,
+    /// Current (north, east), m/s.
+    pub current: (f64, f64),
+    /// Run summary.
+    pub summary: &'a Summary,
+}
+
+/// Writes every plot as `<name>.png` and `<name>.svg` into `dir`; returns the names.
+pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn Error>> {
+    register_font();
+    let mut written = Vec::new();
+    let mut both = |name: &str,
+                    size: (u32, u32),
+                    f: &dyn Fn(DrawingArea<BitMapBackend, Shift>) -> PlotResult,
+                    g: &dyn Fn(DrawingArea<SVGBackend, Shift>) -> PlotResult|
+     -> PlotResult {
+        let png = dir.join(format!("{name}.png"));
+        let svg = dir.join(format!("{name}.svg"));
+        {
+            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            root.fill(&WHITE)?;
+            f(root.clone())?;
+            root.present()?;
+        }
+        {
+            let root = SVGBackend::new(&svg, size).into_drawing_area();
+            root.fill(&WHITE)?;
+            g(root.clone())?;
+            root.present()?;
+        }
+        written.push(name.to_string());
+        Ok(())
+    };
+    let current_txt = if p.current == (0.0, 0.0) {
+        "no current".to_string()
+    } else {
+        format!("current {:.2} m/s N, {:.2} m/s E", p.current.0, p.current.1)
+    };
+    // Tracks.
+    let all = Window::all(p);
+    let size = all.size(900);
+    let title = format!("{}: leader and follower tracks ({current_txt})", p.title);
+    both("tracks", size, &|r| tracks(r, p, &all, &title, 100), &|r| {
+        tracks(r, p, &all, &title, 100)
+    })?;
+    // Initial rendezvous.
+    let t_conv = p
+        .summary
+        .followers
+        .iter()
+        .filter_map(|f| f.time_to_converge_s)
+        .fold(0.0f64, f64::max);
+    let t_end = (t_conv + 15.0).clamp(30.0, 120.0);
+    let w = Window::time(p, 0.0, t_end);
+    let title = format!("{}: initial rendezvous, first {t_end:.0} s", p.title);
+    let size = w.size(800);
+    both(
+        "rendezvous",
+        size,
+        &|r| tracks(r, p, &w, &title, 16),
+        &|r| tracks(r, p, &w, &title, 16),
+    )?;
+    // Range and bearing.
+    both("range", (1000, 500), &|r| range(r, p), &|r| range(r, p))?;
+    both("bearing", (1000, 500), &|r| bearing(r, p), &|r| {
+        bearing(r, p)
+    })?;
+    // Close-ups with a current: a straight leg and a turn.
+    if p.current != (0.0, 0.0) {
+        if let Some((a, b)) = straight_window(p) {
+            let w = Window::time(p, a, b);
+            let title = format!(
+                "{}: close-up of a straight leg, t = {a:.0}-{b:.0} s ({current_txt})",
+                p.title
+            );
+            both(
+                "closeup_straight",
+                w.size(800),
+                &|r| closeup(r, p, &w, &title),
+                &|r| closeup(r, p, &w, &title),
+            )?;
+        }
+        if let Some((a, b)) = turn_window(p) {
+            let w = Window::time(p, a, b);
+            let title = format!(
+                "{}: close-up of a turn, t = {a:.0}-{b:.0} s ({current_txt})",
+                p.title
+            );
+            both(
+                "closeup_turn",
+                w.size(800),
+                &|r| closeup(r, p, &w, &title),
+                &|r| closeup(r, p, &w, &title),
+            )?;
+        }
+    }
+    Ok(written)
+}
+
+/// A map window: east range (horizontal), north range (vertical), time range.
+#[derive(Debug, Clone, Copy)]
+struct Window {
+    east: (f64, f64),
+    north: (f64, f64),
+    t: (f64, f64),
+}
+
+impl Window {
+    fn all(p: &PlotInput<'_>) -> Window {
+        let mut w = Window::time(p, f64::NEG_INFINITY, f64::INFINITY);
+        for wp in p.waypoints.iter().flatten() {
+            w.north = (w.north.0.min(wp[0]), w.north.1.max(wp[0]));
+            w.east = (w.east.0.min(wp[1]), w.east.1.max(wp[1]));
+        }
+        w.pad(0.08, 20.0)
+    }
+
+    fn time(p: &PlotInput<'_>, t0: f64, t1: f64) -> Window {
+        let (mut n, mut e) = (
+            (f64::INFINITY, f64::NEG_INFINITY),
+            (f64::INFINITY, f64::NEG_INFINITY),
+        );
+        for s in &p.series {
+            for i in 0..s.t.len() {
+                if s.t[i] >= t0 && s.t[i] <= t1 {
+                    n = (n.0.min(s.x[i]), n.1.max(s.x[i]));
+                    e = (e.0.min(s.y[i]), e.1.max(s.y[i]));
+                }
+            }
+        }
+        if !n.0.is_finite() {
+            n = (0.0, 1.0);
+            e = (0.0, 1.0);
+        }
+        let w = Window {
+            east: e,
+            north: n,
+            t: (t0, t1),
+        };
+        if t0.is_finite() { w.pad(0.1, 5.0) } else { w }
+    }
+
+    fn pad(mut self, frac: f64, min: f64) -> Window {
+        let pe = ((self.east.1 - self.east.0) * frac).max(min);
+        let pn = ((self.north.1 - self.north.0) * frac).max(min);
+        self.east = (self.east.0 - pe, self.east.1 + pe);
+        self.north = (self.north.0 - pn, self.north.1 + pn);
+        self
+    }
+
+    /// Pixel size giving equal metres per pixel on both axes.
+    fn size(&self, long: u32) -> (u32, u32) {
+        let we = self.east.1 - self.east.0;
+        let wn = self.north.1 - self.north.0;
+        let (w, h) = if wn > we {
+            ((long as f64 * (we / wn).max(0.45)) as u32 + 90, long + 60)
+        } else {
+            (long + 90, (long as f64 * (wn / we).max(0.45)) as u32 + 60)
+        };
+        (w.max(500), h.max(400))
+    }
+}
+
+fn color(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+fn tracks<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &PlotInput<'_>,
+    w: &Window,
+    title: &str,
+    mark_every: usize,
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(w.east.0..w.east.1, w.north.0..w.north.1)?;
+    chart
+        .configure_mesh()
+        .x_desc("Y, east (m)")
+        .y_desc("X, north (m)")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for wps in &p.waypoints {
+        chart.draw_series(
+            wps.iter()
+                .map(|wp| Circle::new((wp[1], wp[0]), 5, BLACK.stroke_width(2))),
+        )?;
+        chart.draw_series(wps.iter().enumerate().map(|(i, wp)| {
+            Text::new(
+                format!("WP{}", i + 1),
+                (wp[1], wp[0]),
+                ("sans-serif", 13).into_font().color(&BLACK),
+            )
+        }))?;
+    }
+    for (i, s) in p.series.iter().enumerate() {
+        let c = color(i);
+        let pts: Vec<(f64, f64)> = (0..s.t.len())
+            .filter(|&k| s.t[k] >= w.t.0 && s.t[k] <= w.t.1)
+            .map(|k| (s.y[k], s.x[k]))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let name = s.name.clone();
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+        chart.draw_series(
+            pts.iter()
+                .step_by(mark_every.max(1))
+                .map(|&q| Circle::new(q, 2, c.filled())),
+        )?;
+        chart.draw_series(std::iter::once(TriangleMarker::new(pts[0], 7, c.filled())))?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
+
+fn closeup<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &PlotInput<'_>,
+    w: &Window,
+    title: &str,
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    tracks(root.clone(), p, w, title, usize::MAX)?;
+    // Redraw on the same coordinates: vehicle outlines along heading every few
+    // seconds, so the crab angle between heading and track shows.
+    let mut chart = ChartBuilder::on(&root)
+        .margin(15)
+        .caption(title, ("sans-serif", 20).into_font().color(&TRANSPARENT))
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(w.east.0..w.east.1, w.north.0..w.north.1)?;
+    let span = (w.east.1 - w.east.0).max(w.north.1 - w.north.0);
+    let len = span / 25.0;
+    for (i, s) in p.series.iter().enumerate() {
+        let c = color(i);
+        let idx: Vec<usize> = (0..s.t.len())
+            .filter(|&k| s.t[k] >= w.t.0 && s.t[k] <= w.t.1)
+            .collect();
+        let every = (idx.len() / 8).max(1);
+        for &k in idx.iter().step_by(every) {
+            let (x, y, psi) = (s.x[k], s.y[k], s.psi[k]);
+            let (sn, cs) = psi.sin_cos();
+            let nose = (y + len * sn, x + len * cs);
+            let tail_l = (
+                y - 0.5 * len * sn - 0.25 * len * cs,
+                x - 0.5 * len * cs + 0.25 * len * sn,
+            );
+            let tail_r = (
+                y - 0.5 * len * sn + 0.25 * len * cs,
+                x - 0.5 * len * cs - 0.25 * len * sn,
+            );
+            chart.draw_series(std::iter::once(Polygon::new(
+                vec![nose, tail_l, tail_r],
+                c.mix(0.5).filled(),
+            )))?;
+        }
+        if idx.len() > 2 {
+            // Crab angle: heading minus course over ground, averaged.
+            let mut sum = 0.0;
+            for w2 in idx.windows(2) {
+                let (a, b) = (w2[0], w2[1]);
+                let course = (s.y[b] - s.y[a]).atan2(s.x[b] - s.x[a]);
+                sum += ssa(s.psi[a] - course);
+            }
+            let crab = rad_to_deg(sum / (idx.len() - 1) as f64);
+            let at = (
+                w.east.0 + 0.03 * (w.east.1 - w.east.0),
+                w.north.0 + (0.05 + 0.05 * i as f64) * (w.north.1 - w.north.0),
+            );
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{}: mean heading - course = {crab:+.1} deg", s.name),
+                at,
+                ("sans-serif", 14).into_font().color(&c),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
+fn time_axis(p: &PlotInput<'_>) -> (f64, f64) {
+    let t1 = p
+        .series
+        .iter()
+        .filter_map(|s| s.t.last().copied())
+        .fold(1.0f64, f64::max);
+    (0.0, t1)
+}
+
+fn range<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, p: &PlotInput<'_>) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let (t0, t1) = time_axis(p);
+    let rmax = p
+        .series
+        .iter()
+        .flat_map(|s| s.range.iter().copied())
+        .filter(|r| r.is_finite())
+        .fold(1.0f64, f64::max);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("{}: range between follower and target", p.title),
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, 0.0..(rmax * 1.08))?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("range (m)")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (i, s) in p.series.iter().enumerate() {
+        let Some(Some((rc, _))) = p.commands.get(i) else {
+            continue;
+        };
+        let c = color(i);
+        chart
+            .draw_series(LineSeries::new(
+                s.t.iter().zip(&s.range).map(|(&t, &r)| (t, r)),
+                c.stroke_width(2),
+            ))?
+            .label(format!("{} range", s.name))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+        let rc = *rc;
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(t0, rc), (t1, rc)],
+                8,
+                5,
+                BLACK.stroke_width(1),
+            ))?
+            .label(format!("commanded range {rc} m"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()?;
+    Ok(())
+}
+
+fn bearing<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, p: &PlotInput<'_>) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let (t0, t1) = time_axis(p);
+    let deg = |b: f64| rad_to_deg(ssa(b));
+    let (mut lo, mut hi) = (-10.0f64, 10.0f64);
+    for s in &p.series {
+        for &b in &s.bearing {
+            if b.is_finite() {
+                lo = lo.min(deg(b));
+                hi = hi.max(deg(b));
+            }
+        }
+    }
+    let pad = 0.06 * (hi - lo);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("{}: bearing of the target from the follower", p.title),
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("bearing (deg, + to starboard)")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (i, s) in p.series.iter().enumerate() {
+        let Some(Some((_, bc))) = p.commands.get(i) else {
+            continue;
+        };
+        let c = color(i);
+        chart
+            .draw_series(LineSeries::new(
+                s.t.iter().zip(&s.bearing).map(|(&t, &b)| (t, deg(b))),
+                c.stroke_width(2),
+            ))?
+            .label(format!("{} bearing", s.name))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+        let bc = rad_to_deg(*bc);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(t0, bc), (t1, bc)],
+                8,
+                5,
+                BLACK.stroke_width(1),
+            ))?
+            .label(format!("commanded bearing {bc} deg"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()?;
+    Ok(())
+}
+
+/// The middle of the longest leg between waypoint arrivals, 30 s wide.
+fn straight_window(p: &PlotInput<'_>) -> Option<(f64, f64)> {
+    let times = &p.summary.waypoints.first()?.reached_s;
+    let mut legs: Vec<(f64, f64)> = times.windows(2).map(|w| (w[0], w[1])).collect();
+    legs.sort_by(|a, b| (b.1 - b.0).total_cmp(&(a.1 - a.0)));
+    let (a, b) = *legs.first()?;
+    let mid = 0.5 * (a + b);
+    Some((mid - 15.0, mid + 15.0))
+}
+
+/// From just before the second waypoint arrival to after the turn.
+fn turn_window(p: &PlotInput<'_>) -> Option<(f64, f64)> {
+    let times = &p.summary.waypoints.first()?.reached_s;
+    let t = *times.get(1).or(times.first())?;
+    Some(((t - 10.0).max(0.0), t + 30.0))
+}

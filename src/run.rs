@@ -1,0 +1,185 @@
+//! Running a scenario: build the world, step it to the end with a trace recorder
+//! and the metrics, and gather the summary. No IO, no clock.
+
+use serde::Serialize;
+
+use crate::metrics::{FollowerSummary, Metrics, WaypointLog};
+use crate::model::VehicleState;
+use crate::scenario::{self, Invalid, Scenario};
+use crate::sim::{Observer, SimError, StepView, StopReason, Telemetry};
+
+/// One recorded row: a vehicle's state at the start of a step and what it computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceRow {
+    /// Step number, 0-based.
+    pub step: u64,
+    /// Time at the start of the step, s.
+    pub t_s: f64,
+    /// Arena index of the vehicle.
+    pub vehicle: u32,
+    /// State at the start of the step.
+    pub state: VehicleState,
+    /// What the vehicle computed in the step.
+    pub telemetry: Telemetry,
+}
+
+/// Records every Nth step into preallocated memory.
+#[derive(Debug, Clone)]
+pub struct TraceRecorder {
+    every: u64,
+    /// The rows, step-major, arena order within a step.
+    pub rows: Vec<TraceRow>,
+}
+
+impl TraceRecorder {
+    /// A recorder keeping every `every`-th step (1 = all), sized for `max_steps`
+    /// steps of `n_vehicles` vehicles so that recording never reallocates.
+    pub fn new(every: u64, max_steps: u64, n_vehicles: usize) -> Self {
+        let every = every.max(1);
+        let cap = (max_steps / every + 1) as usize * n_vehicles;
+        TraceRecorder {
+            every,
+            rows: Vec::with_capacity(cap),
+        }
+    }
+}
+
+impl Observer for TraceRecorder {
+    fn on_step(&mut self, view: &StepView<'_>) {
+        if view.step % self.every != 0 {
+            return;
+        }
+        for (i, (s, t)) in view.states.iter().zip(view.telemetry).enumerate() {
+            self.rows.push(TraceRow {
+                step: view.step,
+                t_s: view.t_s,
+                vehicle: i as u32,
+                state: *s,
+                telemetry: *t,
+            });
+        }
+    }
+}
+
+/// A vehicle's final state, for the summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FinalState {
+    /// Vehicle name.
+    pub name: String,
+    /// State after the last step.
+    #[serde(flatten)]
+    pub state: VehicleState,
+}
+
+/// Wall-clock figures, filled in by the caller that owns a clock.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Timing {
+    /// Wall time of the simulation loop, s.
+    pub wall_time_s: f64,
+    /// Simulated time over wall time.
+    pub real_time_factor: f64,
+    /// Vehicle-steps per wall second.
+    pub vehicle_steps_per_s: f64,
+}
+
+/// What `summary.json` holds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// Step, s.
+    pub dt_s: f64,
+    /// Start time of the last step, s.
+    pub last_step_start_s: f64,
+    /// Simulated time at the end (after the last step), s.
+    pub end_time_s: f64,
+    /// Why the run stopped.
+    pub stop_reason: StopReason,
+    /// Vehicle names, in arena order.
+    pub vehicles: Vec<String>,
+    /// Waypoint arrivals per mission vehicle.
+    pub waypoints: Vec<WaypointLog>,
+    /// Follower statistics.
+    pub followers: Vec<FollowerSummary>,
+    /// Final states.
+    pub final_states: Vec<FinalState>,
+    /// Wall-clock figures (absent when the caller had no clock).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timing: Option<Timing>,
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// The recorded trace.
+    pub trace: TraceRecorder,
+    /// Summary figures.
+    pub summary: Summary,
+}
+
+/// Why a run failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The scenario could not be built.
+    #[error("key '{}': {}", .0.key, .0.message)]
+    Build(Invalid),
+    /// The simulation diverged.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+/// Builds and runs a validated scenario, recording every `record_every`-th step
+/// (the scenario's `output.record_every` unless given).
+pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunError> {
+    let built = scenario::build(sc).map_err(RunError::Build)?;
+    let (mut world, metrics) = (built.world, built.metrics);
+    let every = record_every.unwrap_or(sc.output.record_every);
+    let trace = TraceRecorder::new(every, world.max_steps(), world.vehicles().len());
+    let mut obs = (trace, metrics);
+    let stop = world.run(&mut obs)?;
+    let (trace, metrics) = obs;
+    Ok(RunOutput {
+        summary: summarize(sc, &world, stop, &metrics),
+        trace,
+    })
+}
+
+/// Builds and runs a scenario keeping only the statistics (for sweeps and benches).
+pub fn run_metrics_only(sc: &Scenario) -> Result<Summary, RunError> {
+    let built = scenario::build(sc).map_err(RunError::Build)?;
+    let (mut world, mut metrics) = (built.world, built.metrics);
+    let stop = world.run(&mut metrics)?;
+    Ok(summarize(sc, &world, stop, &metrics))
+}
+
+fn summarize(
+    sc: &Scenario,
+    world: &crate::sim::World,
+    stop: StopReason,
+    metrics: &Metrics,
+) -> Summary {
+    let steps = world.steps();
+    Summary {
+        scenario: sc.name().to_string(),
+        steps,
+        dt_s: world.dt_s(),
+        last_step_start_s: steps.saturating_sub(1) as f64 * world.dt_s(),
+        end_time_s: world.time_s(),
+        stop_reason: stop,
+        vehicles: world.vehicles().iter().map(|v| v.name.clone()).collect(),
+        waypoints: metrics.waypoints().to_vec(),
+        followers: metrics.followers(),
+        final_states: world
+            .vehicles()
+            .iter()
+            .zip(world.states())
+            .map(|(v, s)| FinalState {
+                name: v.name.clone(),
+                state: *s,
+            })
+            .collect(),
+        timing: None,
+    }
+}

@@ -1,0 +1,94 @@
+//! From a validated [`Scenario`] to a [`World`] and its [`Metrics`].
+
+use crate::angle::deg_to_rad;
+use crate::control::SlidingModeHeading;
+use crate::formation::RangeBearingFollower;
+use crate::guidance::LosGuidance;
+use crate::metrics::{FollowerSpec, Metrics};
+use crate::model::{SteeringModel, VehicleState};
+use crate::ocean::CurrentField;
+use crate::sim::{Pilot, Vehicle, World};
+use crate::sonar::Sonar;
+
+use super::{Invalid, Scenario};
+
+/// A scenario ready to run.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// The world at t = 0.
+    pub world: World,
+    /// Its statistics, empty.
+    pub metrics: Metrics,
+}
+
+/// Builds the world: models, controller designs, guidance, sensors.
+///
+/// The scenario must have passed [`Scenario::validate`]; what can still fail here
+/// is the control design (an uncontrollable model, no zero pole).
+pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
+    let wrap = sc.simulation.angle_wrap;
+    let names: Vec<&String> = sc.vehicles.keys().collect();
+    let mut vehicles = Vec::with_capacity(names.len());
+    let mut initial = Vec::with_capacity(names.len());
+    let mut followers = Vec::new();
+    let mut missions = Vec::new();
+    for (i, (name, v)) in sc.vehicles.iter().enumerate() {
+        let at = format!("vehicles.{name}");
+        let model =
+            SteeringModel::new(v.model).map_err(|m| Invalid::new(format!("{at}.model"), m))?;
+        let start = [v.start.x_m, v.start.y_m];
+        let pilot = if let Some(m) = &v.mission {
+            let ap = v.autopilot.unwrap_or_default();
+            let autopilot = SlidingModeHeading::design(&model.a, &model.b, &ap)
+                .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))?;
+            missions.push((i, name.clone(), m.waypoints.len()));
+            Pilot::Mission {
+                guidance: LosGuidance::new(m, start, wrap),
+                autopilot,
+                speed_mps: m.speed_mps,
+            }
+        } else {
+            let f = v.follow.as_ref().expect("validated: mission or follow");
+            let target = names
+                .iter()
+                .position(|n| **n == f.target)
+                .expect("validated target");
+            let law = RangeBearingFollower::new(f, wrap);
+            followers.push(FollowerSpec {
+                vehicle: i,
+                name: name.clone(),
+                target: f.target.clone(),
+                range_cmd_m: law.range_cmd_m(),
+                bearing_cmd_rad: law.bearing_cmd_rad(),
+            });
+            Pilot::Follow {
+                target,
+                sonar: Sonar::new(&v.sonar.unwrap_or_default()),
+                law,
+            }
+        };
+        vehicles.push(Vehicle {
+            name: name.clone(),
+            model,
+            pilot,
+        });
+        initial.push(VehicleState {
+            x_m: v.start.x_m,
+            y_m: v.start.y_m,
+            psi_rad: deg_to_rad(v.start.heading_deg),
+            v_mps: v.start.v_mps,
+            r_radps: deg_to_rad(v.start.r_degps),
+        });
+    }
+    let n = vehicles.len();
+    let world = World::new(
+        vehicles,
+        initial,
+        CurrentField::Uniform(sc.current),
+        sc.simulation.integrator,
+        sc.simulation.dt_s,
+        sc.simulation.max_steps(),
+    );
+    let metrics = Metrics::new(n, followers, missions, sc.metrics.converge_tol_m);
+    Ok(Built { world, metrics })
+}

@@ -1,0 +1,36 @@
+//! Built-in scenarios, shipped as TOML text (`shoal show NAME` prints one).
+
+/// A built-in scenario.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    /// Name used on the command line.
+    pub name: &'static str,
+    /// One line on what it is.
+    pub summary: &'static str,
+    /// The scenario text.
+    pub toml: &'static str,
+}
+
+/// All presets, the default first.
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "thesis",
+        summary: "the thesis mission, no current, exactly as Appendix A computes it",
+        toml: include_str!("../../scenarios/thesis.toml"),
+    },
+    Preset {
+        name: "thesis-current",
+        summary: "the thesis mission with a 0.2 m/s current to the north (Figures 13-17)",
+        toml: include_str!("../../scenarios/thesis-current.toml"),
+    },
+    Preset {
+        name: "thesis-corrected",
+        summary: "the thesis mission with the appendix's departures corrected (docs/fidelity.md)",
+        toml: include_str!("../../scenarios/thesis-corrected.toml"),
+    },
+];
+
+/// The preset with this name.
+pub fn preset(name: &str) -> Option<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name)
+}

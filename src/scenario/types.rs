@@ -1,0 +1,353 @@
+//! The scenario file's types (serde), with defaults and validation.
+
+use indexmap::IndexMap;
+use serde::{Deserialize, Serialize};
+
+use crate::angle::AngleWrap;
+use crate::control::SlidingModeParams;
+use crate::formation::FollowParams;
+use crate::guidance::MissionParams;
+use crate::model::SteeringParams;
+use crate::ocean::Current;
+use crate::sim::Integrator;
+use crate::sonar::SonarParams;
+
+use super::Invalid;
+
+/// A whole scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name, used for the default output directory `out/<name>`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// One line on what it is.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// Stepping.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    /// Ocean current (uniform), m/s.
+    #[serde(default)]
+    pub current: Current,
+    /// Summary statistics settings.
+    #[serde(default)]
+    pub metrics: MetricsSpec,
+    /// What to write.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// The vehicles by name, in order.
+    pub vehicles: IndexMap<String, VehicleSpec>,
+}
+
+/// Stepping settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationSpec {
+    /// Step, s (appendix: 0.0625).
+    pub dt_s: f64,
+    /// Time limit, s (appendix: 1800).
+    pub duration_s: f64,
+    /// Integration scheme.
+    pub integrator: Integrator,
+    /// How heading and bearing errors are wrapped.
+    pub angle_wrap: AngleWrap,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        SimulationSpec {
+            dt_s: 0.0625,
+            duration_s: 1800.0,
+            integrator: Integrator::LaggedEuler,
+            angle_wrap: AngleWrap::Appendix,
+        }
+    }
+}
+
+impl SimulationSpec {
+    /// Number of steps the time limit allows (the appendix's `length(t) - 1`).
+    pub fn max_steps(&self) -> u64 {
+        (self.duration_s / self.dt_s + 1e-9).floor() as u64
+    }
+}
+
+/// Summary statistics settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MetricsSpec {
+    /// A follower has converged once its range is within this of the command, m.
+    pub converge_tol_m: f64,
+}
+
+impl Default for MetricsSpec {
+    fn default() -> Self {
+        MetricsSpec {
+            converge_tol_m: 0.1,
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Record every Nth step in the trace (statistics use every step).
+    pub record_every: u64,
+    /// Write PNG and SVG plots.
+    pub plots: bool,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            record_every: 1,
+            plots: true,
+        }
+    }
+}
+
+/// Where a vehicle starts.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StartSpec {
+    /// North, m.
+    pub x_m: f64,
+    /// East, m.
+    pub y_m: f64,
+    /// Heading, degrees clockwise from north.
+    pub heading_deg: f64,
+    /// Sway velocity, m/s.
+    pub v_mps: f64,
+    /// Yaw rate, degrees/s.
+    pub r_degps: f64,
+}
+
+/// One vehicle: its model, and either a mission or a target to follow.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Initial state.
+    #[serde(default)]
+    pub start: StartSpec,
+    /// Steering model parameters (REMUS 100 by default).
+    #[serde(default)]
+    pub model: SteeringParams,
+    /// Heading autopilot for a mission vehicle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub autopilot: Option<SlidingModeParams>,
+    /// A waypoint mission (makes this a mission vehicle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mission: Option<MissionParams>,
+    /// A target to follow (makes this a follower).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follow: Option<FollowParams>,
+    /// The follower's forward-looking sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sonar: Option<SonarParams>,
+}
+
+fn finite(key: &str, v: f64) -> Result<(), Invalid> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Invalid::new(
+            key,
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+fn positive(key: &str, v: f64) -> Result<(), Invalid> {
+    finite(key, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(Invalid::new(
+            key,
+            format!("must be greater than 0, got {v}"),
+        ))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), Invalid> {
+    finite(key, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(Invalid::new(key, format!("must not be negative, got {v}")))
+    }
+}
+
+impl Scenario {
+    /// The scenario's name (set by the loader when the file has none).
+    pub fn name(&self) -> &str {
+        self.name.as_deref().unwrap_or("scenario")
+    }
+
+    /// Checks meaning: finite numbers, positive steps, consistent vehicles.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let s = &self.simulation;
+        positive("simulation.dt_s", s.dt_s)?;
+        positive("simulation.duration_s", s.duration_s)?;
+        if s.dt_s > s.duration_s {
+            return Err(Invalid::new(
+                "simulation.dt_s",
+                format!(
+                    "is longer than the duration ({} s > {} s)",
+                    s.dt_s, s.duration_s
+                ),
+            ));
+        }
+        finite("current.north", self.current.north)?;
+        finite("current.east", self.current.east)?;
+        non_negative("metrics.converge_tol_m", self.metrics.converge_tol_m)?;
+        if self.output.record_every == 0 {
+            return Err(Invalid::new("output.record_every", "must be at least 1"));
+        }
+        if self.vehicles.is_empty() {
+            return Err(Invalid::new("vehicles", "the scenario has no vehicles"));
+        }
+        for (name, v) in &self.vehicles {
+            v.validate(&format!("vehicles.{name}"), name, self)?;
+        }
+        Ok(())
+    }
+}
+
+impl VehicleSpec {
+    fn validate(&self, at: &str, name: &str, sc: &Scenario) -> Result<(), Invalid> {
+        let k = |f: &str| format!("{at}.{f}");
+        finite(&k("start.x_m"), self.start.x_m)?;
+        finite(&k("start.y_m"), self.start.y_m)?;
+        finite(&k("start.heading_deg"), self.start.heading_deg)?;
+        finite(&k("start.v_mps"), self.start.v_mps)?;
+        finite(&k("start.r_degps"), self.start.r_degps)?;
+        self.model
+            .validate()
+            .map_err(|(f, m)| Invalid::new(k(&format!("model.{f}")), m))?;
+        match (&self.mission, &self.follow) {
+            (None, None) => {
+                return Err(Invalid::new(
+                    at,
+                    "needs either a [mission] (waypoints) or a [follow] (a target)",
+                ));
+            }
+            (Some(_), Some(_)) => {
+                return Err(Invalid::new(
+                    k("follow"),
+                    "a vehicle has either a mission or a target to follow, not both",
+                ));
+            }
+            (Some(m), None) => {
+                if self.sonar.is_some() {
+                    return Err(Invalid::new(
+                        k("sonar"),
+                        "only followers carry a sonar here",
+                    ));
+                }
+                positive(&k("mission.speed_mps"), m.speed_mps)?;
+                non_negative(&k("mission.watch_radius_m"), m.watch_radius_m)?;
+                positive(&k("mission.lookahead_m"), m.lookahead_m)?;
+                if m.waypoints.is_empty() {
+                    return Err(Invalid::new(
+                        k("mission.waypoints"),
+                        "the mission has no waypoints",
+                    ));
+                }
+                let mut prev = [self.start.x_m, self.start.y_m];
+                for (i, w) in m.waypoints.iter().enumerate() {
+                    let key = format!("{at}.mission.waypoints");
+                    finite(&key, w[0]).and(finite(&key, w[1])).map_err(|_| {
+                        Invalid::new(
+                            &key,
+                            format!("waypoint {} is not finite: [{}, {}]", i + 1, w[0], w[1]),
+                        )
+                    })?;
+                    if w == &prev {
+                        return Err(Invalid::new(
+                            key,
+                            format!(
+                                "waypoint {} coincides with the point before it, so its track has no direction",
+                                i + 1
+                            ),
+                        ));
+                    }
+                    prev = *w;
+                }
+                let a = self.autopilot.unwrap_or_default();
+                for (i, p) in a.poles.iter().enumerate() {
+                    finite(&k(&format!("autopilot.poles[{i}]")), *p)?;
+                }
+                non_negative(&k("autopilot.eta"), a.eta)?;
+                positive(&k("autopilot.phi"), a.phi)?;
+                finite(&k("autopilot.r_com_radps"), a.r_com_radps)?;
+                positive(&k("autopilot.rudder_limit_deg"), a.rudder_limit_deg)?;
+            }
+            (None, Some(f)) => {
+                if self.autopilot.is_some() {
+                    return Err(Invalid::new(
+                        k("autopilot"),
+                        "a follower steers by its follow law and has no heading autopilot",
+                    ));
+                }
+                if f.target == name {
+                    return Err(Invalid::new(
+                        k("follow.target"),
+                        "a vehicle cannot follow itself",
+                    ));
+                }
+                if !sc.vehicles.contains_key(&f.target) {
+                    let names: Vec<&str> = sc.vehicles.keys().map(String::as_str).collect();
+                    return Err(Invalid::new(
+                        k("follow.target"),
+                        format!(
+                            "no vehicle named '{}' (vehicles: {})",
+                            f.target,
+                            names.join(", ")
+                        ),
+                    ));
+                }
+                positive(&k("follow.range_m"), f.range_m)?;
+                finite(&k("follow.bearing_deg"), f.bearing_deg)?;
+                finite(&k("follow.nominal_speed_mps"), f.nominal_speed_mps)?;
+                non_negative(&k("follow.min_speed_mps"), f.min_speed_mps)?;
+                positive(&k("follow.max_speed_mps"), f.max_speed_mps)?;
+                if f.min_speed_mps > f.max_speed_mps {
+                    return Err(Invalid::new(
+                        k("follow.min_speed_mps"),
+                        format!(
+                            "is above max_speed_mps ({} > {})",
+                            f.min_speed_mps, f.max_speed_mps
+                        ),
+                    ));
+                }
+                finite(&k("follow.bearing_gain"), f.bearing_gain)?;
+                finite(&k("follow.yaw_rate_gain"), f.yaw_rate_gain)?;
+                if let Some(l) = f.rudder_limit_deg {
+                    positive(&k("follow.rudder_limit_deg"), l)?;
+                }
+                let s = self.sonar.unwrap_or_default();
+                positive(&k("sonar.fov_deg"), s.fov_deg)?;
+                if s.fov_deg > 360.0 {
+                    return Err(Invalid::new(
+                        k("sonar.fov_deg"),
+                        format!("must be at most 360, got {}", s.fov_deg),
+                    ));
+                }
+                positive(&k("sonar.max_range_m"), s.max_range_m)?;
+                non_negative(&k("sonar.min_range_m"), s.min_range_m)?;
+                if s.min_range_m >= s.max_range_m {
+                    return Err(Invalid::new(
+                        k("sonar.min_range_m"),
+                        format!(
+                            "must be below max_range_m ({} >= {})",
+                            s.min_range_m, s.max_range_m
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}

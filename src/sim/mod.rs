@@ -1,0 +1,10 @@
+//! The simulation: vehicles in an arena ([`World`]), the fixed-step loop, the
+//! integration schemes and the observers that see each step.
+
+mod integrator;
+mod observer;
+mod world;
+
+pub use integrator::Integrator;
+pub use observer::{NoObserver, Observer, StepView, Telemetry};
+pub use world::{Pilot, SimError, StopReason, Vehicle, VehicleId, World};

@@ -1,0 +1,88 @@
+//! What the loop shows the outside world each step.
+
+use crate::model::VehicleState;
+
+/// What a vehicle computed in one step, beside its state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Telemetry {
+    /// Rudder command applied this step, rad.
+    pub rudder_rad: f64,
+    /// Forward speed through the water this step, m/s.
+    pub speed_mps: f64,
+    /// Active waypoint (1-based) for a mission vehicle, 0 otherwise.
+    pub waypoint: u32,
+    /// True range to the target, m (NaN for a vehicle with no target).
+    pub range_m: f64,
+    /// True bearing to the target relative to own heading, rad, unwrapped as the
+    /// appendix computes it (NaN with no target).
+    pub bearing_rad: f64,
+    /// Whether the sensor reported the target this step.
+    pub contact: bool,
+}
+
+impl Default for Telemetry {
+    fn default() -> Self {
+        Telemetry {
+            rudder_rad: 0.0,
+            speed_mps: 0.0,
+            waypoint: 0,
+            range_m: f64::NAN,
+            bearing_rad: f64::NAN,
+            contact: false,
+        }
+    }
+}
+
+/// One step as observers see it: the state at the start of the step and what was
+/// computed in it, for every vehicle (indexed like the world's arena).
+#[derive(Debug, Clone, Copy)]
+pub struct StepView<'a> {
+    /// Step number, 0-based.
+    pub step: u64,
+    /// Time at the start of the step, s.
+    pub t_s: f64,
+    /// States at the start of the step.
+    pub states: &'a [VehicleState],
+    /// What each vehicle computed.
+    pub telemetry: &'a [Telemetry],
+}
+
+/// Something that watches the run: a trace recorder, online statistics.
+///
+/// Called from inside the loop, so implementations must not allocate per call
+/// in steady state.
+pub trait Observer {
+    /// Called once per step, before the state update.
+    fn on_step(&mut self, view: &StepView<'_>);
+    /// Called when `vehicle` reached waypoint `waypoint` (1-based) in the step that
+    /// started at `t_s`.
+    fn on_waypoint(&mut self, _vehicle: usize, _waypoint: usize, _t_s: f64) {}
+}
+
+/// An observer that keeps nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn on_step(&mut self, _view: &StepView<'_>) {}
+}
+
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn on_step(&mut self, view: &StepView<'_>) {
+        self.0.on_step(view);
+        self.1.on_step(view);
+    }
+    fn on_waypoint(&mut self, vehicle: usize, waypoint: usize, t_s: f64) {
+        self.0.on_waypoint(vehicle, waypoint, t_s);
+        self.1.on_waypoint(vehicle, waypoint, t_s);
+    }
+}
+
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn on_step(&mut self, view: &StepView<'_>) {
+        (**self).on_step(view)
+    }
+    fn on_waypoint(&mut self, vehicle: usize, waypoint: usize, t_s: f64) {
+        (**self).on_waypoint(vehicle, waypoint, t_s)
+    }
+}
