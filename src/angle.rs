@@ -20,9 +20,20 @@ pub fn rad_to_deg(rad: f64) -> f64 {
 }
 
 /// Smallest signed angle (Fossen's `ssa`): maps any finite angle into [-pi, pi).
+///
+/// Angles within three half-turns of zero (all the loop ever sees) take a
+/// branch instead of the slower floating-point remainder.
 #[inline]
 pub fn ssa(angle: f64) -> f64 {
-    (angle + PI).rem_euclid(2.0 * PI) - PI
+    if (-PI..PI).contains(&angle) {
+        angle
+    } else if (PI..3.0 * PI).contains(&angle) {
+        angle - 2.0 * PI
+    } else if (-3.0 * PI..-PI).contains(&angle) {
+        angle + 2.0 * PI
+    } else {
+        (angle + PI).rem_euclid(2.0 * PI) - PI
+    }
 }
 
 /// The appendix's single wrap: if `|a| > pi`, subtract `2 pi sign(a)` once.

@@ -52,6 +52,9 @@ pub struct SimulationSpec {
     pub integrator: Integrator,
     /// How heading and bearing errors are wrapped.
     pub angle_wrap: AngleWrap,
+    /// Seed of every random draw in the run (sensor noise, clutter): the same
+    /// scenario and seed give the same bits out.
+    pub seed: u64,
 }
 
 impl Default for SimulationSpec {
@@ -61,6 +64,7 @@ impl Default for SimulationSpec {
             duration_s: 1800.0,
             integrator: Integrator::LaggedEuler,
             angle_wrap: AngleWrap::Appendix,
+            seed: 1,
         }
     }
 }

@@ -296,7 +296,7 @@ impl World {
                 Pilot::Follow { target, sonar, law } => {
                     let target_state = self.states[*target];
                     let truth = Contact::between(&own, &target_state);
-                    let seen = sonar.sense(&truth);
+                    let seen = sonar.sense(&truth, self.trig[i]);
                     let cmd = law.command(&own, self.trig[i], self.trig[*target], seen.as_ref());
                     let tel = Telemetry {
                         rudder_rad: cmd.rudder_rad,

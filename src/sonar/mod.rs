@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::angle::{deg_to_rad, ssa};
+use crate::angle::deg_to_rad;
 use crate::model::VehicleState;
 
 /// Range and bearing from an observer to a target (thesis Eqs. 30-31).
@@ -83,8 +83,8 @@ pub enum Sonar {
     Ideal,
     /// See [`SonarKind::Gate`]; angles in radians.
     Gate {
-        /// Half the field of view, rad.
-        half_fov_rad: f64,
+        /// Cosine of half the field of view.
+        cos_half_fov: f64,
         /// Minimum range, m.
         min_range_m: f64,
         /// Maximum range, m.
@@ -98,7 +98,7 @@ impl Sonar {
         match p.kind {
             SonarKind::Ideal => Sonar::Ideal,
             SonarKind::Gate => Sonar::Gate {
-                half_fov_rad: deg_to_rad(p.fov_deg) / 2.0,
+                cos_half_fov: (deg_to_rad(p.fov_deg) / 2.0).cos(),
                 min_range_m: p.min_range_m,
                 max_range_m: p.max_range_m,
             },
@@ -106,27 +106,35 @@ impl Sonar {
     }
 
     /// True when a target at this range and relative bearing is in the fan.
-    #[inline]
     pub fn sees(&self, range_m: f64, bearing_rad: f64) -> bool {
+        self.sees_ahead(range_m, range_m * bearing_rad.cos())
+    }
+
+    /// The fan test without trigonometry: a target at `range_m` whose offset
+    /// projects `ahead_m` on the sonar's axis is inside when
+    /// `ahead >= cos(fov / 2) range` and the range is within the limits.
+    #[inline]
+    fn sees_ahead(&self, range_m: f64, ahead_m: f64) -> bool {
         match *self {
             Sonar::Ideal => true,
             Sonar::Gate {
-                half_fov_rad,
+                cos_half_fov,
                 min_range_m,
                 max_range_m,
             } => {
                 range_m >= min_range_m
                     && range_m <= max_range_m
-                    && ssa(bearing_rad).abs() <= half_fov_rad
+                    && ahead_m >= cos_half_fov * range_m
             }
         }
     }
 
-    /// What the sonar reports of the target whose true geometry is `truth`.
+    /// What the sonar reports of the target whose true geometry is `truth`,
+    /// seen by an observer whose heading has (cos, sin) `own_trig`.
     #[inline]
-    pub fn sense(&self, truth: &Contact) -> Option<Contact> {
-        self.sees(truth.range_m, truth.bearing_rad)
-            .then_some(*truth)
+    pub fn sense(&self, truth: &Contact, own_trig: (f64, f64)) -> Option<Contact> {
+        let ahead = truth.dx_m * own_trig.0 + truth.dy_m * own_trig.1;
+        self.sees_ahead(truth.range_m, ahead).then_some(*truth)
     }
 }
 
@@ -149,7 +157,11 @@ mod tests {
         let c = Contact::between(&at(-25.0, 125.0, 0.0), &at(0.0, 100.0, 0.0));
         assert!((c.range_m - 35.355339059327378).abs() < 1e-12);
         assert!((c.bearing_rad.to_degrees() + 45.0).abs() < 1e-12);
-        assert!(Sonar::new(&SonarParams::default()).sense(&c).is_some());
+        assert!(
+            Sonar::new(&SonarParams::default())
+                .sense(&c, (1.0, 0.0))
+                .is_some()
+        );
     }
 
     #[test]
@@ -171,7 +183,7 @@ mod tests {
         ) {
             let own = at(0.0, 0.0, psi);
             let truth = Contact::between(&own, &at(dx, dy, 0.0));
-            let seen = Sonar::new(&SonarParams::default()).sense(&truth);
+            let seen = Sonar::new(&SonarParams::default()).sense(&truth, (psi.cos(), psi.sin()));
             // Independent test of the fan: angle between heading vector and target vector.
             let (h, t) = ((psi.cos(), psi.sin()), (dx, dy));
             let r = (dx * dx + dy * dy).sqrt();
