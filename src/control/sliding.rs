@@ -169,12 +169,13 @@ mod tests {
     fn rudder_saturates_at_the_limit() {
         let m = SteeringModel::new(SteeringParams::REMUS100).unwrap();
         let c = SlidingModeHeading::design(&m.a, &m.b, &SlidingModeParams::default()).unwrap();
-        assert_eq!(c.rudder(0.0, 3.0), c.rudder_limit_rad);
-        assert_eq!(c.rudder(0.0, -3.0), -c.rudder_limit_rad);
+        assert_eq!(c.rudder(0.0, 3.0), -c.rudder_limit_rad);
+        assert_eq!(c.rudder(0.0, -3.0), c.rudder_limit_rad);
         // A positive heading error (target to starboard) needs a starboard turn,
-        // r > 0, which for REMUS (B2 < 0) is a negative rudder... the sign comes
-        // out of S . B < 0: sigma > 0 gives delta < 0 gives rdot > 0.
+        // r > 0, which for REMUS (B2 < 0) is a negative rudder: with S . B < 0,
+        // sigma > 0 gives delta < 0 gives rdot = B2 delta > 0.
         assert!(c.rudder(0.0, 0.01) < 0.0);
+        assert!(m.b[1] * c.rudder(0.0, 0.01) > 0.0);
     }
 
     #[test]

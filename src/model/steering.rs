@@ -207,7 +207,8 @@ mod tests {
         assert!((a.r_dot - b.r_dot).abs() < 1e-14);
         // At twice the speed the rudder is four times as effective.
         let c = scaled.derivative(0.0, 0.0, d, 2.0 * 1.543);
-        assert!((c.r_dot - 4.0 * a.r_dot).abs() < 1e-13);
+        let f = fixed.derivative(0.0, 0.0, d, 1.543);
+        assert!((c.r_dot - 4.0 * f.r_dot).abs() < 1e-13);
     }
 
     #[test]

@@ -106,6 +106,11 @@ mod tests {
             .unwrap();
         assert_eq!(t["current"]["east"].as_float(), Some(-0.1));
         assert_eq!(t["new"]["deep"]["key"].as_integer(), Some(3));
-        assert!(Override::parse("x.y=1").unwrap().apply(&mut t).is_err());
+        assert!(
+            Override::parse("current.north.deep=1")
+                .unwrap()
+                .apply(&mut t)
+                .is_err()
+        );
     }
 }

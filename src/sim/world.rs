@@ -73,7 +73,7 @@ pub enum SimError {
     /// A state became NaN or infinite.
     #[error(
         "simulation diverged at t = {t_s} s: vehicle '{vehicle}' has a non-finite state \
-         (x = {x_m} m, y = {y_m} m, psi = {psi_rad} rad, v = {v_mps} m/s, r = {r_radps} rad/s)"
+         (x = {x_m:.6e} m, y = {y_m:.6e} m, psi = {psi_rad:.6e} rad, v = {v_mps:.6e} m/s, r = {r_radps:.6e} rad/s)"
     )]
     Diverged {
         /// Time at the end of the step that blew up, s.
@@ -151,6 +151,11 @@ impl World {
     /// The vehicles, in arena order.
     pub fn vehicles(&self) -> &[Vehicle] {
         &self.vehicles
+    }
+
+    /// One vehicle, to change its model or pilot before (or during) a run.
+    pub fn vehicle_mut(&mut self, id: VehicleId) -> &mut Vehicle {
+        &mut self.vehicles[id]
     }
 
     /// Current states, in arena order.
