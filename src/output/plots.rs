@@ -147,7 +147,7 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
         &|r| tracks(r, p, &w, &title, 16),
     )?;
     // Range and bearing.
-    both("range", (1000, 500), &|r| range(r, p), &|r| range(r, p))?;
+    both("range", (1000, 800), &|r| range(r, p), &|r| range(r, p))?;
     both("bearing", (1000, 500), &|r| bearing(r, p), &|r| {
         bearing(r, p)
     })?;
@@ -243,7 +243,7 @@ impl Window {
         } else {
             (long + 90, (long as f64 * (wn / we).max(0.45)) as u32 + 60)
         };
-        (w.max(500), h.max(400))
+        (w.max(640), h.max(400))
     }
 }
 
@@ -274,17 +274,14 @@ where
         .label_style(("sans-serif", 14))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    let inside =
+        |wp: &[f64; 2]| wp[1] >= w.east.0 && wp[1] <= w.east.1 && wp[0] >= w.north.0 && wp[0] <= w.north.1;
     for wps in &p.waypoints {
-        chart.draw_series(
-            wps.iter()
-                .map(|wp| Circle::new((wp[1], wp[0]), 5, BLACK.stroke_width(2))),
-        )?;
-        chart.draw_series(wps.iter().enumerate().map(|(i, wp)| {
-            Text::new(
-                format!("WP{}", i + 1),
-                (wp[1], wp[0]),
-                ("sans-serif", 13).into_font().color(&BLACK),
-            )
+        let shown = || wps.iter().enumerate().filter(|(_, wp)| inside(wp));
+        chart.draw_series(shown().map(|(_, wp)| Circle::new((wp[1], wp[0]), 6, BLACK.stroke_width(2))))?;
+        chart.draw_series(shown().map(|(i, wp)| {
+            let font = ("sans-serif", 14).into_font().color(&BLACK);
+            Text::new(format!("  WP{}", i + 1), (wp[1], wp[0]), font)
         }))?;
     }
     for (i, s) in p.series.iter().enumerate() {
@@ -297,8 +294,11 @@ where
             continue;
         }
         let name = s.name.clone();
+        // The first vehicle (the leader) wide and pale underneath, the others
+        // narrow on top, so a follower on the leader's track leaves both visible.
+        let style = if i == 0 { c.mix(0.5).stroke_width(6) } else { c.stroke_width(2) };
         chart
-            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))?
+            .draw_series(LineSeries::new(pts.iter().copied(), style))?
             .label(name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
         chart.draw_series(
@@ -397,22 +397,56 @@ fn range<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, p: &PlotInput<'_>) ->
 where
     DB::ErrorType: 'static,
 {
-    let (t0, t1) = time_axis(p);
     let rmax = p
         .series
         .iter()
         .flat_map(|s| s.range.iter().copied())
         .filter(|r| r.is_finite())
         .fold(1.0f64, f64::max);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("{}: range between follower and target", p.title),
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(45)
+    let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 * 11 / 20);
+    let title = format!("{}: range between follower and target", p.title);
+    range_panel(top, p, (0.0, rmax * 1.08), &title, 0.0)?;
+    // Close-up after convergence, where the dips at the turns show.
+    let t_conv = p
+        .summary
+        .followers
+        .iter()
+        .filter_map(|f| f.time_to_converge_s)
+        .fold(0.0f64, f64::max);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in &p.series {
+        for (&t, &r) in s.t.iter().zip(&s.range) {
+            if r.is_finite() && t >= t_conv {
+                lo = lo.min(r);
+                hi = hi.max(r);
+            }
+        }
+    }
+    if lo.is_finite() {
+        let pad = 0.1 * (hi - lo).max(0.05);
+        let title = format!("after convergence (t >= {t_conv} s)");
+        range_panel(bottom, p, (lo - pad, hi + pad), &title, t_conv)?;
+    }
+    Ok(())
+}
+
+fn range_panel<DB: DrawingBackend>(
+    area: DrawingArea<DB, Shift>,
+    p: &PlotInput<'_>,
+    ylim: (f64, f64),
+    title: &str,
+    t_from: f64,
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let (t0, t1) = time_axis(p);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d(t0..t1, 0.0..(rmax * 1.08))?;
+        .build_cartesian_2d(t0..t1, ylim.0..ylim.1)?;
     chart
         .configure_mesh()
         .x_desc("time (s)")
@@ -425,21 +459,14 @@ where
             continue;
         };
         let c = color(i);
+        let pts = s.t.iter().zip(&s.range).filter(|(t, _)| **t >= t_from).map(|(&t, &r)| (t, r));
         chart
-            .draw_series(LineSeries::new(
-                s.t.iter().zip(&s.range).map(|(&t, &r)| (t, r)),
-                c.stroke_width(2),
-            ))?
+            .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
             .label(format!("{} range", s.name))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
         let rc = *rc;
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(t0, rc), (t1, rc)],
-                8,
-                5,
-                BLACK.stroke_width(1),
-            ))?
+            .draw_series(DashedLineSeries::new(vec![(t0, rc), (t1, rc)], 8, 5, BLACK.stroke_width(1)))?
             .label(format!("commanded range {rc} m"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
     }
@@ -447,7 +474,7 @@ where
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(("sans-serif", 15))
+        .label_font(("sans-serif", 14))
         .draw()?;
     Ok(())
 }
