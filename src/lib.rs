@@ -21,7 +21,7 @@
 //! - [`guidance`]: waypoint missions with line-of-sight guidance (Ch. IV.D);
 //! - [`formation`]: the follower's range/bearing law (Ch. IV.E);
 //! - [`sonar`]: what a follower's forward-looking sonar reports (Ch. III, V.C);
-//! - [`ocean`]: currents;
+//! - [`ocean`]: currents, uniform now;
 //! - [`sim`]: the [`World`](sim::World) arena, integration schemes, the fixed-step loop;
 //! - [`metrics`]: statistics computed as the run goes.
 //!

@@ -46,7 +46,7 @@ impl TraceRecorder {
 
 impl Observer for TraceRecorder {
     fn on_step(&mut self, view: &StepView<'_>) {
-        if view.step % self.every != 0 {
+        if !view.step.is_multiple_of(self.every) {
             return;
         }
         for (i, (s, t)) in view.states.iter().zip(view.telemetry).enumerate() {

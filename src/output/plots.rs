@@ -274,11 +274,14 @@ where
         .label_style(("sans-serif", 14))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    let inside =
-        |wp: &[f64; 2]| wp[1] >= w.east.0 && wp[1] <= w.east.1 && wp[0] >= w.north.0 && wp[0] <= w.north.1;
+    let inside = |wp: &[f64; 2]| {
+        wp[1] >= w.east.0 && wp[1] <= w.east.1 && wp[0] >= w.north.0 && wp[0] <= w.north.1
+    };
     for wps in &p.waypoints {
         let shown = || wps.iter().enumerate().filter(|(_, wp)| inside(wp));
-        chart.draw_series(shown().map(|(_, wp)| Circle::new((wp[1], wp[0]), 6, BLACK.stroke_width(2))))?;
+        chart.draw_series(
+            shown().map(|(_, wp)| Circle::new((wp[1], wp[0]), 6, BLACK.stroke_width(2))),
+        )?;
         chart.draw_series(shown().map(|(i, wp)| {
             let font = ("sans-serif", 14).into_font().color(&BLACK);
             Text::new(format!("  WP{}", i + 1), (wp[1], wp[0]), font)
@@ -296,7 +299,11 @@ where
         let name = s.name.clone();
         // The first vehicle (the leader) wide and pale underneath, the others
         // narrow on top, so a follower on the leader's track leaves both visible.
-        let style = if i == 0 { c.mix(0.5).stroke_width(6) } else { c.stroke_width(2) };
+        let style = if i == 0 {
+            c.mix(0.5).stroke_width(6)
+        } else {
+            c.stroke_width(2)
+        };
         chart
             .draw_series(LineSeries::new(pts.iter().copied(), style))?
             .label(name)
@@ -459,14 +466,23 @@ where
             continue;
         };
         let c = color(i);
-        let pts = s.t.iter().zip(&s.range).filter(|(t, _)| **t >= t_from).map(|(&t, &r)| (t, r));
+        let pts =
+            s.t.iter()
+                .zip(&s.range)
+                .filter(|(t, _)| **t >= t_from)
+                .map(|(&t, &r)| (t, r));
         chart
             .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
             .label(format!("{} range", s.name))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
         let rc = *rc;
         chart
-            .draw_series(DashedLineSeries::new(vec![(t0, rc), (t1, rc)], 8, 5, BLACK.stroke_width(1)))?
+            .draw_series(DashedLineSeries::new(
+                vec![(t0, rc), (t1, rc)],
+                8,
+                5,
+                BLACK.stroke_width(1),
+            ))?
             .label(format!("commanded range {rc} m"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
     }

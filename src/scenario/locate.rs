@@ -13,13 +13,7 @@ pub fn line_of_offset(text: &str, offset: usize) -> usize {
 }
 
 /// Every key in the document: (dotted path, span of the key, span of its value).
-fn keys(
-    text: &str,
-) -> Vec<(
-    String,
-    Option<std::ops::Range<usize>>,
-    Option<std::ops::Range<usize>>,
-)> {
+fn keys(text: &str) -> Found {
     let Ok(doc) = Document::parse(text) else {
         return Vec::new();
     };

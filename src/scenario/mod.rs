@@ -124,29 +124,20 @@ pub fn load(
         o.apply(&mut table)
             .map_err(|m| err_at(None, Some(o.key.clone()), true, m))?;
     }
-    let overridden = |path: &str| {
-        overrides.iter().any(|o| {
-            path == o.key
-                || path.starts_with(&format!("{}.", o.key))
-                || o.key.starts_with(&format!("{path}."))
-        })
-    };
-    // Where a key path sits: an override, or a line of the source text.
+    // Where a key path sits: the override that wrote it (or a table above or
+    // below it), or else a line of the source text.
     let place = |path: Option<String>| -> (Option<usize>, Option<String>, bool) {
-        match path {
-            Some(p) if overridden(&p) => {
-                let key = overrides
-                    .iter()
-                    .find(|o| {
-                        p == o.key
-                            || p.starts_with(&format!("{}.", o.key))
-                            || o.key.starts_with(&format!("{p}."))
-                    })
-                    .map(|o| o.key.clone());
-                (None, key.or(Some(p)), true)
-            }
-            Some(p) => (locate::line_of_path(text, &p), Some(p), false),
-            None => (None, None, false),
+        let Some(p) = path else {
+            return (None, None, false);
+        };
+        let touches = |o: &&Override| {
+            p == o.key
+                || p.starts_with(&format!("{}.", o.key))
+                || o.key.starts_with(&format!("{p}."))
+        };
+        match overrides.iter().find(touches) {
+            Some(o) => (None, Some(o.key.clone()), true),
+            None => (locate::line_of_path(text, &p), Some(p), false),
         }
     };
     // 3. Structure and types. With no overrides, deserialise the user's own text

@@ -155,7 +155,7 @@ mod tests {
     #[test]
     fn thesis_initial_geometry() {
         let c = Contact::between(&at(-25.0, 125.0, 0.0), &at(0.0, 100.0, 0.0));
-        assert!((c.range_m - 35.355339059327378).abs() < 1e-12);
+        assert!((c.range_m - 35.355_339_059_327_38).abs() < 1e-12);
         assert!((c.bearing_rad.to_degrees() + 45.0).abs() < 1e-12);
         assert!(
             Sonar::new(&SonarParams::default())
