@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::metrics::{FollowerSummary, Metrics, WaypointLog};
+use crate::metrics::{FleetSample, FollowerSummary, Metrics, SeparationSummary, WaypointLog};
 use crate::model::VehicleState;
 use crate::scenario::{self, Invalid, Scenario};
 use crate::sim::{Observer, SimError, StepView, StopReason, Telemetry};
@@ -103,6 +103,9 @@ pub struct Summary {
     pub waypoints: Vec<WaypointLog>,
     /// Follower statistics.
     pub followers: Vec<FollowerSummary>,
+    /// Separation safety over the whole fleet (absent with one vehicle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub separation: Option<SeparationSummary>,
     /// Final states.
     pub final_states: Vec<FinalState>,
     /// Wall-clock figures (absent when the caller had no clock).
@@ -115,6 +118,8 @@ pub struct Summary {
 pub struct RunOutput {
     /// The recorded trace.
     pub trace: TraceRecorder,
+    /// Formation error and minimum separation at each recorded step.
+    pub fleet: Vec<FleetSample>,
     /// Summary figures.
     pub summary: Summary,
 }
@@ -142,6 +147,7 @@ pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunErr
     let (trace, metrics) = obs;
     Ok(RunOutput {
         summary: summarize(sc, &world, stop, &metrics),
+        fleet: metrics.samples().to_vec(),
         trace,
     })
 }
@@ -161,6 +167,7 @@ fn summarize(
     metrics: &Metrics,
 ) -> Summary {
     let steps = world.steps();
+    let names: Vec<String> = world.vehicles().iter().map(|v| v.name.clone()).collect();
     Summary {
         scenario: sc.name().to_string(),
         steps,
@@ -171,6 +178,7 @@ fn summarize(
         vehicles: world.vehicles().iter().map(|v| v.name.clone()).collect(),
         waypoints: metrics.waypoints().to_vec(),
         followers: metrics.followers(),
+        separation: metrics.separation().map(|s| s.summary(&names)),
         final_states: world
             .vehicles()
             .iter()

@@ -133,6 +133,7 @@ fn plot_input<'a>(sc: &'a scenario::Scenario, r: &'a run::RunOutput) -> plots::P
         commands,
         current: (sc.current.north, sc.current.east),
         summary: &r.summary,
+        fleet: &r.fleet,
     }
 }
 
@@ -149,22 +150,59 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
             t.join(", ")
         );
     }
-    for f in &s.followers {
+    const LISTED: usize = 8;
+    for f in s.followers.iter().take(LISTED) {
         print!(
             "  {} -> {}: initial range {:.3} m, bearing {:.1} deg; ",
             f.name, f.target, f.initial_range_m, f.initial_bearing_deg
         );
         match (f.time_to_converge_s, &f.after_convergence) {
             (Some(t), Some(a)) => println!(
-                "within {} m of {} m from t = {t} s; then range {:.3}-{:.3} m (RMS error {:.3} m), bearing RMS {:.2} deg",
+                "within {} m of {} m from t = {t} s; then range {:.3}-{:.3} m (RMS error {:.3} m), bearing RMS {:.2} deg, slot error RMS {:.3} m",
                 f.converge_tol_m,
                 f.range_cmd_m,
                 a.range_min_m,
                 a.range_max_m,
                 a.range_rms_error_m,
-                a.bearing_rms_error_deg
+                a.bearing_rms_error_deg,
+                a.slot_error_rms_m
             ),
             _ => println!("never within {} m of {} m", f.converge_tol_m, f.range_cmd_m),
+        }
+    }
+    if s.followers.len() > LISTED {
+        let rms: Vec<(f64, &str)> = s
+            .followers
+            .iter()
+            .filter_map(|f| {
+                f.after_convergence
+                    .as_ref()
+                    .map(|a| (a.slot_error_rms_m, f.name.as_str()))
+            })
+            .collect();
+        let mean = rms.iter().map(|r| r.0).sum::<f64>() / rms.len().max(1) as f64;
+        let worst = rms
+            .iter()
+            .copied()
+            .fold((0.0, ""), |a, b| if b.0 > a.0 { b } else { a });
+        println!(
+            "  ... {} followers in all: slot error RMS {mean:.3} m on average, worst {:.3} m ({}); {} never converged",
+            s.followers.len(),
+            worst.0,
+            worst.1,
+            s.followers.len() - rms.len()
+        );
+    }
+    if let Some(sep) = &s.separation {
+        match (&sep.min_separation_m, &sep.min_pair, &sep.min_at_s) {
+            (Some(d), Some(p), Some(t)) => println!(
+                "  closest approach {d:.2} m ({} and {} at t = {t} s); {} near misses (< {} m), {} collisions (< {} m)",
+                p[0], p[1], sep.near_misses, sep.near_miss_m, sep.collisions, sep.collision_m
+            ),
+            _ => println!(
+                "  no two vehicles came within {} m of each other",
+                sep.search_radius_m
+            ),
         }
     }
     if let Some(t) = &s.timing {

@@ -16,6 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::slot::{AvoidanceParams, SlotFrame, SlotLawParams};
 use crate::angle::{AngleWrap, deg_to_rad};
 use crate::model::{Command, VehicleState};
 use crate::sonar::Contact;
@@ -37,7 +38,13 @@ pub enum SpeedHeading {
 #[serde(deny_unknown_fields)]
 pub struct FollowParams {
     /// Name of the vehicle to follow.
+    #[serde(default)]
     pub target: String,
+    /// How the slot is stated: `follower` (the thesis: range and bearing relative
+    /// to the follower's own heading, laws Eq. 45/49) or `target` (range and angle
+    /// off the target's course, held by the slot law in `formation::slot`).
+    #[serde(default)]
+    pub frame: SlotFrame,
     /// Commanded range R_com, m (appendix: 10).
     #[serde(default = "d_range")]
     pub range_m: f64,
@@ -66,6 +73,20 @@ pub struct FollowParams {
     /// Rudder saturation, degrees; absent means none (the appendix).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rudder_limit_deg: Option<f64>,
+    /// Target frame: the slot's angle clockwise from the target's course,
+    /// degrees (180 = dead astern, 135 = starboard quarter, 90 = starboard beam).
+    #[serde(default = "d_angle")]
+    pub angle_deg: f64,
+    /// Target frame: gains of the slot law.
+    #[serde(default)]
+    pub slot_law: SlotLawParams,
+    /// Target frame: the collision-avoidance term.
+    #[serde(default)]
+    pub avoidance: AvoidanceParams,
+}
+
+fn d_angle() -> f64 {
+    180.0
 }
 
 fn d_range() -> f64 {
@@ -104,6 +125,7 @@ fn sign(x: f64) -> f64 {
 pub struct RangeBearingFollower {
     range_cmd_m: f64,
     bearing_cmd_rad: f64,
+    bearing_cmd_trig: (f64, f64),
     speed_heading: SpeedHeading,
     nominal_speed_mps: f64,
     min_speed_mps: f64,
@@ -121,6 +143,10 @@ impl RangeBearingFollower {
         RangeBearingFollower {
             range_cmd_m: p.range_m,
             bearing_cmd_rad: deg_to_rad(p.bearing_deg),
+            bearing_cmd_trig: (
+                deg_to_rad(p.bearing_deg).cos(),
+                deg_to_rad(p.bearing_deg).sin(),
+            ),
             speed_heading: p.speed_heading,
             nominal_speed_mps: p.nominal_speed_mps,
             min_speed_mps: p.min_speed_mps,
@@ -198,6 +224,20 @@ impl RangeBearingFollower {
             rudder_rad: self.saturate(rudder),
             speed_mps: u,
         }
+    }
+
+    /// The slot: where the follower would have the target at the commanded range
+    /// and bearing, `p_t - R_com [cos(psi_f + B_com), sin(psi_f + B_com)]`, with the
+    /// sum's cosine and sine expanded from `own_trig` = (cos, sin) of psi_f.
+    #[inline]
+    pub fn slot(&self, own_trig: (f64, f64), target: &VehicleState) -> (f64, f64) {
+        let (cb, sb) = self.bearing_cmd_trig;
+        let c = own_trig.0 * cb - own_trig.1 * sb;
+        let s = own_trig.1 * cb + own_trig.0 * sb;
+        (
+            target.x_m - self.range_cmd_m * c,
+            target.y_m - self.range_cmd_m * s,
+        )
     }
 
     #[inline]

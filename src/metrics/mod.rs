@@ -2,6 +2,10 @@
 //!
 //! Every step is counted, whatever the trace records.
 
+mod separation;
+
+pub use separation::{Encounter, Separation, SeparationSummary, Thresholds};
+
 use serde::Serialize;
 
 use crate::angle::rad_to_deg;
@@ -37,6 +41,8 @@ struct FollowerAcc {
     sum_bearing_err: f64,
     sum_bearing_err2: f64,
     max_abs_bearing_err: f64,
+    sum_slot_err2: f64,
+    max_slot_err: f64,
     steps: u64,
     steps_in_contact: u64,
 }
@@ -85,6 +91,24 @@ pub struct RangeBearingStats {
     pub bearing_rms_error_deg: f64,
     /// Largest absolute bearing error, degrees.
     pub bearing_max_abs_error_deg: f64,
+    /// RMS distance from the slot, m.
+    pub slot_error_rms_m: f64,
+    /// Largest distance from the slot, m.
+    pub slot_error_max_m: f64,
+}
+
+/// The fleet's formation error and separation at one recorded step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FleetSample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Mean distance of the followers from their slots, m.
+    pub slot_error_mean_m: f64,
+    /// Largest distance of a follower from its slot, m.
+    pub slot_error_max_m: f64,
+    /// Smallest distance between two vehicles (within the search radius, else
+    /// infinite), m.
+    pub min_separation_m: f64,
 }
 
 /// Waypoint arrivals of one mission vehicle.
@@ -104,6 +128,9 @@ pub struct Metrics {
     /// Arena index -> waypoint log slot.
     waypoint_slot: Vec<Option<usize>>,
     waypoints: Vec<WaypointLog>,
+    separation: Option<Separation>,
+    every: u64,
+    samples: Vec<FleetSample>,
 }
 
 impl Metrics {
@@ -116,6 +143,27 @@ impl Metrics {
         missions: Vec<(usize, String, usize)>,
         converge_tol_m: f64,
     ) -> Metrics {
+        Self::with_fleet(
+            n_vehicles,
+            followers,
+            missions,
+            converge_tol_m,
+            None,
+            (1, 0),
+        )
+    }
+
+    /// As [`new`](Self::new), with separation statistics and a fleet time series
+    /// sampled every `sampling.0` steps, sized for `sampling.1` steps.
+    pub fn with_fleet(
+        n_vehicles: usize,
+        followers: Vec<FollowerSpec>,
+        missions: Vec<(usize, String, usize)>,
+        converge_tol_m: f64,
+        separation: Option<Thresholds>,
+        sampling: (u64, u64),
+    ) -> Metrics {
+        let every = sampling.0.max(1);
         let mut waypoint_slot = vec![None; n_vehicles];
         let waypoints = missions
             .into_iter()
@@ -145,13 +193,34 @@ impl Metrics {
                     sum_bearing_err: 0.0,
                     sum_bearing_err2: 0.0,
                     max_abs_bearing_err: 0.0,
+                    sum_slot_err2: 0.0,
+                    max_slot_err: 0.0,
                     steps: 0,
                     steps_in_contact: 0,
                 })
                 .collect(),
             waypoint_slot,
             waypoints,
+            separation: separation
+                .filter(|_| n_vehicles > 1)
+                .map(|th| Separation::new(n_vehicles, th)),
+            every,
+            samples: Vec::with_capacity(if sampling.1 > 0 {
+                (sampling.1 / every + 1) as usize
+            } else {
+                0
+            }),
         }
+    }
+
+    /// Separation statistics, when kept.
+    pub fn separation(&self) -> Option<&Separation> {
+        self.separation.as_ref()
+    }
+
+    /// The fleet time series.
+    pub fn samples(&self) -> &[FleetSample] {
+        &self.samples
     }
 
     /// Waypoint logs, one per mission vehicle.
@@ -175,6 +244,8 @@ impl Metrics {
                         bearing_mean_error_deg: rad_to_deg(f.sum_bearing_err / n),
                         bearing_rms_error_deg: rad_to_deg((f.sum_bearing_err2 / n).sqrt()),
                         bearing_max_abs_error_deg: rad_to_deg(f.max_abs_bearing_err),
+                        slot_error_rms_m: (f.sum_slot_err2 / n).sqrt(),
+                        slot_error_max_m: f.max_slot_err,
                     }
                 });
                 FollowerSummary {
@@ -200,7 +271,14 @@ impl Metrics {
 
 impl Observer for Metrics {
     fn on_step(&mut self, view: &StepView<'_>) {
+        let (mut slot_sum, mut slot_max) = (0.0, 0.0f64);
         for f in &mut self.followers {
+            let slot_err =
+                view.telemetry[f.spec.vehicle].slot_error_m(&view.states[f.spec.vehicle]);
+            if slot_err.is_finite() {
+                slot_sum += slot_err;
+                slot_max = slot_max.max(slot_err);
+            }
             let tel = &view.telemetry[f.spec.vehicle];
             let range = tel.range_m;
             let b_err = crate::angle::ssa(tel.bearing_rad - f.spec.bearing_cmd_rad);
@@ -223,7 +301,26 @@ impl Observer for Metrics {
                 f.sum_bearing_err += b_err;
                 f.sum_bearing_err2 += b_err * b_err;
                 f.max_abs_bearing_err = f.max_abs_bearing_err.max(b_err.abs());
+                if slot_err.is_finite() {
+                    f.sum_slot_err2 += slot_err * slot_err;
+                    f.max_slot_err = f.max_slot_err.max(slot_err);
+                }
             }
+        }
+        if let Some(sep) = &mut self.separation {
+            sep.on_step(view);
+        }
+        if view.step.is_multiple_of(self.every) && self.samples.capacity() > 0 {
+            let n = self.followers.len().max(1) as f64;
+            self.samples.push(FleetSample {
+                t_s: view.t_s,
+                slot_error_mean_m: slot_sum / n,
+                slot_error_max_m: slot_max,
+                min_separation_m: self
+                    .separation
+                    .as_ref()
+                    .map_or(f64::INFINITY, |s| s.step_min_m),
+            });
         }
     }
 

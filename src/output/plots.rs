@@ -11,6 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::angle::{rad_to_deg, ssa};
+use crate::metrics::FleetSample;
 use crate::run::{Summary, TraceRow};
 
 type PlotResult = Result<(), Box<dyn Error>>;
@@ -23,6 +24,18 @@ fn register_font() {
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
+}
+
+/// Vehicles named in a legend; the rest are counted.
+const LEGEND_MAX: usize = 8;
+/// Followers drawn in the range and bearing plots.
+const SERIES_MAX: usize = 6;
+/// Above this many vehicles tracks are drawn thin and unmarked.
+const BIG_FLEET: usize = 30;
+
+/// Whether vehicle `i` (a follower) is among the first followers drawn.
+fn shown(p: &PlotInput<'_>, i: usize) -> bool {
+    p.commands.iter().take(i).filter(|c| c.is_some()).count() < SERIES_MAX
 }
 
 const PALETTE: [RGBColor; 6] = [
@@ -89,6 +102,8 @@ pub struct PlotInput<'a> {
     pub current: (f64, f64),
     /// Run summary.
     pub summary: &'a Summary,
+    /// Formation error and minimum separation over time.
+    pub fleet: &'a [FleetSample],
 }
 
 /// Writes every plot as `<name>.png` and `<name>.svg` into `dir`; returns the names.
@@ -151,6 +166,12 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
     both("bearing", (1000, 500), &|r| bearing(r, p), &|r| {
         bearing(r, p)
     })?;
+    // The fleet: formation error and separation over time.
+    if p.series.len() > 2 && !p.fleet.is_empty() {
+        both("formation", (1000, 700), &|r| formation(r, p), &|r| {
+            formation(r, p)
+        })?;
+    }
     // Close-ups with a current: a straight leg and a turn.
     if p.current != (0.0, 0.0) {
         if let Some((a, b)) = straight_window(p) {
@@ -296,24 +317,36 @@ where
         if pts.is_empty() {
             continue;
         }
-        let name = s.name.clone();
+        let big = p.series.len() > BIG_FLEET;
         // The first vehicle (the leader) wide and pale underneath, the others
         // narrow on top, so a follower on the leader's track leaves both visible.
         let style = if i == 0 {
-            c.mix(0.5).stroke_width(6)
+            c.mix(0.5).stroke_width(if big { 3 } else { 6 })
         } else {
-            c.stroke_width(2)
+            c.mix(if big { 0.6 } else { 1.0 })
+                .stroke_width(if big { 1 } else { 2 })
         };
-        chart
-            .draw_series(LineSeries::new(pts.iter().copied(), style))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
-        chart.draw_series(
-            pts.iter()
-                .step_by(mark_every.max(1))
-                .map(|&q| Circle::new(q, 2, c.filled())),
-        )?;
-        chart.draw_series(std::iter::once(TriangleMarker::new(pts[0], 7, c.filled())))?;
+        let series = chart.draw_series(LineSeries::new(pts.iter().copied(), style))?;
+        if i < LEGEND_MAX {
+            series.label(s.name.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3))
+            });
+        } else if i == LEGEND_MAX {
+            let more = p.series.len() - LEGEND_MAX;
+            series
+                .label(format!("... and {more} more"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1))
+                });
+        }
+        if !big {
+            chart.draw_series(
+                pts.iter()
+                    .step_by(mark_every.max(1))
+                    .map(|&q| Circle::new(q, 2, c.filled())),
+            )?;
+            chart.draw_series(std::iter::once(TriangleMarker::new(pts[0], 7, c.filled())))?;
+        }
     }
     chart
         .configure_series_labels()
@@ -465,6 +498,9 @@ where
         let Some(Some((rc, _))) = p.commands.get(i) else {
             continue;
         };
+        if !shown(p, i) {
+            continue;
+        }
         let c = color(i);
         let pts =
             s.t.iter()
@@ -531,6 +567,9 @@ where
         let Some(Some((_, bc))) = p.commands.get(i) else {
             continue;
         };
+        if !shown(p, i) {
+            continue;
+        }
         let c = color(i);
         chart
             .draw_series(LineSeries::new(
@@ -574,4 +613,116 @@ fn turn_window(p: &PlotInput<'_>) -> Option<(f64, f64)> {
     let times = &p.summary.waypoints.first()?.reached_s;
     let t = *times.get(1).or(times.first())?;
     Some(((t - 10.0).max(0.0), t + 30.0))
+}
+
+fn formation<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, p: &PlotInput<'_>) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let (t0, t1) = time_axis(p);
+    let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
+    let emax = p
+        .fleet
+        .iter()
+        .map(|f| f.slot_error_max_m)
+        .filter(|e| e.is_finite())
+        .fold(1.0f64, f64::max);
+    let n_followers = p.commands.iter().filter(|c| c.is_some()).count();
+    let mut chart = ChartBuilder::on(&top)
+        .caption(
+            format!(
+                "{}: distance of the {n_followers} followers from their slots",
+                p.title
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, 0.0..emax * 1.05)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("slot error (m)")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    let blue = RGBColor(30, 80, 200);
+    let red = RGBColor(200, 30, 30);
+    chart
+        .draw_series(LineSeries::new(
+            p.fleet.iter().map(|f| (f.t_s, f.slot_error_mean_m)),
+            blue.stroke_width(2),
+        ))?
+        .label("mean over followers")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(3)));
+    chart
+        .draw_series(LineSeries::new(
+            p.fleet.iter().map(|f| (f.t_s, f.slot_error_max_m)),
+            red.stroke_width(1),
+        ))?
+        .label("worst follower")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    let finite: Vec<(f64, f64)> = p
+        .fleet
+        .iter()
+        .filter(|f| f.min_separation_m.is_finite())
+        .map(|f| (f.t_s, f.min_separation_m))
+        .collect();
+    let smax = finite.iter().map(|f| f.1).fold(1.0f64, f64::max);
+    let mut chart = ChartBuilder::on(&bottom)
+        .caption(
+            "minimum separation between any two vehicles",
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, 0.0..smax * 1.1)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("separation (m)")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    let green = RGBColor(20, 140, 60);
+    chart
+        .draw_series(LineSeries::new(
+            finite.iter().copied(),
+            green.stroke_width(2),
+        ))?
+        .label("fleet minimum")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green.stroke_width(3)));
+    if let Some(sep) = &p.summary.separation {
+        for (v, label, c) in [
+            (sep.near_miss_m, "near miss", RGBColor(220, 140, 0)),
+            (sep.collision_m, "collision", red),
+        ] {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(t0, v), (t1, v)],
+                    8,
+                    5,
+                    c.stroke_width(1),
+                ))?
+                .label(format!("{label} {v} m"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1))
+                });
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
 }

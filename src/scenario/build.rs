@@ -2,12 +2,12 @@
 
 use crate::angle::deg_to_rad;
 use crate::control::SlidingModeHeading;
-use crate::formation::RangeBearingFollower;
+use crate::formation::{AlphaBeta, RangeBearingFollower, SlotFollower, SlotFrame};
 use crate::guidance::LosGuidance;
-use crate::metrics::{FollowerSpec, Metrics};
+use crate::metrics::{FollowerSpec, Metrics, Thresholds};
 use crate::model::{SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
-use crate::sim::{Pilot, Vehicle, World};
+use crate::sim::{FollowLaw, Pilot, Vehicle, World};
 use crate::sonar::Sonar;
 
 use super::{Invalid, Scenario};
@@ -53,14 +53,35 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 .iter()
                 .position(|n| **n == f.target)
                 .expect("validated target");
-            let law = RangeBearingFollower::new(f, wrap);
+            let rb = RangeBearingFollower::new(f, wrap);
             followers.push(FollowerSpec {
                 vehicle: i,
                 name: name.clone(),
                 target: f.target.clone(),
-                range_cmd_m: law.range_cmd_m(),
-                bearing_cmd_rad: law.bearing_cmd_rad(),
+                range_cmd_m: rb.range_cmd_m(),
+                bearing_cmd_rad: rb.bearing_cmd_rad(),
             });
+            let law = match f.frame {
+                SlotFrame::Follower => FollowLaw::RangeBearing(rb),
+                SlotFrame::Target => {
+                    let ap = v.autopilot.unwrap_or_default();
+                    let autopilot =
+                        SlidingModeHeading::design(&model.a, &model.b, &ap).map_err(|e| {
+                            Invalid::new(format!("{at}.autopilot.poles"), e.to_string())
+                        })?;
+                    FollowLaw::Slot {
+                        law: SlotFollower::new(
+                            f.range_m,
+                            f.angle_deg,
+                            f.slot_law,
+                            f.avoidance,
+                            (f.min_speed_mps, f.max_speed_mps),
+                        ),
+                        autopilot,
+                        estimator: AlphaBeta::new(0.3, 0.02),
+                    }
+                }
+            };
             Pilot::Follow {
                 target,
                 sonar: Sonar::new(&v.sonar.unwrap_or_default()),
@@ -89,6 +110,18 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
         sc.simulation.dt_s,
         sc.simulation.max_steps(),
     );
-    let metrics = Metrics::new(n, followers, missions, sc.metrics.converge_tol_m);
+    let sep = &sc.separation;
+    let metrics = Metrics::with_fleet(
+        n,
+        followers,
+        missions,
+        sc.metrics.converge_tol_m,
+        Some(Thresholds {
+            collision_m: sep.collision_m,
+            near_miss_m: sep.near_miss_m,
+            search_radius_m: sep.search_radius_m,
+        }),
+        (sc.output.record_every, sc.simulation.max_steps()),
+    );
     Ok(Built { world, metrics })
 }

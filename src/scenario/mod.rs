@@ -6,6 +6,7 @@
 //! TOML.
 
 mod build;
+mod expand;
 mod locate;
 mod overrides;
 mod presets;
@@ -163,7 +164,11 @@ pub fn load(
     if scenario.name.is_none() {
         scenario.name = Some(default_name.to_string());
     }
-    // 4. Meaning.
+    // 4. Templates, then meaning.
+    scenario.expand_formation().map_err(|inv| {
+        let (line, key, from_override) = place(Some(inv.key.clone()));
+        err_at(line, key, from_override, inv.message)
+    })?;
     scenario.validate().map_err(|inv| {
         let (line, key, from_override) = place(Some(inv.key.clone()));
         err_at(line, key, from_override, inv.message)

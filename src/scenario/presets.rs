@@ -28,6 +28,21 @@ pub const PRESETS: &[Preset] = &[
         summary: "the thesis mission with the appendix's departures corrected (docs/fidelity.md)",
         toml: include_str!("../../scenarios/thesis-corrected.toml"),
     },
+    Preset {
+        name: "wedge-5",
+        summary: "a leader and four followers in a wedge on the thesis mission",
+        toml: include_str!("../../scenarios/wedge-5.toml"),
+    },
+    Preset {
+        name: "chain-10",
+        summary: "ten vehicles in a column, each following the one ahead, on the thesis mission",
+        toml: include_str!("../../scenarios/chain-10.toml"),
+    },
+    Preset {
+        name: "fleet-1000",
+        summary: "a leader and 999 followers in a grid formation, 600 s, recorded once a second",
+        toml: include_str!("../../scenarios/fleet-1000.toml"),
+    },
 ];
 
 /// The preset with this name.

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::angle::AngleWrap;
 use crate::control::SlidingModeParams;
-use crate::formation::FollowParams;
+use crate::formation::{FollowParams, FormationSpec, SlotFrame};
 use crate::guidance::MissionParams;
 use crate::model::SteeringParams;
 use crate::ocean::Current;
@@ -36,8 +36,39 @@ pub struct Scenario {
     /// What to write.
     #[serde(default)]
     pub output: OutputSpec,
+    /// Separation safety thresholds.
+    #[serde(default)]
+    pub separation: SeparationSpec,
     /// The vehicles by name, in order.
+    #[serde(default)]
     pub vehicles: IndexMap<String, VehicleSpec>,
+    /// A formation template, expanded into followers when the scenario is loaded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formation: Option<FormationSpec>,
+}
+
+/// Separation safety: thresholds for the closest-approach statistics and events.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SeparationSpec {
+    /// Two vehicles closer than this have collided, m (two REMUS hulls, 1.6 m
+    /// long, side by side touch at about 0.2 m; end to end at 1.6 m).
+    pub collision_m: f64,
+    /// Closer than this is a near miss, m.
+    pub near_miss_m: f64,
+    /// Pairs are looked for within this distance; the fleet minimum separation is
+    /// reported when it is below it, m.
+    pub search_radius_m: f64,
+}
+
+impl Default for SeparationSpec {
+    fn default() -> Self {
+        SeparationSpec {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 25.0,
+        }
+    }
 }
 
 /// Stepping settings.
@@ -209,6 +240,22 @@ impl Scenario {
         if self.output.record_every == 0 {
             return Err(Invalid::new("output.record_every", "must be at least 1"));
         }
+        let sep = &self.separation;
+        positive("separation.collision_m", sep.collision_m)?;
+        positive("separation.near_miss_m", sep.near_miss_m)?;
+        positive("separation.search_radius_m", sep.search_radius_m)?;
+        if sep.near_miss_m < sep.collision_m {
+            return Err(Invalid::new(
+                "separation.near_miss_m",
+                "must not be below collision_m",
+            ));
+        }
+        if sep.search_radius_m < sep.near_miss_m {
+            return Err(Invalid::new(
+                "separation.search_radius_m",
+                "must not be below near_miss_m",
+            ));
+        }
         if self.vehicles.is_empty() {
             return Err(Invalid::new("vehicles", "the scenario has no vehicles"));
         }
@@ -289,10 +336,16 @@ impl VehicleSpec {
                 positive(&k("autopilot.rudder_limit_deg"), a.rudder_limit_deg)?;
             }
             (None, Some(f)) => {
-                if self.autopilot.is_some() {
+                if self.autopilot.is_some() && f.frame == SlotFrame::Follower {
                     return Err(Invalid::new(
                         k("autopilot"),
-                        "a follower steers by its follow law and has no heading autopilot",
+                        "a follower with frame = \"follower\" steers by the thesis's bearing law and has no heading autopilot",
+                    ));
+                }
+                if f.target.is_empty() {
+                    return Err(Invalid::new(
+                        k("follow.target"),
+                        "is missing: name the vehicle to follow",
                     ));
                 }
                 if f.target == name {
@@ -330,6 +383,29 @@ impl VehicleSpec {
                 finite(&k("follow.yaw_rate_gain"), f.yaw_rate_gain)?;
                 if let Some(l) = f.rudder_limit_deg {
                     positive(&k("follow.rudder_limit_deg"), l)?;
+                }
+                if f.frame == SlotFrame::Target {
+                    finite(&k("follow.angle_deg"), f.angle_deg)?;
+                    non_negative(&k("follow.slot_law.kp_per_s"), f.slot_law.kp_per_s)?;
+                    non_negative(&k("follow.slot_law.ki_per_s2"), f.slot_law.ki_per_s2)?;
+                    non_negative(
+                        &k("follow.slot_law.integral_limit_mps"),
+                        f.slot_law.integral_limit_mps,
+                    )?;
+                    positive(&k("follow.avoidance.radius_m"), f.avoidance.radius_m)?;
+                    non_negative(&k("follow.avoidance.gain"), f.avoidance.gain)?;
+                    non_negative(&k("follow.avoidance.max_mps"), f.avoidance.max_mps)?;
+                    let a = self.autopilot.unwrap_or_default();
+                    for (i, p) in a.poles.iter().enumerate() {
+                        finite(&k(&format!("autopilot.poles[{i}]")), *p)?;
+                    }
+                    positive(&k("autopilot.phi"), a.phi)?;
+                    positive(&k("autopilot.rudder_limit_deg"), a.rudder_limit_deg)?;
+                } else if f.avoidance.enabled {
+                    return Err(Invalid::new(
+                        k("follow.avoidance.enabled"),
+                        "collision avoidance is part of the target-frame slot law: set follow.frame = \"target\"",
+                    ));
                 }
                 let s = self.sonar.unwrap_or_default();
                 positive(&k("sonar.fov_deg"), s.fov_deg)?;

@@ -7,4 +7,4 @@ mod world;
 
 pub use integrator::Integrator;
 pub use observer::{NoObserver, Observer, StepView, Telemetry};
-pub use world::{Pilot, SimError, StopReason, Vehicle, VehicleId, World};
+pub use world::{FollowLaw, Pilot, SimError, StopReason, Vehicle, VehicleId, World};

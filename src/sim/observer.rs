@@ -18,6 +18,19 @@ pub struct Telemetry {
     pub bearing_rad: f64,
     /// Whether the sensor reported the target this step.
     pub contact: bool,
+    /// Where the follower should be (its slot), north, m (NaN for none).
+    pub slot_x_m: f64,
+    /// Where the follower should be, east, m (NaN for none).
+    pub slot_y_m: f64,
+}
+
+impl Telemetry {
+    /// Distance from `state` to the slot, m (NaN when there is no slot).
+    #[inline]
+    pub fn slot_error_m(&self, state: &VehicleState) -> f64 {
+        let (dx, dy) = (self.slot_x_m - state.x_m, self.slot_y_m - state.y_m);
+        (dx * dx + dy * dy).sqrt()
+    }
 }
 
 impl Default for Telemetry {
@@ -29,6 +42,8 @@ impl Default for Telemetry {
             range_m: f64::NAN,
             bearing_rad: f64::NAN,
             contact: false,
+            slot_x_m: f64::NAN,
+            slot_y_m: f64::NAN,
         }
     }
 }

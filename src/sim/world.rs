@@ -10,12 +10,15 @@
 //!
 //! The loop touches only preallocated buffers.
 
+use rayon::prelude::*;
+
 use crate::control::SlidingModeHeading;
-use crate::formation::RangeBearingFollower;
+use crate::formation::{AlphaBeta, RangeBearingFollower, SlotFollower};
 use crate::guidance::{LosGuidance, Progress};
 use crate::model::{Command, SteeringDerivative, SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
 use crate::sonar::{Contact, Sonar};
+use crate::spatial::Grid;
 
 use super::integrator::{Integrator, advance};
 use super::observer::{Observer, StepView, Telemetry};
@@ -42,7 +45,25 @@ pub enum Pilot {
         /// The sensor.
         sonar: Sonar,
         /// The follower law.
-        law: RangeBearingFollower,
+        law: FollowLaw,
+    },
+}
+
+/// How a follower turns what it senses into a command.
+#[derive(Debug, Clone)]
+pub enum FollowLaw {
+    /// The thesis's range/bearing law (Eqs. 45, 49): slot in the follower's frame.
+    RangeBearing(RangeBearingFollower),
+    /// A slot fixed in the target's frame (`formation::slot`), with the target's
+    /// position and velocity estimated from the contacts and the vehicle's own
+    /// sliding-mode heading autopilot turning heading into rudder.
+    Slot {
+        /// The slot law.
+        law: SlotFollower,
+        /// The heading autopilot.
+        autopilot: SlidingModeHeading,
+        /// The target estimator.
+        estimator: AlphaBeta,
     },
 }
 
@@ -100,6 +121,7 @@ pub struct World {
     states: Vec<VehicleState>,
     lag: Vec<SteeringDerivative>,
     trig: Vec<(f64, f64)>,
+    ground_vel: Vec<(f64, f64)>,
     commands: Vec<Command>,
     telemetry: Vec<Telemetry>,
     current: CurrentField,
@@ -108,7 +130,12 @@ pub struct World {
     max_steps: u64,
     step: u64,
     missions_left: usize,
+    grid: Grid,
+    neighbour_radius_m: f64,
 }
+
+/// Fleets at least this large compute their commands on all cores.
+const PARALLEL_FROM: usize = 128;
 
 impl World {
     /// A world with these vehicles at these initial states.
@@ -128,6 +155,17 @@ impl World {
             "one initial state per vehicle"
         );
         let n = vehicles.len();
+        // The widest neighbourhood any pilot asks about (collision avoidance).
+        let neighbour_radius_m = vehicles
+            .iter()
+            .filter_map(|v| match &v.pilot {
+                Pilot::Follow {
+                    law: FollowLaw::Slot { law, .. },
+                    ..
+                } if law.avoids() => Some(law.avoidance_radius_m()),
+                _ => None,
+            })
+            .fold(0.0, f64::max);
         let missions_left = vehicles
             .iter()
             .filter(|v| matches!(v.pilot, Pilot::Mission { .. }))
@@ -137,6 +175,7 @@ impl World {
             states: initial,
             lag: vec![SteeringDerivative::default(); n],
             trig: vec![(1.0, 0.0); n],
+            ground_vel: vec![(0.0, 0.0); n],
             commands: vec![Command::default(); n],
             telemetry: vec![Telemetry::default(); n],
             current,
@@ -145,6 +184,8 @@ impl World {
             max_steps,
             step: 0,
             missions_left,
+            grid: Grid::new(neighbour_radius_m.max(1.0)),
+            neighbour_radius_m,
         }
     }
 
@@ -203,9 +244,19 @@ impl World {
             return Ok(Some(StopReason::TimeLimit));
         }
         let t_s = self.time_s();
-        for (trig, s) in self.trig.iter_mut().zip(&self.states) {
+        for i in 0..self.states.len() {
+            let s = &self.states[i];
             let (sin, cos) = s.psi_rad.sin_cos();
-            *trig = (cos, sin);
+            self.trig[i] = (cos, sin);
+            // Velocity over ground with last step's speed: what the true slot of a
+            // target-frame follower is measured against.
+            let c = self.current.at(s.x_m, s.y_m, t_s);
+            self.ground_vel[i] =
+                crate::model::kinematics(c, self.commands[i].speed_mps, s.v_mps, cos, sin);
+        }
+        if self.neighbour_radius_m > 0.0 {
+            self.grid
+                .rebuild(self.states.iter().map(|s| (s.x_m, s.y_m)));
         }
         self.command_all();
         obs.on_step(&StepView {
@@ -269,53 +320,138 @@ impl World {
         Ok(None)
     }
 
-    /// Step 1 of the loop: every vehicle's command from the start-of-step states.
+    /// Step 1 of the loop: every vehicle's command from the start-of-step states,
+    /// on all cores for large fleets (each vehicle reads only the shared snapshot
+    /// and writes only its own pilot, command and telemetry, so the result does not
+    /// depend on the thread count).
     fn command_all(&mut self) {
-        for i in 0..self.vehicles.len() {
-            let own = self.states[i];
-            let (cmd, tel) = match &mut self.vehicles[i].pilot {
-                Pilot::Mission {
-                    guidance,
-                    autopilot,
-                    speed_mps,
-                } => {
-                    let rudder = if guidance.is_finished() {
-                        // After its last waypoint a vehicle holds its heading.
-                        autopilot.rudder(own.r_radps, 0.0)
-                    } else {
-                        let o = guidance.guide(own.x_m, own.y_m, own.psi_rad);
-                        autopilot.rudder(own.r_radps, o.psi_err_rad)
-                    };
-                    let cmd = Command {
-                        rudder_rad: rudder,
-                        speed_mps: *speed_mps,
-                    };
-                    let tel = Telemetry {
-                        rudder_rad: rudder,
-                        speed_mps: *speed_mps,
-                        waypoint: guidance.active_waypoint() as u32,
-                        ..Telemetry::default()
-                    };
-                    (cmd, tel)
-                }
-                Pilot::Follow { target, sonar, law } => {
-                    let target_state = self.states[*target];
-                    let truth = Contact::between(&own, &target_state);
-                    let seen = sonar.sense(&truth, self.trig[i]);
-                    let cmd = law.command(&own, self.trig[i], self.trig[*target], seen.as_ref());
-                    let tel = Telemetry {
-                        rudder_rad: cmd.rudder_rad,
-                        speed_mps: cmd.speed_mps,
-                        waypoint: 0,
-                        range_m: truth.range_m,
-                        bearing_rad: truth.bearing_rad,
-                        contact: seen.is_some(),
-                    };
-                    (cmd, tel)
-                }
-            };
-            self.commands[i] = cmd;
-            self.telemetry[i] = tel;
+        let ctx = Snapshot {
+            states: &self.states,
+            trig: &self.trig,
+            ground_vel: &self.ground_vel,
+            grid: (self.neighbour_radius_m > 0.0).then_some(&self.grid),
+            dt_s: self.dt_s,
+        };
+        let work = self
+            .vehicles
+            .iter_mut()
+            .zip(self.commands.iter_mut())
+            .zip(self.telemetry.iter_mut());
+        if self.states.len() >= PARALLEL_FROM {
+            self.vehicles
+                .par_iter_mut()
+                .zip(self.commands.par_iter_mut())
+                .zip(self.telemetry.par_iter_mut())
+                .enumerate()
+                .with_min_len(32)
+                .for_each(|(i, ((v, c), t))| (*c, *t) = ctx.command(i, &mut v.pilot));
+        } else {
+            for (i, ((v, c), t)) in work.enumerate() {
+                (*c, *t) = ctx.command(i, &mut v.pilot);
+            }
+        }
+    }
+}
+
+/// The start-of-step view every vehicle computes its command from.
+struct Snapshot<'a> {
+    states: &'a [VehicleState],
+    trig: &'a [(f64, f64)],
+    ground_vel: &'a [(f64, f64)],
+    grid: Option<&'a Grid>,
+    dt_s: f64,
+}
+
+impl Snapshot<'_> {
+    #[inline]
+    fn command(&self, i: usize, pilot: &mut Pilot) -> (Command, Telemetry) {
+        let own = self.states[i];
+        match pilot {
+            Pilot::Mission {
+                guidance,
+                autopilot,
+                speed_mps,
+            } => {
+                let rudder = if guidance.is_finished() {
+                    // After its last waypoint a vehicle damps its turn and holds course.
+                    autopilot.rudder(own.r_radps, 0.0)
+                } else {
+                    let o = guidance.guide(own.x_m, own.y_m, own.psi_rad);
+                    autopilot.rudder(own.r_radps, o.psi_err_rad)
+                };
+                let cmd = Command {
+                    rudder_rad: rudder,
+                    speed_mps: *speed_mps,
+                };
+                let tel = Telemetry {
+                    rudder_rad: rudder,
+                    speed_mps: *speed_mps,
+                    waypoint: guidance.active_waypoint() as u32,
+                    ..Telemetry::default()
+                };
+                (cmd, tel)
+            }
+            Pilot::Follow { target, sonar, law } => {
+                let target_state = self.states[*target];
+                let truth = Contact::between(&own, &target_state);
+                let seen = sonar.sense(&truth, self.trig[i]);
+                let (cmd, slot) = match law {
+                    FollowLaw::RangeBearing(law) => {
+                        let cmd =
+                            law.command(&own, self.trig[i], self.trig[*target], seen.as_ref());
+                        (cmd, law.slot(self.trig[i], &target_state))
+                    }
+                    FollowLaw::Slot {
+                        law,
+                        autopilot,
+                        estimator,
+                    } => {
+                        let measured = seen.map(|c| (own.x_m + c.dx_m, own.y_m + c.dy_m));
+                        let est = estimator.update(self.dt_s, measured);
+                        if let Some(grid) = self.grid.filter(|_| law.avoids()) {
+                            law.begin_avoidance();
+                            grid.for_each_within(
+                                own.x_m,
+                                own.y_m,
+                                law.avoidance_radius_m(),
+                                |j, d| {
+                                    if j != i {
+                                        let o = &self.states[j];
+                                        law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
+                                    }
+                                },
+                            );
+                        }
+                        let (cmd, _) = law.command(
+                            &own,
+                            est.as_ref(),
+                            estimator.is_lost(),
+                            autopilot,
+                            self.dt_s,
+                        );
+                        // The true slot: from the target's true position and course.
+                        let (vx, vy) = self.ground_vel[*target];
+                        let truth_est = crate::formation::TargetEstimate {
+                            x_m: target_state.x_m,
+                            y_m: target_state.y_m,
+                            vx_mps: vx,
+                            vy_mps: vy,
+                        };
+                        (cmd, law.slot(&truth_est, target_state.psi_rad))
+                    }
+                };
+                let tel = Telemetry {
+                    rudder_rad: cmd.rudder_rad,
+                    speed_mps: cmd.speed_mps,
+                    waypoint: 0,
+                    range_m: truth.range_m,
+                    bearing_rad: truth.bearing_rad,
+                    contact: seen.is_some(),
+                    slot_x_m: slot.0,
+                    slot_y_m: slot.1,
+                };
+                (cmd, tel)
+            }
         }
     }
 }

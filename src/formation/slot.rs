@@ -1,0 +1,405 @@
+//! Holding a slot fixed in the target's frame: leader-follower l-psi control
+//! (Desai, Ostrowski & Kumar, "Modeling and control of formations of nonholonomic
+//! mobile robots", IEEE T-RA 17(6), 2001) as a velocity field, in the manner of
+//! MOOS-IvP's BHV_Trail with a relative trail angle.
+//!
+//! The slot lies at range `l` and angle `alpha` clockwise from the target's
+//! course `chi_t` (180 degrees = dead astern):
+//!
+//! ```text
+//! p_slot = p_t + l [cos(chi_t + alpha), sin(chi_t + alpha)]
+//! ```
+//!
+//! With e = p_slot - p the slot error, v_t the target's velocity over ground and
+//! xi the integral of e (clamped, anti-windup), the follower asks for the water
+//! velocity
+//!
+//! ```text
+//! v_cmd = v_t + k_p e + k_i xi  (+ v_avoid)
+//! ```
+//!
+//! and steers to its direction, at its magnitude clipped to the speed limits.
+//! Derivation: the follower's ground velocity is v_w + c (water velocity plus
+//! current), the slot moves at about v_t, so e' = v_t - v_w - c = -k_p e - k_i xi - c;
+//! with xi' = e this is a stable second-order system for k_p, k_i > 0 whose only
+//! equilibrium is e = 0, xi = -c / k_i: the integral learns the current, so the
+//! slot is held through turns and currents without measuring the water. The
+//! heading is turned into rudder by the vehicle's own sliding-mode autopilot.
+//!
+//! The target's course is its velocity direction over ground, which a follower
+//! can estimate from its sonar track; an FLS cannot see a heading.
+//!
+//! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
+//! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for
+//! each neighbour at distance d < d0, `k_rep (1/d - 1/d0) / d^2` along the line
+//! away from it, limited in magnitude.
+
+use serde::{Deserialize, Serialize};
+
+use crate::angle::{deg_to_rad, ssa};
+use crate::control::SlidingModeHeading;
+use crate::model::{Command, VehicleState};
+
+/// How a follower's slot is stated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SlotFrame {
+    /// The thesis's: range and bearing of the target relative to the follower's
+    /// own heading (Eqs. 45, 49).
+    #[default]
+    Follower,
+    /// Range and angle off the target's course: a slot fixed in the target's frame.
+    Target,
+}
+
+/// Gains of the target-frame slot law.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SlotLawParams {
+    /// Proportional gain k_p on the slot error, 1/s.
+    pub kp_per_s: f64,
+    /// Integral gain k_i, 1/s^2.
+    pub ki_per_s2: f64,
+    /// Limit of the integral term's contribution |k_i xi|, m/s.
+    pub integral_limit_mps: f64,
+    /// The integral only runs while the slot error is below this, m
+    /// (conditional integration: a turn's transient does not wind it up).
+    pub integrate_within_m: f64,
+}
+
+impl Default for SlotLawParams {
+    fn default() -> Self {
+        // k_p^2 / k_i = 9: an overdamped pair of error poles (-0.02, -0.13 1/s).
+        SlotLawParams {
+            kp_per_s: 0.15,
+            ki_per_s2: 0.0025,
+            integral_limit_mps: 0.5,
+            integrate_within_m: 2.0,
+        }
+    }
+}
+
+/// The optional collision-avoidance term.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AvoidanceParams {
+    /// Switch it on.
+    pub enabled: bool,
+    /// Influence distance d0, m.
+    pub radius_m: f64,
+    /// Gain k_rep, m^2/s.
+    pub gain: f64,
+    /// Largest avoidance velocity, m/s.
+    pub max_mps: f64,
+}
+
+impl Default for AvoidanceParams {
+    fn default() -> Self {
+        AvoidanceParams {
+            enabled: false,
+            radius_m: 6.0,
+            gain: 8.0,
+            max_mps: 1.5,
+        }
+    }
+}
+
+/// What the follower knows of its target: position and velocity over ground.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TargetEstimate {
+    /// North, m.
+    pub x_m: f64,
+    /// East, m.
+    pub y_m: f64,
+    /// North velocity, m/s.
+    pub vx_mps: f64,
+    /// East velocity, m/s.
+    pub vy_mps: f64,
+}
+
+/// An alpha-beta (g-h) filter of the target's world position from contacts
+/// (Brookner, "Tracking and Kalman Filtering Made Easy", 1998, ch. 1): the
+/// estimator used with the geometric sensors, which give exact positions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AlphaBeta {
+    alpha: f64,
+    beta: f64,
+    est: TargetEstimate,
+    initialised: bool,
+    /// Time since the last measurement, s.
+    pub age_s: f64,
+}
+
+impl AlphaBeta {
+    /// A filter with position gain `alpha` and velocity gain `beta` (0..1).
+    pub fn new(alpha: f64, beta: f64) -> Self {
+        AlphaBeta {
+            alpha,
+            beta,
+            est: TargetEstimate::default(),
+            initialised: false,
+            age_s: f64::INFINITY,
+        }
+    }
+
+    /// After this long without a measurement the estimate stops moving: the
+    /// target is lost and the follower searches where it was last predicted, s.
+    pub const COAST_S: f64 = 5.0;
+
+    /// True when the target has not been measured for longer than [`Self::COAST_S`].
+    pub fn is_lost(&self) -> bool {
+        self.age_s > Self::COAST_S
+    }
+
+    /// Predicts by `dt` and, with a measured target position, corrects.
+    pub fn update(&mut self, dt: f64, measured: Option<(f64, f64)>) -> Option<TargetEstimate> {
+        let e = &mut self.est;
+        if self.initialised && self.age_s <= Self::COAST_S {
+            e.x_m += e.vx_mps * dt;
+            e.y_m += e.vy_mps * dt;
+        }
+        self.age_s += dt;
+        if let Some((x, y)) = measured {
+            if !self.initialised {
+                *e = TargetEstimate {
+                    x_m: x,
+                    y_m: y,
+                    vx_mps: 0.0,
+                    vy_mps: 0.0,
+                };
+                self.initialised = true;
+            } else {
+                let (rx, ry) = (x - e.x_m, y - e.y_m);
+                e.x_m += self.alpha * rx;
+                e.y_m += self.alpha * ry;
+                e.vx_mps += self.beta / dt * rx;
+                e.vy_mps += self.beta / dt * ry;
+            }
+            self.age_s = 0.0;
+        }
+        self.initialised.then_some(self.est)
+    }
+}
+
+/// The built target-frame slot law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotFollower {
+    range_m: f64,
+    angle_rad: f64,
+    gains: SlotLawParams,
+    avoidance: AvoidanceParams,
+    min_speed_mps: f64,
+    max_speed_mps: f64,
+    xi: (f64, f64),
+    avoid: (f64, f64),
+    last_heading_rad: Option<f64>,
+}
+
+impl SlotFollower {
+    /// A law holding range `range_m` at `angle_deg` clockwise from the target's course.
+    pub fn new(
+        range_m: f64,
+        angle_deg: f64,
+        gains: SlotLawParams,
+        avoidance: AvoidanceParams,
+        speed_limits_mps: (f64, f64),
+    ) -> Self {
+        SlotFollower {
+            range_m,
+            angle_rad: deg_to_rad(angle_deg),
+            gains,
+            avoidance,
+            min_speed_mps: speed_limits_mps.0,
+            max_speed_mps: speed_limits_mps.1,
+            xi: (0.0, 0.0),
+            avoid: (0.0, 0.0),
+            last_heading_rad: None,
+        }
+    }
+
+    /// Whether the avoidance term is on.
+    pub fn avoids(&self) -> bool {
+        self.avoidance.enabled
+    }
+
+    /// Influence radius of the avoidance term, m.
+    pub fn avoidance_radius_m(&self) -> f64 {
+        self.avoidance.radius_m
+    }
+
+    /// The slot's world position for a target estimate (course from its velocity;
+    /// `fallback_course_rad` when the target is not moving).
+    #[inline]
+    pub fn slot(&self, t: &TargetEstimate, fallback_course_rad: f64) -> (f64, f64) {
+        let speed2 = t.vx_mps * t.vx_mps + t.vy_mps * t.vy_mps;
+        let chi = if speed2 > 1e-4 {
+            t.vy_mps.atan2(t.vx_mps)
+        } else {
+            fallback_course_rad
+        };
+        let (s, c) = (chi + self.angle_rad).sin_cos();
+        (t.x_m + self.range_m * c, t.y_m + self.range_m * s)
+    }
+
+    /// Clears the avoidance accumulator (call before [`add_neighbour`](Self::add_neighbour)s).
+    #[inline]
+    pub fn begin_avoidance(&mut self) {
+        self.avoid = (0.0, 0.0);
+    }
+
+    /// Adds the repulsion of a neighbour at (dx, dy) = neighbour - own, distance `d_m`.
+    #[inline]
+    pub fn add_neighbour(&mut self, dx_m: f64, dy_m: f64, d_m: f64) {
+        let d0 = self.avoidance.radius_m;
+        if !self.avoidance.enabled || d_m >= d0 || d_m <= 1e-6 {
+            return;
+        }
+        let m = self.avoidance.gain * (1.0 / d_m - 1.0 / d0) / (d_m * d_m);
+        self.avoid.0 -= m * dx_m / d_m;
+        self.avoid.1 -= m * dy_m / d_m;
+    }
+
+    /// The command for this step, with `estimate` of the target (None: never
+    /// seen) and whether it is `lost` (not seen for a while).
+    ///
+    /// Never seen: keep the heading at the minimum speed. Lost: search, heading
+    /// for the target's last predicted position at full speed until it is seen
+    /// again; the integral is frozen meanwhile.
+    pub fn command(
+        &mut self,
+        own: &VehicleState,
+        estimate: Option<&TargetEstimate>,
+        lost: bool,
+        autopilot: &SlidingModeHeading,
+        dt: f64,
+    ) -> (Command, Option<(f64, f64)>) {
+        let Some(t) = estimate else {
+            let psi_err = self.last_heading_rad.map_or(0.0, |h| ssa(h - own.psi_rad));
+            let rudder = autopilot.rudder(own.r_radps, psi_err);
+            return (
+                Command {
+                    rudder_rad: rudder,
+                    speed_mps: self.min_speed_mps,
+                },
+                None,
+            );
+        };
+        if lost {
+            let heading = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
+            self.last_heading_rad = Some(heading);
+            let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
+            return (
+                Command {
+                    rudder_rad: rudder,
+                    speed_mps: self.max_speed_mps,
+                },
+                None,
+            );
+        }
+        let slot = self.slot(t, own.psi_rad);
+        let e = (slot.0 - own.x_m, slot.1 - own.y_m);
+        let g = &self.gains;
+        if g.ki_per_s2 > 0.0 && e.0 * e.0 + e.1 * e.1 < g.integrate_within_m * g.integrate_within_m
+        {
+            let lim = g.integral_limit_mps / g.ki_per_s2;
+            self.xi.0 = (self.xi.0 + e.0 * dt).clamp(-lim, lim);
+            self.xi.1 = (self.xi.1 + e.1 * dt).clamp(-lim, lim);
+        }
+        let (mut ax, mut ay) = self.avoid;
+        let am = (ax * ax + ay * ay).sqrt();
+        if am > self.avoidance.max_mps {
+            ax *= self.avoidance.max_mps / am;
+            ay *= self.avoidance.max_mps / am;
+        }
+        let vx = t.vx_mps + g.kp_per_s * e.0 + g.ki_per_s2 * self.xi.0 + ax;
+        let vy = t.vy_mps + g.kp_per_s * e.1 + g.ki_per_s2 * self.xi.1 + ay;
+        let speed = (vx * vx + vy * vy).sqrt();
+        let heading = if speed > 1e-6 {
+            vy.atan2(vx)
+        } else {
+            self.last_heading_rad.unwrap_or(own.psi_rad)
+        };
+        self.last_heading_rad = Some(heading);
+        let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
+        let speed = speed.clamp(self.min_speed_mps, self.max_speed_mps);
+        (
+            Command {
+                rudder_rad: rudder,
+                speed_mps: speed,
+            },
+            Some(slot),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slot_geometry_astern_and_on_the_quarters() {
+        let law = SlotFollower::new(
+            10.0,
+            180.0,
+            SlotLawParams::default(),
+            AvoidanceParams::default(),
+            (0.5, 2.0),
+        );
+        // Target heading east at 1.5 m/s: astern is 10 m west.
+        let t = TargetEstimate {
+            x_m: 0.0,
+            y_m: 0.0,
+            vx_mps: 0.0,
+            vy_mps: 1.5,
+        };
+        let (x, y) = law.slot(&t, 0.0);
+        assert!(x.abs() < 1e-12 && (y + 10.0).abs() < 1e-12);
+        // 135 degrees clockwise from an east course is south-west: the starboard quarter.
+        let q = SlotFollower::new(
+            10.0,
+            135.0,
+            SlotLawParams::default(),
+            AvoidanceParams::default(),
+            (0.5, 2.0),
+        );
+        let (x, y) = q.slot(&t, 0.0);
+        let h = 10.0 / 2f64.sqrt();
+        assert!((x + h).abs() < 1e-12 && (y + h).abs() < 1e-12);
+    }
+
+    #[test]
+    fn alpha_beta_learns_a_constant_velocity() {
+        let mut f = AlphaBeta::new(0.3, 0.02);
+        let dt = 0.0625;
+        let mut last = None;
+        for k in 0..2000 {
+            let t = k as f64 * dt;
+            last = f.update(dt, Some((1.2 * t, -0.4 * t + 5.0)));
+        }
+        let e = last.unwrap();
+        assert!((e.vx_mps - 1.2).abs() < 1e-6 && (e.vy_mps + 0.4).abs() < 1e-6);
+        // Coasting: the estimate moves on with the velocity.
+        let c = f.update(1.0, None).unwrap();
+        assert!((c.x_m - (e.x_m + 1.2)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn avoidance_pushes_away_and_vanishes_at_the_radius() {
+        let mut law = SlotFollower::new(
+            10.0,
+            180.0,
+            SlotLawParams::default(),
+            AvoidanceParams {
+                enabled: true,
+                ..Default::default()
+            },
+            (0.5, 2.0),
+        );
+        law.begin_avoidance();
+        law.add_neighbour(2.0, 0.0, 2.0);
+        assert!(law.avoid.0 < 0.0 && law.avoid.1 == 0.0);
+        law.begin_avoidance();
+        law.add_neighbour(6.0, 0.0, 6.0);
+        assert_eq!(law.avoid, (0.0, 0.0));
+    }
+}

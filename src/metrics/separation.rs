@@ -1,0 +1,311 @@
+//! Separation safety: the closest approach between any two vehicles over the
+//! run, near-miss and collision events, found through a spatial grid so the
+//! cost grows with the number of vehicles actually close, not with all pairs.
+
+use serde::Serialize;
+
+use crate::sim::StepView;
+use crate::spatial::Grid;
+
+/// Thresholds (see `scenario::SeparationSpec`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thresholds {
+    /// Collision distance, m.
+    pub collision_m: f64,
+    /// Near-miss distance, m.
+    pub near_miss_m: f64,
+    /// Search radius, m.
+    pub search_radius_m: f64,
+}
+
+/// A close encounter: two vehicles within the near-miss distance, from its start
+/// to its end.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Encounter {
+    /// The pair's names.
+    pub pair: [String; 2],
+    /// "collision" when the pair came within the collision distance, else "near-miss".
+    pub kind: &'static str,
+    /// First step time within the near-miss distance, s.
+    pub start_s: f64,
+    /// Last step time within it, s.
+    pub end_s: f64,
+    /// Closest distance, m, and when.
+    pub min_separation_m: f64,
+    /// Time of the closest distance, s.
+    pub min_at_s: f64,
+}
+
+/// The fleet's separation summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeparationSummary {
+    /// Smallest distance between any two vehicles over the run, m (None when no
+    /// two vehicles ever came within the search radius).
+    pub min_separation_m: Option<f64>,
+    /// The pair that came that close.
+    pub min_pair: Option<[String; 2]>,
+    /// When, s.
+    pub min_at_s: Option<f64>,
+    /// Thresholds used, m.
+    pub collision_m: f64,
+    /// Near-miss threshold, m.
+    pub near_miss_m: f64,
+    /// Search radius, m.
+    pub search_radius_m: f64,
+    /// Number of near misses (encounters that did not reach the collision distance).
+    pub near_misses: usize,
+    /// Number of collisions.
+    pub collisions: usize,
+    /// The encounters (the first 1,000).
+    pub events: Vec<Encounter>,
+    /// Encounters not listed.
+    pub events_not_listed: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Active {
+    a: u32,
+    b: u32,
+    start_s: f64,
+    last_s: f64,
+    min_m: f64,
+    min_at_s: f64,
+    seen: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Closed {
+    a: u32,
+    b: u32,
+    start_s: f64,
+    end_s: f64,
+    min_m: f64,
+    min_at_s: f64,
+}
+
+const MAX_EVENTS: usize = 1000;
+
+/// Online separation statistics (fed by [`Metrics`](super::Metrics)).
+#[derive(Debug, Clone)]
+pub struct Separation {
+    th: Thresholds,
+    grid: Grid,
+    min: (f64, u32, u32, f64),
+    /// Per vehicle: closest approach to any other, m.
+    pub closest_m: Vec<f64>,
+    active: Vec<Active>,
+    closed: Vec<Closed>,
+    near_misses: usize,
+    collisions: usize,
+    /// Fleet minimum separation at each step (within the search radius, else inf).
+    pub step_min_m: f64,
+}
+
+impl Separation {
+    /// Statistics for `n` vehicles.
+    pub fn new(n: usize, th: Thresholds) -> Separation {
+        Separation {
+            th,
+            grid: Grid::new(th.search_radius_m),
+            min: (f64::INFINITY, 0, 0, 0.0),
+            closest_m: vec![f64::INFINITY; n],
+            active: Vec::with_capacity(64),
+            closed: Vec::with_capacity(64),
+            near_misses: 0,
+            collisions: 0,
+            step_min_m: f64::INFINITY,
+        }
+    }
+
+    /// Looks at one step.
+    pub fn on_step(&mut self, view: &StepView<'_>) {
+        let states = view.states;
+        if states.len() < 2 {
+            return;
+        }
+        self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
+        for a in &mut self.active {
+            a.seen = false;
+        }
+        let mut step_min = f64::INFINITY;
+        let t = view.t_s;
+        for (i, s) in states.iter().enumerate() {
+            let (grid, th) = (&self.grid, self.th);
+            let closest = &mut self.closest_m;
+            let min = &mut self.min;
+            let active = &mut self.active;
+            grid.for_each_within(s.x_m, s.y_m, th.search_radius_m, |j, d| {
+                if j <= i {
+                    return;
+                }
+                step_min = step_min.min(d);
+                closest[i] = closest[i].min(d);
+                closest[j] = closest[j].min(d);
+                if d < min.0 {
+                    *min = (d, i as u32, j as u32, t);
+                }
+                if d < th.near_miss_m {
+                    let (a, b) = (i as u32, j as u32);
+                    match active.iter_mut().find(|e| e.a == a && e.b == b) {
+                        Some(e) => {
+                            e.seen = true;
+                            e.last_s = t;
+                            if d < e.min_m {
+                                e.min_m = d;
+                                e.min_at_s = t;
+                            }
+                        }
+                        None => active.push(Active {
+                            a,
+                            b,
+                            start_s: t,
+                            last_s: t,
+                            min_m: d,
+                            min_at_s: t,
+                            seen: true,
+                        }),
+                    }
+                }
+            });
+        }
+        self.step_min_m = step_min;
+        let mut k = 0;
+        while k < self.active.len() {
+            if self.active[k].seen {
+                k += 1;
+            } else {
+                let e = self.active.swap_remove(k);
+                self.close(e);
+            }
+        }
+    }
+
+    fn close(&mut self, e: Active) {
+        if e.min_m < self.th.collision_m {
+            self.collisions += 1;
+        } else {
+            self.near_misses += 1;
+        }
+        if self.closed.len() < MAX_EVENTS {
+            self.closed.push(Closed {
+                a: e.a,
+                b: e.b,
+                start_s: e.start_s,
+                end_s: e.last_s,
+                min_m: e.min_m,
+                min_at_s: e.min_at_s,
+            });
+        }
+    }
+
+    /// The summary; encounters still open at the end are closed there.
+    pub fn summary(&self, names: &[String]) -> SeparationSummary {
+        let mut s = self.clone();
+        for e in std::mem::take(&mut s.active) {
+            s.close(e);
+        }
+        let pair = |a: u32, b: u32| [names[a as usize].clone(), names[b as usize].clone()];
+        let mut events: Vec<Encounter> = s
+            .closed
+            .iter()
+            .map(|e| Encounter {
+                pair: pair(e.a, e.b),
+                kind: if e.min_m < self.th.collision_m {
+                    "collision"
+                } else {
+                    "near-miss"
+                },
+                start_s: e.start_s,
+                end_s: e.end_s,
+                min_separation_m: e.min_m,
+                min_at_s: e.min_at_s,
+            })
+            .collect();
+        events.sort_by(|x, y| x.start_s.total_cmp(&y.start_s));
+        let found = s.min.0.is_finite();
+        SeparationSummary {
+            min_separation_m: found.then_some(s.min.0),
+            min_pair: found.then(|| pair(s.min.1, s.min.2)),
+            min_at_s: found.then_some(s.min.3),
+            collision_m: self.th.collision_m,
+            near_miss_m: self.th.near_miss_m,
+            search_radius_m: self.th.search_radius_m,
+            near_misses: s.near_misses,
+            collisions: s.collisions,
+            events_not_listed: (s.near_misses + s.collisions).saturating_sub(events.len()),
+            events,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::VehicleState;
+    use crate::sim::Telemetry;
+
+    fn at(x: f64, y: f64) -> VehicleState {
+        VehicleState {
+            x_m: x,
+            y_m: y,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn a_head_on_pass_is_one_encounter_with_the_right_closest_approach() {
+        // Two vehicles on parallel opposite tracks 2 m apart: a near miss whose
+        // closest approach is exactly 2 m (hand calculation), plus a bystander.
+        let th = Thresholds {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 20.0,
+        };
+        let mut sep = Separation::new(3, th);
+        let tel = [Telemetry::default(); 3];
+        for k in 0..=200 {
+            let t = k as f64 * 0.1;
+            let states = [at(-10.0 + t, 0.0), at(10.0 - t, 2.0), at(500.0, 500.0)];
+            sep.on_step(&StepView {
+                step: k,
+                t_s: t,
+                states: &states,
+                telemetry: &tel,
+            });
+        }
+        let names = ["a".to_string(), "b".to_string(), "c".to_string()];
+        let s = sep.summary(&names);
+        assert_eq!(s.min_separation_m, Some(2.0));
+        assert_eq!(s.min_pair, Some(["a".to_string(), "b".to_string()]));
+        assert!((s.min_at_s.unwrap() - 10.0).abs() < 1e-9);
+        assert_eq!((s.near_misses, s.collisions), (1, 0));
+        let e = &s.events[0];
+        // Within 3 m while |2 (t - 10)| < sqrt(9 - 4): from 8.88 s to 11.12 s.
+        assert!(
+            (e.start_s - 8.9).abs() < 1e-9 && (e.end_s - 11.1).abs() < 1e-9,
+            "{e:?}"
+        );
+        assert!(sep.closest_m[2].is_infinite());
+    }
+
+    #[test]
+    fn a_collision_is_classified_as_one() {
+        let th = Thresholds {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 20.0,
+        };
+        let mut sep = Separation::new(2, th);
+        let tel = [Telemetry::default(); 2];
+        let states = [at(0.0, 0.0), at(0.5, 0.0)];
+        sep.on_step(&StepView {
+            step: 0,
+            t_s: 0.0,
+            states: &states,
+            telemetry: &tel,
+        });
+        let s = sep.summary(&["a".into(), "b".into()]);
+        assert_eq!((s.near_misses, s.collisions), (0, 1));
+        assert_eq!(s.events[0].kind, "collision");
+    }
+}
