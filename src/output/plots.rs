@@ -171,6 +171,9 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
         both("formation", (1000, 700), &|r| formation(r, p), &|r| {
             formation(r, p)
         })?;
+        both("slot_errors", (1000, 450), &|r| slot_errors(r, p), &|r| {
+            slot_errors(r, p)
+        })?;
     }
     // Close-ups with a current: a straight leg and a turn.
     if p.current != (0.0, 0.0) {
@@ -720,6 +723,76 @@ where
     }
     chart
         .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
+}
+
+/// Each follower's RMS slot error after convergence, in fleet order: for a chain,
+/// how errors grow along it.
+fn slot_errors<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, p: &PlotInput<'_>) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let errs: Vec<(usize, f64, f64)> = p
+        .summary
+        .followers
+        .iter()
+        .enumerate()
+        .filter_map(|(k, f)| {
+            f.after_convergence
+                .as_ref()
+                .map(|a| (k + 1, a.slot_error_rms_m, a.slot_error_max_m))
+        })
+        .collect();
+    let n = p.summary.followers.len().max(1);
+    let ymax = errs.iter().map(|e| e.2).fold(0.5f64, f64::max);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "{}: distance from the slot by follower (after convergence)",
+                p.title
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.5..(n as f64 + 0.5), 0.0..ymax * 1.08)?;
+    chart
+        .configure_mesh()
+        .x_desc("follower (order in the fleet)")
+        .y_desc("slot error (m)")
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    let blue = RGBColor(30, 80, 200);
+    let red = RGBColor(200, 30, 30);
+    chart
+        .draw_series(LineSeries::new(
+            errs.iter().map(|e| (e.0 as f64, e.1)),
+            blue.stroke_width(2),
+        ))?
+        .label("RMS")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(3)));
+    if n <= 60 {
+        chart.draw_series(
+            errs.iter()
+                .map(|e| Circle::new((e.0 as f64, e.1), 4, blue.filled())),
+        )?;
+    }
+    chart
+        .draw_series(LineSeries::new(
+            errs.iter().map(|e| (e.0 as f64, e.2)),
+            red.stroke_width(1),
+        ))?
+        .label("maximum")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))

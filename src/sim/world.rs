@@ -343,7 +343,7 @@ impl World {
                 .zip(self.commands.par_iter_mut())
                 .zip(self.telemetry.par_iter_mut())
                 .enumerate()
-                .with_min_len(32)
+                .with_min_len((self.states.len() / (2 * rayon::current_num_threads())).max(64))
                 .for_each(|(i, ((v, c), t))| (*c, *t) = ctx.command(i, &mut v.pilot));
         } else {
             for (i, ((v, c), t)) in work.enumerate() {

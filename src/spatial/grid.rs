@@ -4,6 +4,14 @@
 //! to the point count; a query scans the buckets of the cells its disc touches
 //! and filters by cell and distance, so hash collisions cost time, never results.
 
+/// floor() as an integer without a libm call (baseline x86-64 has no rounding
+/// instruction); exact for |v| < 2^53.
+#[inline]
+fn floor_i64(v: f64) -> i64 {
+    let i = v as i64;
+    if (i as f64) > v { i - 1 } else { i }
+}
+
 /// A grid over a set of points, rebuilt with [`Grid::rebuild`].
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -48,10 +56,7 @@ impl Grid {
 
     #[inline]
     fn cell(&self, x: f64, y: f64) -> (i64, i64) {
-        (
-            (x * self.inv_cell).floor() as i64,
-            (y * self.inv_cell).floor() as i64,
-        )
+        (floor_i64(x * self.inv_cell), floor_i64(y * self.inv_cell))
     }
 
     #[inline]
