@@ -4,6 +4,8 @@
 
 use serde::Serialize;
 
+use rayon::prelude::*;
+
 use crate::sim::StepView;
 use crate::spatial::Grid;
 
@@ -99,7 +101,11 @@ pub struct Separation {
     collisions: usize,
     /// Fleet minimum separation at each step (within the search radius, else inf).
     pub step_min_m: f64,
+    nearest: Vec<(f64, u32, bool)>,
 }
+
+/// Fleets at least this large look for neighbours on all cores.
+const PARALLEL_FROM: usize = 256;
 
 impl Separation {
     /// Statistics for `n` vehicles.
@@ -114,6 +120,7 @@ impl Separation {
             near_misses: 0,
             collisions: 0,
             step_min_m: f64::INFINITY,
+            nearest: Vec::with_capacity(n),
         }
     }
 
@@ -127,24 +134,50 @@ impl Separation {
         for a in &mut self.active {
             a.seen = false;
         }
-        let mut step_min = f64::INFINITY;
+        // Each vehicle's nearest neighbour within the search radius, on all cores
+        // for large fleets; each entry depends only on the positions.
+        let (grid, r) = (&self.grid, self.th.search_radius_m);
+        let near_miss = self.th.near_miss_m;
+        let nearest = |(i, slot): (usize, &mut (f64, u32, bool))| {
+            let s = &states[i];
+            let mut best = (f64::INFINITY, u32::MAX, false);
+            grid.for_each_within(s.x_m, s.y_m, r, |j, d| {
+                if j != i {
+                    if d < best.0 || (d == best.0 && (j as u32) < best.1) {
+                        best.0 = d;
+                        best.1 = j as u32;
+                    }
+                    best.2 |= d < near_miss;
+                }
+            });
+            *slot = best;
+        };
+        self.nearest.resize(states.len(), (f64::INFINITY, u32::MAX, false));
+        if states.len() >= PARALLEL_FROM {
+            self.nearest.par_iter_mut().enumerate().with_min_len(256).for_each(nearest);
+        } else {
+            self.nearest.iter_mut().enumerate().for_each(nearest);
+        }
         let t = view.t_s;
-        for (i, s) in states.iter().enumerate() {
-            let (grid, th) = (&self.grid, self.th);
-            let closest = &mut self.closest_m;
-            let min = &mut self.min;
-            let active = &mut self.active;
-            grid.for_each_within(s.x_m, s.y_m, th.search_radius_m, |j, d| {
-                if j <= i {
-                    return;
-                }
-                step_min = step_min.min(d);
-                closest[i] = closest[i].min(d);
-                closest[j] = closest[j].min(d);
-                if d < min.0 {
-                    *min = (d, i as u32, j as u32, t);
-                }
-                if d < th.near_miss_m {
+        let mut step_min = f64::INFINITY;
+        for i in 0..states.len() {
+            let (d, j, close) = self.nearest[i];
+            self.closest_m[i] = self.closest_m[i].min(d);
+            if d < step_min {
+                step_min = d;
+            }
+            if d < self.min.0 {
+                let (a, b) = if (i as u32) < j { (i as u32, j) } else { (j, i as u32) };
+                self.min = (d, a, b, t);
+            }
+            if close {
+                // Rare: every pair (i, j > i) inside the near-miss distance.
+                let s = &states[i];
+                let active = &mut self.active;
+                self.grid.for_each_within(s.x_m, s.y_m, near_miss, |j, d| {
+                    if j <= i {
+                        return;
+                    }
                     let (a, b) = (i as u32, j as u32);
                     match active.iter_mut().find(|e| e.a == a && e.b == b) {
                         Some(e) => {
@@ -155,18 +188,10 @@ impl Separation {
                                 e.min_at_s = t;
                             }
                         }
-                        None => active.push(Active {
-                            a,
-                            b,
-                            start_s: t,
-                            last_s: t,
-                            min_m: d,
-                            min_at_s: t,
-                            seen: true,
-                        }),
+                        None => active.push(Active { a, b, start_s: t, last_s: t, min_m: d, min_at_s: t, seen: true }),
                     }
-                }
-            });
+                });
+            }
         }
         self.step_min_m = step_min;
         let mut k = 0;
