@@ -162,6 +162,8 @@ fn fleet_output_does_not_depend_on_the_thread_count() {
                 "--set",
                 "simulation.duration_s=60",
                 "--no-plots",
+                "--every",
+                "4",
                 "--out",
                 out,
             ])
@@ -176,5 +178,5 @@ fn fleet_output_does_not_depend_on_the_thread_count() {
     let two = run_with("2", "two");
     assert!(one == two, "traces differ between 1 and 2 threads");
     let csv = Csv::parse(&one);
-    assert_eq!(csv.rows.len(), 300 * (960 / 16));
+    assert_eq!(csv.rows.len(), 300 * (960 / 4));
 }

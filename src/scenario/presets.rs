@@ -40,7 +40,7 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "fleet-1000",
-        summary: "a leader and 999 followers in a grid formation, 600 s, recorded once a second",
+        summary: "a leader and 999 followers in a grid formation, 600 s, recorded every 5 s",
         toml: include_str!("../../scenarios/fleet-1000.toml"),
     },
 ];
