@@ -20,7 +20,9 @@
 //! - [`control`]: pole placement, sliding surface, sliding-mode heading autopilot (Ch. IV.C);
 //! - [`guidance`]: waypoint missions with line-of-sight guidance (Ch. IV.D);
 //! - [`formation`]: the follower's range/bearing law (Ch. IV.E);
-//! - [`sonar`]: what a follower's forward-looking sonar reports (Ch. III, V.C);
+//! - [`sonar`]: what a follower's forward-looking sonar reports (Ch. III, V.C): the
+//!   thesis's gate, and a real FLS with pings, noise, clutter and occlusion;
+//! - [`tracking`]: the follower's Kalman track of its target, and its search;
 //! - [`ocean`]: currents;
 //! - [`sim`]: the [`World`](sim::World) arena, integration schemes, the fixed-step loop;
 //! - [`metrics`]: statistics computed as the run goes.
@@ -55,3 +57,4 @@ pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod sonar;
+pub mod tracking;

@@ -6,7 +6,8 @@ use serde::Serialize;
 use crate::metrics::{FollowerSummary, Metrics, WaypointLog};
 use crate::model::VehicleState;
 use crate::scenario::{self, Invalid, Scenario};
-use crate::sim::{Observer, SimError, StepView, StopReason, Telemetry};
+use crate::sim::{Observer, Pilot, PingView, SimError, StepView, StopReason, Telemetry, World};
+use crate::sonar::Detection;
 
 /// One recorded row: a vehicle's state at the start of a step and what it computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,12 +24,27 @@ pub struct TraceRow {
     pub telemetry: Telemetry,
 }
 
-/// Records every Nth step into preallocated memory.
+/// One detection of one ping (a row of `detections.csv`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DetectionRow {
+    /// Time of the ping, s.
+    pub t_s: f64,
+    /// Arena index of the observer.
+    pub vehicle: u32,
+    /// The detection.
+    pub detection: Detection,
+    /// Whether the tracker used it for its target.
+    pub associated: bool,
+}
+
+/// Records every Nth step, and every FLS detection, into preallocated memory.
 #[derive(Debug, Clone)]
 pub struct TraceRecorder {
     every: u64,
     /// The rows, step-major, arena order within a step.
     pub rows: Vec<TraceRow>,
+    /// Every detection of every ping, in time order.
+    pub detections: Vec<DetectionRow>,
 }
 
 impl TraceRecorder {
@@ -40,7 +56,26 @@ impl TraceRecorder {
         TraceRecorder {
             every,
             rows: Vec::with_capacity(cap),
+            detections: Vec::new(),
         }
+    }
+
+    /// Reserves room for the detections of the world's FLS followers over the
+    /// run: pings times (mean clutter + the other vehicles + 4) each.
+    pub fn reserve_detections(&mut self, world: &World) {
+        let n = world.vehicles().len();
+        let t = world.max_steps() as f64 * world.dt_s();
+        let cap: f64 = world
+            .vehicles()
+            .iter()
+            .filter_map(|v| match &v.pilot {
+                Pilot::SonarFollow(f) => Some(
+                    (t * f.sonar.rate_hz() + 1.0) * (f.sonar.clutter_per_ping() + n as f64 + 4.0),
+                ),
+                _ => None,
+            })
+            .sum();
+        self.detections.reserve(cap as usize);
     }
 }
 
@@ -56,6 +91,17 @@ impl Observer for TraceRecorder {
                 vehicle: i as u32,
                 state: *s,
                 telemetry: *t,
+            });
+        }
+    }
+
+    fn on_ping(&mut self, p: &PingView<'_>) {
+        for (k, d) in p.detections.iter().enumerate() {
+            self.detections.push(DetectionRow {
+                t_s: p.t_s,
+                vehicle: p.vehicle as u32,
+                detection: *d,
+                associated: p.associated == Some(k),
             });
         }
     }
@@ -136,7 +182,8 @@ pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunErr
     let built = scenario::build(sc).map_err(RunError::Build)?;
     let (mut world, metrics) = (built.world, built.metrics);
     let every = record_every.unwrap_or(sc.output.record_every);
-    let trace = TraceRecorder::new(every, world.max_steps(), world.vehicles().len());
+    let mut trace = TraceRecorder::new(every, world.max_steps(), world.vehicles().len());
+    trace.reserve_detections(&world);
     let mut obs = (trace, metrics);
     let stop = world.run(&mut obs)?;
     let (trace, metrics) = obs;
@@ -154,12 +201,7 @@ pub fn run_metrics_only(sc: &Scenario) -> Result<Summary, RunError> {
     Ok(summarize(sc, &world, stop, &metrics))
 }
 
-fn summarize(
-    sc: &Scenario,
-    world: &crate::sim::World,
-    stop: StopReason,
-    metrics: &Metrics,
-) -> Summary {
+fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) -> Summary {
     let steps = world.steps();
     Summary {
         scenario: sc.name().to_string(),

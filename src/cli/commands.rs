@@ -96,6 +96,14 @@ pub fn run(
         output::write_trace_csv(&result.trace.rows, &s.vehicles).as_bytes(),
     )
     .map_err(io)?;
+    let has_fls = s.followers.iter().any(|f| f.sonar.is_some());
+    if has_fls {
+        dir.write(
+            "detections.csv",
+            output::write_detections_csv(&result.trace.detections, &s.vehicles).as_bytes(),
+        )
+        .map_err(io)?;
+    }
     let json = serde_json::to_string_pretty(&result.summary).expect("summary serialises");
     dir.write("summary.json", json.as_bytes()).map_err(io)?;
     dir.write("scenario.toml", loaded.resolved_toml.as_bytes())
@@ -166,6 +174,41 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
             ),
             _ => println!("never within {} m of {} m", f.converge_tol_m, f.range_cmd_m),
         }
+        if let Some(so) = &f.sonar {
+            let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+            println!(
+                "    sonar: {} pings at {:.2} Hz, {} detections ({} of the target, {} false), {} missed; target in view {:.1}% of the time",
+                so.pings,
+                so.ping_rate_hz,
+                so.detections,
+                so.target_detections,
+                so.false_detections,
+                so.missed_detections,
+                so.target_in_fov_percent
+            );
+            let losses: Vec<String> = so
+                .track_losses
+                .iter()
+                .map(|l| match l.reacquired_at_s {
+                    Some(r) => format!("lost {:.2} s, back {r:.2} s", l.lost_at_s),
+                    None => format!("lost {:.2} s, never back", l.lost_at_s),
+                })
+                .collect();
+            println!(
+                "    track: first at t = {} s; {} losses{}; estimate RMS error {} m, {} deg (measurements {} m, {} deg)",
+                opt(so.first_track_at_s, 2),
+                so.track_losses.len(),
+                if losses.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", losses.join("; "))
+                },
+                opt(so.range_est_rms_error_m, 3),
+                opt(so.bearing_est_rms_error_deg, 2),
+                opt(so.range_meas_rms_error_m, 3),
+                opt(so.bearing_meas_rms_error_deg, 2)
+            );
+        }
     }
     if let Some(t) = &s.timing {
         println!(
@@ -180,8 +223,13 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
     } else {
         format!(", plots: {}", plotted.join(", "))
     };
+    let dets = if s.followers.iter().any(|f| f.sonar.is_some()) {
+        ", detections.csv"
+    } else {
+        ""
+    };
     println!(
-        "  wrote {}/: trace.csv, summary.json, scenario.toml{plots}",
+        "  wrote {}/: trace.csv{dets}, summary.json, scenario.toml{plots}",
         out.display()
     );
 }
@@ -284,7 +332,7 @@ pub fn model(args: &ScenarioArgs) -> Result<(), Failure> {
                 );
                 autopilot.rudder_limit_rad
             }
-            Pilot::Follow { .. } => shoal::angle::deg_to_rad(9.0),
+            Pilot::Follow { .. } | Pilot::SonarFollow(_) => shoal::angle::deg_to_rad(9.0),
         };
         if let Some(t) = m.steady_turn(limit) {
             println!(

@@ -5,7 +5,11 @@
 use serde::Serialize;
 
 use crate::angle::rad_to_deg;
-use crate::sim::{Observer, StepView};
+use crate::sim::{Observer, PingView, StepView};
+
+pub mod sonar;
+
+pub use sonar::{SonarAcc, SonarSummary, TrackLoss};
 
 /// What the metrics need to know about a follower.
 #[derive(Debug, Clone)]
@@ -20,6 +24,8 @@ pub struct FollowerSpec {
     pub range_cmd_m: f64,
     /// Commanded bearing, rad.
     pub bearing_cmd_rad: f64,
+    /// For an FLS follower: its target's arena index, ping rate (Hz) and step (s).
+    pub fls: Option<(usize, f64, f64)>,
 }
 
 /// Online statistics of one follower's range and bearing.
@@ -39,6 +45,7 @@ struct FollowerAcc {
     max_abs_bearing_err: f64,
     steps: u64,
     steps_in_contact: u64,
+    sonar: Option<SonarAcc>,
 }
 
 /// Per-follower summary figures.
@@ -62,8 +69,12 @@ pub struct FollowerSummary {
     pub time_to_converge_s: Option<f64>,
     /// Statistics from convergence to the end (None if it never converged).
     pub after_convergence: Option<RangeBearingStats>,
-    /// Share of steps in which the sensor reported the target, 0..1.
+    /// Share of steps in which the follower had its target: seen by a gate or
+    /// ideal sensor, or tracked or coasted on by an FLS tracker, 0..1.
     pub contact_fraction: f64,
+    /// Sensor and tracker statistics of an FLS follower.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sonar: Option<SonarSummary>,
 }
 
 /// Range and bearing statistics over a stretch of the run.
@@ -133,6 +144,9 @@ impl Metrics {
             followers: followers
                 .into_iter()
                 .map(|spec| FollowerAcc {
+                    sonar: spec
+                        .fls
+                        .map(|(target, rate, dt)| SonarAcc::new(target, rate, dt)),
                     spec,
                     initial_range_m: f64::NAN,
                     initial_bearing_rad: f64::NAN,
@@ -192,6 +206,7 @@ impl Metrics {
                     } else {
                         0.0
                     },
+                    sonar: f.sonar.as_ref().map(SonarAcc::summary),
                 }
             })
             .collect()
@@ -209,7 +224,10 @@ impl Observer for Metrics {
                 f.initial_bearing_rad = crate::angle::ssa(tel.bearing_rad);
             }
             f.steps += 1;
-            f.steps_in_contact += tel.contact as u64;
+            f.steps_in_contact += tel.contact.has_target() as u64;
+            if let Some(a) = &mut f.sonar {
+                a.on_step(view.t_s, tel);
+            }
             let err = range - f.spec.range_cmd_m;
             if f.converged_at_s.is_none() && err.abs() <= self.tol_m {
                 f.converged_at_s = Some(view.t_s);
@@ -223,6 +241,16 @@ impl Observer for Metrics {
                 f.sum_bearing_err += b_err;
                 f.sum_bearing_err2 += b_err * b_err;
                 f.max_abs_bearing_err = f.max_abs_bearing_err.max(b_err.abs());
+            }
+        }
+    }
+
+    fn on_ping(&mut self, ping: &PingView<'_>) {
+        for f in &mut self.followers {
+            if f.spec.vehicle == ping.vehicle
+                && let Some(a) = &mut f.sonar
+            {
+                a.on_ping(ping);
             }
         }
     }

@@ -2,15 +2,26 @@
 
 use std::fmt::Write as _;
 
-use crate::run::TraceRow;
+use crate::run::{DetectionRow, TraceRow};
 
 /// Columns of `trace.csv`, in order. Units are in the names; angles in radians.
-pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudder_rad,speed_mps,waypoint,range_m,bearing_rad,contact,step";
+pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudder_rad,speed_mps,waypoint,range_m,bearing_rad,contact,step,range_meas_m,bearing_meas_rad,range_est_m,bearing_est_rad";
+
+/// Columns of `detections.csv`.
+pub const DETECTION_COLUMNS: &str = "t_s,vehicle,range_m,bearing_rad,intensity_db,associated";
+
+fn cell(out: &mut String, v: f64) {
+    out.push(',');
+    if !v.is_nan() {
+        let _ = write!(out, "{v}");
+    }
+}
 
 /// Renders the trace as CSV. Floats are printed with Rust's shortest
 /// round-trip form (full precision); cells that do not apply are empty
-/// (`waypoint` for followers; `range_m`, `bearing_rad`, `contact` for vehicles
-/// with no target).
+/// (`waypoint` for followers; `range_m`, `bearing_rad` for vehicles with no
+/// target; the measured and estimated range and bearing when there is none).
+/// `contact` is a [`ContactState`](crate::tracking::ContactState) word.
 pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
     let mut out = String::with_capacity(rows.len() * 160 + 128);
     out.push_str(TRACE_COLUMNS);
@@ -36,11 +47,44 @@ pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
         }
         out.push(',');
         if t.range_m.is_nan() {
-            out.push_str(",,");
+            let _ = write!(out, ",,{}", t.contact.as_str());
         } else {
-            let _ = write!(out, "{},{},{}", t.range_m, t.bearing_rad, t.contact as u8);
+            let _ = write!(
+                out,
+                "{},{},{}",
+                t.range_m,
+                t.bearing_rad,
+                t.contact.as_str()
+            );
         }
-        let _ = writeln!(out, ",{}", r.step);
+        let _ = write!(out, ",{}", r.step);
+        cell(&mut out, t.range_meas_m);
+        cell(&mut out, t.bearing_meas_rad);
+        cell(&mut out, t.range_est_m);
+        cell(&mut out, t.bearing_est_rad);
+        out.push('\n');
+    }
+    out
+}
+
+/// Renders `detections.csv`: one row per detection per ping, `associated` 1 when
+/// the observer's tracker used it for its target.
+pub fn write_detections_csv(rows: &[DetectionRow], names: &[String]) -> String {
+    let mut out = String::with_capacity(rows.len() * 64 + 64);
+    out.push_str(DETECTION_COLUMNS);
+    out.push('\n');
+    for r in rows {
+        let d = &r.detection;
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{}",
+            r.t_s,
+            names[r.vehicle as usize],
+            d.range_m,
+            d.bearing_rad,
+            d.intensity_db,
+            r.associated as u8
+        );
     }
     out
 }

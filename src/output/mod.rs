@@ -6,4 +6,4 @@ mod csv;
 pub mod plots;
 
 pub use atomic::{OutputDir, write_atomic};
-pub use csv::write_trace_csv;
+pub use csv::{DETECTION_COLUMNS, TRACE_COLUMNS, write_detections_csv, write_trace_csv};

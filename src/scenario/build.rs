@@ -7,8 +7,9 @@ use crate::guidance::LosGuidance;
 use crate::metrics::{FollowerSpec, Metrics};
 use crate::model::{SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
-use crate::sim::{Pilot, Vehicle, World};
-use crate::sonar::Sonar;
+use crate::sim::{Pilot, SonarFollower, Vehicle, World};
+use crate::sonar::{Fls, Sonar, SonarKind};
+use crate::tracking::{Search, Tracker};
 
 use super::{Invalid, Scenario};
 
@@ -60,11 +61,27 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 target: f.target.clone(),
                 range_cmd_m: law.range_cmd_m(),
                 bearing_cmd_rad: law.bearing_cmd_rad(),
+                fls: None,
             });
-            Pilot::Follow {
-                target,
-                sonar: Sonar::new(&v.sonar.unwrap_or_default()),
-                law,
+            let sp = v.sonar.unwrap_or_default();
+            if sp.kind == SonarKind::Fls {
+                let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
+                if let Some(f) = followers.last_mut() {
+                    f.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
+                }
+                Pilot::SonarFollow(Box::new(SonarFollower {
+                    target,
+                    sonar,
+                    tracker: Tracker::new(&v.tracker.unwrap_or_default()),
+                    search: Search::new(&v.search.unwrap_or_default()),
+                    law,
+                }))
+            } else {
+                Pilot::Follow {
+                    target,
+                    sonar: Sonar::new(&sp),
+                    law,
+                }
             }
         };
         vehicles.push(Vehicle {

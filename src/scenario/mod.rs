@@ -172,6 +172,13 @@ pub fn load(
     if scenario.name.is_none() {
         scenario.name = Some(default_name.to_string());
     }
+    // Every follower's sonar table is written out in full (a viewer draws fans
+    // from fov_deg, min_range_m and max_range_m).
+    for v in scenario.vehicles.values_mut() {
+        if v.follow.is_some() && v.sonar.is_none() {
+            v.sonar = Some(Default::default());
+        }
+    }
     // 4. Meaning.
     scenario.validate().map_err(|inv| {
         let (line, key, from_override) = place(Some(inv.key.clone()));

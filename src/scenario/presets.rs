@@ -28,6 +28,16 @@ pub const PRESETS: &[Preset] = &[
         summary: "the thesis mission with the appendix's departures corrected (docs/fidelity.md)",
         toml: include_str!("../../scenarios/thesis-corrected.toml"),
     },
+    Preset {
+        name: "thesis-sonar",
+        summary: "the thesis mission with a realistic FLS and a Kalman tracker (docs/sonar.md), seeded",
+        toml: include_str!("../../scenarios/thesis-sonar.toml"),
+    },
+    Preset {
+        name: "lost-contact",
+        summary: "the leader starts behind the follower, out of its sonar's view: search, acquire, follow",
+        toml: include_str!("../../scenarios/lost-contact.toml"),
+    },
 ];
 
 /// The preset with this name.

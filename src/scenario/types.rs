@@ -10,7 +10,8 @@ use crate::guidance::MissionParams;
 use crate::model::SteeringParams;
 use crate::ocean::Current;
 use crate::sim::Integrator;
-use crate::sonar::SonarParams;
+use crate::sonar::{SonarKind, SonarParams};
+use crate::tracking::{SearchParams, TrackerParams};
 
 use super::Invalid;
 
@@ -149,6 +150,12 @@ pub struct VehicleSpec {
     /// The follower's forward-looking sonar.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sonar: Option<SonarParams>,
+    /// The tracker of an fls follower.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracker: Option<TrackerParams>,
+    /// The search manoeuvre of an fls follower.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchParams>,
 }
 
 fn finite(key: &str, v: f64) -> Result<(), Invalid> {
@@ -248,6 +255,16 @@ impl VehicleSpec {
                     return Err(Invalid::new(
                         k("sonar"),
                         "only followers carry a sonar here",
+                    ));
+                }
+                if self.tracker.is_some() || self.search.is_some() {
+                    return Err(Invalid::new(
+                        k(if self.tracker.is_some() {
+                            "tracker"
+                        } else {
+                            "search"
+                        }),
+                        "only fls followers track and search",
                     ));
                 }
                 positive(&k("mission.speed_mps"), m.speed_mps)?;
@@ -350,8 +367,97 @@ impl VehicleSpec {
                         ),
                     ));
                 }
+                if s.kind == SonarKind::Fls {
+                    validate_fls(&k, &s, f, self)?;
+                } else if self.tracker.is_some() || self.search.is_some() {
+                    return Err(Invalid::new(
+                        k(if self.tracker.is_some() {
+                            "tracker"
+                        } else {
+                            "search"
+                        }),
+                        "only a follower with sonar.kind = \"fls\" tracks and searches",
+                    ));
+                }
             }
         }
         Ok(())
     }
+}
+
+fn validate_fls(
+    k: &dyn Fn(&str) -> String,
+    s: &SonarParams,
+    f: &FollowParams,
+    v: &VehicleSpec,
+) -> Result<(), Invalid> {
+    if f.speed_heading == crate::formation::SpeedHeading::Target {
+        return Err(Invalid::new(
+            k("follow.speed_heading"),
+            "\"target\" reads the leader's true heading, which an fls cannot measure; use \"own\"",
+        ));
+    }
+    if s.beams == 0 || s.beams > 4096 {
+        return Err(Invalid::new(
+            k("sonar.beams"),
+            format!("must be between 1 and 4096, got {}", s.beams),
+        ));
+    }
+    positive(&k("sonar.range_resolution_m"), s.range_resolution_m)?;
+    if s.range_resolution_m > s.max_range_m - s.min_range_m {
+        return Err(Invalid::new(
+            k("sonar.range_resolution_m"),
+            format!(
+                "is longer than the range span ({} > {} m)",
+                s.range_resolution_m,
+                s.max_range_m - s.min_range_m
+            ),
+        ));
+    }
+    non_negative(&k("sonar.ping_rate_hz"), s.ping_rate_hz)?;
+    positive(&k("sonar.sound_speed_mps"), s.sound_speed_mps)?;
+    non_negative(&k("sonar.range_sigma_m"), s.range_sigma_m)?;
+    non_negative(&k("sonar.bearing_sigma_deg"), s.bearing_sigma_deg)?;
+    positive(&k("sonar.frequency_khz"), s.frequency_khz)?;
+    finite(&k("sonar.source_level_db"), s.source_level_db)?;
+    finite(&k("sonar.target_strength_db"), s.target_strength_db)?;
+    finite(&k("sonar.noise_level_db"), s.noise_level_db)?;
+    finite(&k("sonar.directivity_index_db"), s.directivity_index_db)?;
+    finite(&k("sonar.detection_threshold_db"), s.detection_threshold_db)?;
+    non_negative(&k("sonar.fluctuation_db"), s.fluctuation_db)?;
+    if let Some(a) = s.absorption_db_per_km {
+        non_negative(&k("sonar.absorption_db_per_km"), a)?;
+    }
+    non_negative(&k("sonar.clutter_per_ping"), s.clutter_per_ping)?;
+    if s.clutter_per_ping > 200.0 {
+        return Err(Invalid::new(
+            k("sonar.clutter_per_ping"),
+            format!("must be at most 200, got {}", s.clutter_per_ping),
+        ));
+    }
+    let t = v.tracker.unwrap_or_default();
+    positive(&k("tracker.accel_sigma_mps2"), t.accel_sigma_mps2)?;
+    positive(&k("tracker.init_speed_sigma_mps"), t.init_speed_sigma_mps)?;
+    positive(&k("tracker.gate_chi2"), t.gate_chi2)?;
+    positive(&k("tracker.coast_s"), t.coast_s)?;
+    if t.confirm_hits == 0 || t.confirm_pings > 32 || t.confirm_hits > t.confirm_pings {
+        return Err(Invalid::new(
+            k("tracker.confirm_hits"),
+            format!(
+                "needs 1 <= confirm_hits <= confirm_pings <= 32, got {} of {}",
+                t.confirm_hits, t.confirm_pings
+            ),
+        ));
+    }
+    let q = v.search.unwrap_or_default();
+    positive(&k("search.speed_mps"), q.speed_mps)?;
+    positive(&k("search.rudder_deg"), q.rudder_deg)?;
+    finite(&k("search.bearing_gain"), q.bearing_gain)?;
+    finite(&k("search.yaw_rate_gain"), q.yaw_rate_gain)?;
+    non_negative(&k("search.extrapolate_s"), q.extrapolate_s)?;
+    non_negative(&k("search.lost_s"), q.lost_s)?;
+    non_negative(&k("search.arrive_m"), q.arrive_m)?;
+    finite(&k("search.weave_deg"), q.weave_deg)?;
+    positive(&k("search.weave_period_s"), q.weave_period_s)?;
+    Ok(())
 }

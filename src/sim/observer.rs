@@ -1,6 +1,8 @@
 //! What the loop shows the outside world each step.
 
 use crate::model::VehicleState;
+use crate::sonar::{Detection, Origin};
+use crate::tracking::ContactState;
 
 /// What a vehicle computed in one step, beside its state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,8 +18,18 @@ pub struct Telemetry {
     /// True bearing to the target relative to own heading, rad, unwrapped as the
     /// appendix computes it (NaN with no target).
     pub bearing_rad: f64,
-    /// Whether the sensor reported the target this step.
-    pub contact: bool,
+    /// The follower's contact with its target (the trace's `contact` column).
+    pub contact: ContactState,
+    /// Range of the detection the tracker associated this step, m (NaN if none).
+    pub range_meas_m: f64,
+    /// Its bearing relative to own heading, rad (NaN if none).
+    pub bearing_meas_rad: f64,
+    /// The tracker's estimated range, m (NaN with no track or no tracker).
+    pub range_est_m: f64,
+    /// The estimated bearing relative to own heading, wrapped to [-pi, pi), rad.
+    pub bearing_est_rad: f64,
+    /// Whether the target is inside the sonar's fan this step (true geometry).
+    pub target_in_fov: bool,
 }
 
 impl Default for Telemetry {
@@ -28,7 +40,12 @@ impl Default for Telemetry {
             waypoint: 0,
             range_m: f64::NAN,
             bearing_rad: f64::NAN,
-            contact: false,
+            contact: ContactState::None,
+            range_meas_m: f64::NAN,
+            bearing_meas_rad: f64::NAN,
+            range_est_m: f64::NAN,
+            bearing_est_rad: f64::NAN,
+            target_in_fov: false,
         }
     }
 }
@@ -47,6 +64,25 @@ pub struct StepView<'a> {
     pub telemetry: &'a [Telemetry],
 }
 
+/// One FLS ping as observers see it: the detections and what made them.
+#[derive(Debug, Clone, Copy)]
+pub struct PingView<'a> {
+    /// Arena index of the observing vehicle.
+    pub vehicle: usize,
+    /// Arena index of its target.
+    pub target: usize,
+    /// Time of the ping (start of the step), s.
+    pub t_s: f64,
+    /// The detections.
+    pub detections: &'a [Detection],
+    /// What made each one (ground truth).
+    pub origins: &'a [Origin],
+    /// The detection the tracker used for its target.
+    pub associated: Option<usize>,
+    /// Whether the target was inside the fan (true geometry).
+    pub target_in_fov: bool,
+}
+
 /// Something that watches the run: a trace recorder, online statistics.
 ///
 /// Called from inside the loop, so implementations must not allocate per call
@@ -57,6 +93,8 @@ pub trait Observer {
     /// Called when `vehicle` reached waypoint `waypoint` (1-based) in the step that
     /// started at `t_s`.
     fn on_waypoint(&mut self, _vehicle: usize, _waypoint: usize, _t_s: f64) {}
+    /// Called for every FLS ping, before the step's [`Observer::on_step`].
+    fn on_ping(&mut self, _ping: &PingView<'_>) {}
 }
 
 /// An observer that keeps nothing.
@@ -76,6 +114,10 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.on_waypoint(vehicle, waypoint, t_s);
         self.1.on_waypoint(vehicle, waypoint, t_s);
     }
+    fn on_ping(&mut self, ping: &PingView<'_>) {
+        self.0.on_ping(ping);
+        self.1.on_ping(ping);
+    }
 }
 
 impl<T: Observer + ?Sized> Observer for &mut T {
@@ -84,5 +126,8 @@ impl<T: Observer + ?Sized> Observer for &mut T {
     }
     fn on_waypoint(&mut self, vehicle: usize, waypoint: usize, t_s: f64) {
         (**self).on_waypoint(vehicle, waypoint, t_s)
+    }
+    fn on_ping(&mut self, ping: &PingView<'_>) {
+        (**self).on_ping(ping)
     }
 }

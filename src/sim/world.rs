@@ -16,9 +16,12 @@ use crate::guidance::{LosGuidance, Progress};
 use crate::model::{Command, SteeringDerivative, SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
 use crate::sonar::{Contact, Sonar};
+use crate::tracking::ContactState;
 
+use super::grid::Grid;
 use super::integrator::{Integrator, advance};
 use super::observer::{Observer, StepView, Telemetry};
+use super::sonar_pilot::SonarFollower;
 
 /// Index of a vehicle in the world's arena.
 pub type VehicleId = usize;
@@ -44,6 +47,8 @@ pub enum Pilot {
         /// The follower law.
         law: RangeBearingFollower,
     },
+    /// A follower with a forward-looking sonar and a tracker.
+    SonarFollow(Box<SonarFollower>),
 }
 
 /// One vehicle: its model and its pilot (its state lives in the world).
@@ -108,6 +113,7 @@ pub struct World {
     max_steps: u64,
     step: u64,
     missions_left: usize,
+    grid: Grid,
 }
 
 impl World {
@@ -132,6 +138,13 @@ impl World {
             .iter()
             .filter(|v| matches!(v.pilot, Pilot::Mission { .. }))
             .count();
+        let reach = vehicles
+            .iter()
+            .filter_map(|v| match &v.pilot {
+                Pilot::SonarFollow(f) => Some(f.sonar.fan.max_range_m),
+                _ => None,
+            })
+            .fold(0.0, f64::max);
         World {
             vehicles,
             states: initial,
@@ -145,6 +158,7 @@ impl World {
             max_steps,
             step: 0,
             missions_left,
+            grid: Grid::new(reach, n),
         }
     }
 
@@ -202,7 +216,7 @@ impl World {
             let (sin, cos) = s.psi_rad.sin_cos();
             *trig = (cos, sin);
         }
-        self.command_all();
+        self.command_all(t_s, obs);
         obs.on_step(&StepView {
             step: self.step,
             t_s,
@@ -265,7 +279,8 @@ impl World {
     }
 
     /// Step 1 of the loop: every vehicle's command from the start-of-step states.
-    fn command_all(&mut self) {
+    fn command_all(&mut self, t_s: f64, obs: &mut dyn Observer) {
+        let mut grid_fresh = false;
         for i in 0..self.vehicles.len() {
             let own = self.states[i];
             let (cmd, tel) = match &mut self.vehicles[i].pilot {
@@ -304,9 +319,23 @@ impl World {
                         waypoint: 0,
                         range_m: truth.range_m,
                         bearing_rad: truth.bearing_rad,
-                        contact: seen.is_some(),
+                        contact: if seen.is_some() {
+                            ContactState::Direct
+                        } else {
+                            ContactState::Unseen
+                        },
+                        target_in_fov: seen.is_some(),
+                        ..Telemetry::default()
                     };
                     (cmd, tel)
+                }
+                Pilot::SonarFollow(f) => {
+                    let ping = f.sonar.due(t_s);
+                    if ping && !grid_fresh {
+                        self.grid.rebuild(&self.states);
+                        grid_fresh = true;
+                    }
+                    f.step(i, t_s, ping, &self.states, self.trig[i], &self.grid, obs)
                 }
             };
             self.commands[i] = cmd;

@@ -5,6 +5,19 @@
 //! (400 kHz class). Its appendix comments the sonar out and feeds the follower the
 //! true range and bearing; [`Sonar::Gate`] reproduces that inside the field of view
 //! and reports nothing outside it.
+//!
+//! [`Fls`] is the sensor as a real device behaves (docs/sonar.md): pings limited by
+//! the two-way travel time ([`ping`]), a fan of beams and range cells ([`fan`]),
+//! detection probability from the active sonar equation ([`equation`]), noise and
+//! clutter ([`noise`]), occlusion, and unlabeled detections ([`fls`]).
+
+pub mod equation;
+pub mod fan;
+pub mod fls;
+pub mod noise;
+pub mod ping;
+
+pub use fls::{Detection, Fls, Origin, Ping};
 
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +54,10 @@ impl Contact {
 }
 
 /// Sonar parameters as a scenario gives them.
+///
+/// `kind`, `fov_deg`, `min_range_m` and `max_range_m` apply to every kind; the
+/// rest only to `kind = "fls"` (defaults: a 400 kHz, 120 degree, 110 m, 1 degree
+/// beam FLS after the thesis; docs/sonar.md gives each term's source).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SonarParams {
@@ -52,6 +69,40 @@ pub struct SonarParams {
     pub max_range_m: f64,
     /// Minimum range, m (a blanking distance; thesis: none).
     pub min_range_m: f64,
+    /// Number of beams across the field of view (fls; 120 = 1 degree bins).
+    pub beams: u32,
+    /// Range cell, m (fls; 0.025, the cell of a 400 kHz FLS with ~30 kHz bandwidth).
+    pub range_resolution_m: f64,
+    /// Requested ping rate, Hz; 0 = as fast as the two-way travel time and the
+    /// step allow (fls).
+    pub ping_rate_hz: f64,
+    /// Speed of sound, m/s (fls; 1500).
+    pub sound_speed_mps: f64,
+    /// Range noise (one standard deviation) before quantization, m (fls; 0.1).
+    pub range_sigma_m: f64,
+    /// Bearing noise (one standard deviation) before quantization, degrees (fls; 0.5).
+    pub bearing_sigma_deg: f64,
+    /// Centre frequency, kHz (fls; 400).
+    pub frequency_khz: f64,
+    /// Source level SL, dB re 1 uPa at 1 m (fls; 195).
+    pub source_level_db: f64,
+    /// Target strength TS of a vehicle, dB re 1 m^2 (fls; -25, a small AUV's stern aspect).
+    pub target_strength_db: f64,
+    /// Noise level NL in the receiver band, dB re 1 uPa (fls; 80: thermal noise
+    /// at 400 kHz over a 20 kHz band).
+    pub noise_level_db: f64,
+    /// Receiver directivity index DI, dB (fls; 30 for a 1 x 20 degree beam).
+    pub directivity_index_db: f64,
+    /// Detection threshold DT, dB (fls; 10).
+    pub detection_threshold_db: f64,
+    /// Standard deviation of the echo level from ping to ping, dB (fls; 5.6, a
+    /// Rayleigh-fading echo).
+    pub fluctuation_db: f64,
+    /// Absorption, dB/km; absent = Ainslie-McColm at 10 C, 35 psu, pH 8, 0 m (fls).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub absorption_db_per_km: Option<f64>,
+    /// Mean number of false detections (clutter) per ping in the fan (fls; 2).
+    pub clutter_per_ping: f64,
 }
 
 impl Default for SonarParams {
@@ -61,6 +112,21 @@ impl Default for SonarParams {
             fov_deg: 120.0,
             max_range_m: 110.0,
             min_range_m: 0.0,
+            beams: 120,
+            range_resolution_m: 0.025,
+            ping_rate_hz: 0.0,
+            sound_speed_mps: 1500.0,
+            range_sigma_m: 0.1,
+            bearing_sigma_deg: 0.5,
+            frequency_khz: 400.0,
+            source_level_db: 195.0,
+            target_strength_db: -25.0,
+            noise_level_db: 80.0,
+            directivity_index_db: 30.0,
+            detection_threshold_db: 10.0,
+            fluctuation_db: 5.6,
+            absorption_db_per_km: None,
+            clutter_per_ping: 2.0,
         }
     }
 }
@@ -74,6 +140,9 @@ pub enum SonarKind {
     Gate,
     /// True range and bearing always (no field of view): an acoustic-modem oracle.
     Ideal,
+    /// A forward-looking sonar: pings, beams, noise, detection probability,
+    /// clutter, occlusion ([`Fls`]); the follower tracks its target.
+    Fls,
 }
 
 /// A built sensor.
@@ -97,7 +166,8 @@ impl Sonar {
     pub fn new(p: &SonarParams) -> Sonar {
         match p.kind {
             SonarKind::Ideal => Sonar::Ideal,
-            SonarKind::Gate => Sonar::Gate {
+            // An fls sonar is built as an [`Fls`]; its fan gate is this one.
+            SonarKind::Gate | SonarKind::Fls => Sonar::Gate {
                 cos_half_fov: (deg_to_rad(p.fov_deg) / 2.0).cos(),
                 min_range_m: p.min_range_m,
                 max_range_m: p.max_range_m,

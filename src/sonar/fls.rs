@@ -1,0 +1,234 @@
+//! The forward-looking sonar as a sensor: one ping turns the targets near the
+//! vehicle into unlabeled detections.
+//!
+//! A ping, for the targets offered to it (every other vehicle near enough):
+//! 1. keeps those inside the fan ([`Fan::contains`]) with their true range and
+//!    bearing, sorted by range (ties by arena index);
+//! 2. occlusion: a target whose beam already holds a nearer target is not seen;
+//! 3. detection: the echo's SNR is the sonar equation's mean plus a Gaussian
+//!    fluctuation ([`SonarEquation`]); the target is detected when it clears DT;
+//! 4. the detection's range and bearing get Gaussian noise and are quantized to
+//!    their cell and beam centres; one pushed out of the fan is lost;
+//! 5. clutter: a Poisson number of false detections (mean `clutter_per_ping`),
+//!    uniform over beams and range cells, with levels DT + an exponential of
+//!    mean 3 dB (the tail of the noise above the threshold);
+//! 6. the detections are sorted by bearing then range, as a sonar image is read,
+//!    so their order says nothing of their origin.
+//!
+//! What made each detection ([`Origin`]) is kept beside them for statistics and
+//! tests only; a tracker sees [`Ping::detections`] alone.
+
+use rand_chacha::ChaCha8Rng;
+
+use crate::angle::deg_to_rad;
+
+use super::SonarParams;
+use super::equation::SonarEquation;
+use super::fan::Fan;
+use super::noise::{exponential, poisson, sensor_rng, standard_normal, uniform};
+use super::ping::{PingClock, effective_rate_hz};
+
+/// One detection: where the sonar saw an echo, and how strong it was.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Detection {
+    /// Range, m (a range-cell centre).
+    pub range_m: f64,
+    /// Bearing relative to the sonar axis, rad, clockwise positive (a beam centre).
+    pub bearing_rad: f64,
+    /// Echo-to-noise ratio, dB (at least the detection threshold).
+    pub intensity_db: f64,
+}
+
+/// What made a detection (ground truth, not for the tracker).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Origin {
+    /// A false detection.
+    Clutter,
+    /// The vehicle with this arena index.
+    Vehicle(u32),
+}
+
+/// The last ping's output.
+#[derive(Debug, Clone, Default)]
+pub struct Ping {
+    /// Detections, sorted by bearing then range.
+    pub detections: Vec<Detection>,
+    /// Origin of each detection (same order).
+    pub origins: Vec<Origin>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    id: u32,
+    range_m: f64,
+    bearing_rad: f64,
+}
+
+/// A forward-looking sonar with its own random generator and buffers.
+#[derive(Debug, Clone)]
+pub struct Fls {
+    /// Beams and cells.
+    pub fan: Fan,
+    /// The sonar equation.
+    pub equation: SonarEquation,
+    range_sigma_m: f64,
+    bearing_sigma_rad: f64,
+    clutter_per_ping: f64,
+    rate_hz: f64,
+    clock: PingClock,
+    rng: ChaCha8Rng,
+    candidates: Vec<Candidate>,
+    beam_stamp: Vec<u32>,
+    stamp: u32,
+    scratch: Vec<(Detection, Origin)>,
+    /// The last ping.
+    pub ping: Ping,
+    /// Pings sent so far.
+    pub pings: u64,
+}
+
+impl Fls {
+    /// The sonar of vehicle `vehicle`, stepping at `dt_s`, drawing from the
+    /// generator of (`seed`, `vehicle`).
+    pub fn new(p: &SonarParams, dt_s: f64, seed: u64, vehicle: usize) -> Fls {
+        let fan = Fan::new(p);
+        let rate_hz = effective_rate_hz(p.ping_rate_hz, p.max_range_m, p.sound_speed_mps, dt_s);
+        let cap = fan.beams as usize + (4.0 * p.clutter_per_ping) as usize + 16;
+        Fls {
+            fan,
+            equation: SonarEquation::new(p),
+            range_sigma_m: p.range_sigma_m,
+            bearing_sigma_rad: deg_to_rad(p.bearing_sigma_deg),
+            clutter_per_ping: p.clutter_per_ping,
+            rate_hz,
+            clock: PingClock::new(rate_hz),
+            rng: sensor_rng(seed, vehicle),
+            candidates: Vec::with_capacity(64),
+            beam_stamp: vec![0; fan.beams as usize],
+            stamp: 0,
+            scratch: Vec::with_capacity(cap),
+            ping: Ping {
+                detections: Vec::with_capacity(cap),
+                origins: Vec::with_capacity(cap),
+            },
+            pings: 0,
+        }
+    }
+
+    /// The effective ping rate, Hz ([`effective_rate_hz`]).
+    pub fn rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    /// Mean false detections per ping.
+    pub fn clutter_per_ping(&self) -> f64 {
+        self.clutter_per_ping
+    }
+
+    /// Standard deviations of a detection's range (m) and bearing (rad) about
+    /// the truth: noise and quantization, `sqrt(sigma^2 + cell^2 / 12)`.
+    pub fn measurement_sigmas(&self) -> (f64, f64) {
+        let q = |s: f64, w: f64| (s * s + w * w / 12.0).sqrt();
+        (
+            q(self.range_sigma_m, self.fan.cell_m),
+            q(self.bearing_sigma_rad, self.fan.beam_width_rad),
+        )
+    }
+
+    /// Whether a ping is sent in the step starting at `t_s` (advances the clock).
+    #[inline]
+    pub fn due(&mut self, t_s: f64) -> bool {
+        self.clock.due(t_s)
+    }
+
+    /// Starts a ping: forgets the previous targets.
+    #[inline]
+    pub fn begin(&mut self) {
+        self.candidates.clear();
+    }
+
+    /// Offers target `id` at offset (`dx`, `dy`) (north, east, m) from a sonar with
+    /// heading (cos, sin) `trig`; kept if inside the fan.
+    #[inline]
+    pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
+        if let Some(r) = self.fan.contains(dx, dy, trig) {
+            let ahead = dx * trig.0 + dy * trig.1;
+            let right = -dx * trig.1 + dy * trig.0;
+            self.candidates.push(Candidate {
+                id: id as u32,
+                range_m: r,
+                bearing_rad: right.atan2(ahead),
+            });
+        }
+    }
+
+    /// Sends the ping over the offered targets; the result is in [`Fls::ping`].
+    pub fn fire(&mut self) {
+        self.pings += 1;
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.beam_stamp.fill(0);
+            self.stamp = 1;
+        }
+        self.candidates.sort_unstable_by(|a, b| {
+            a.range_m
+                .total_cmp(&b.range_m)
+                .then_with(|| a.id.cmp(&b.id))
+        });
+        self.scratch.clear();
+        let fan = self.fan;
+        for c in &self.candidates {
+            // A bearing exactly on the starboard edge belongs to the last beam.
+            let beam = fan.beam_of(c.bearing_rad).unwrap_or(fan.beams - 1);
+            let slot = &mut self.beam_stamp[beam as usize];
+            if *slot == self.stamp {
+                continue; // occluded by a nearer target in this beam
+            }
+            *slot = self.stamp;
+            let snr = self.equation.snr_db(c.range_m)
+                + self.equation.fluctuation_db * standard_normal(&mut self.rng);
+            if snr < self.equation.threshold_db {
+                continue;
+            }
+            let r = c.range_m + self.range_sigma_m * standard_normal(&mut self.rng);
+            let b = c.bearing_rad + self.bearing_sigma_rad * standard_normal(&mut self.rng);
+            let (Some(cell), Some(beam)) = (fan.cell_of(r), fan.beam_of(b)) else {
+                continue;
+            };
+            self.scratch.push((
+                Detection {
+                    range_m: fan.cell_centre(cell),
+                    bearing_rad: fan.beam_centre(beam),
+                    intensity_db: snr,
+                },
+                Origin::Vehicle(c.id),
+            ));
+        }
+        let k = poisson(&mut self.rng, self.clutter_per_ping);
+        for _ in 0..k {
+            let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
+            let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);
+            let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
+            self.scratch.push((
+                Detection {
+                    range_m: fan.cell_centre(cell),
+                    bearing_rad: fan.beam_centre(beam),
+                    intensity_db: level,
+                },
+                Origin::Clutter,
+            ));
+        }
+        self.scratch.sort_unstable_by(|a, b| {
+            a.0.bearing_rad
+                .total_cmp(&b.0.bearing_rad)
+                .then_with(|| a.0.range_m.total_cmp(&b.0.range_m))
+                .then_with(|| a.0.intensity_db.total_cmp(&b.0.intensity_db))
+        });
+        self.ping.detections.clear();
+        self.ping.origins.clear();
+        for (d, o) in &self.scratch {
+            self.ping.detections.push(*d);
+            self.ping.origins.push(*o);
+        }
+    }
+}
