@@ -1,1 +1,63 @@
-fn main() {}
+//! Benchmarks of the forward-looking sonar and the tracker.
+//!
+//! - `sonar_ping`: one ping over a leader 10 m ahead with the default clutter,
+//!   and the tracker's association and update (elements = pings);
+//! - `thesis_sensor`: the thesis mission with the gate sensor (`thesis`) and with
+//!   the FLS and tracker (`thesis-sonar`), in vehicle-steps per second; the issue
+//!   asks for the second within a factor of two of the first.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use shoal::model::VehicleState;
+use shoal::scenario;
+use shoal::sim::NoObserver;
+use shoal::sonar::{Fls, SonarKind, SonarParams};
+use shoal::tracking::{Tracker, TrackerParams};
+
+fn ping(c: &mut Criterion) {
+    let p = SonarParams {
+        kind: SonarKind::Fls,
+        min_range_m: 1.0,
+        ..SonarParams::default()
+    };
+    let mut fls = Fls::new(&p, 0.0625, 1, 0);
+    let mut tracker = Tracker::new(&TrackerParams::default());
+    let own = VehicleState::default();
+    let (sr, sb) = fls.measurement_sigmas();
+    let period = 1.0 / fls.rate_hz();
+    let mut t = 0.0;
+    let mut g = c.benchmark_group("sonar_ping");
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("fls_ping_and_track", |b| {
+        b.iter(|| {
+            t += period;
+            // The leader 10 m ahead, moving north at 1.5 m/s with the follower.
+            tracker.predict(t);
+            fls.begin();
+            fls.offer(1, 10.0, 0.0, (1.0, 0.0));
+            fls.fire();
+            tracker.on_ping(t, &own, &fls.ping.detections, sr, sb)
+        })
+    });
+    g.finish();
+}
+
+fn thesis_sensor(c: &mut Criterion) {
+    let mut g = c.benchmark_group("thesis_sensor");
+    for name in ["thesis", "thesis-sonar"] {
+        let p = scenario::preset(name).unwrap();
+        let sc = scenario::load(p.toml, name, name, &[]).unwrap().scenario;
+        let steps = shoal::run::run_metrics_only(&sc).unwrap().steps;
+        g.throughput(Throughput::Elements(steps * sc.vehicles.len() as u64));
+        g.bench_function(name, |b| {
+            b.iter_batched(
+                || scenario::build(&sc).unwrap().world,
+                |mut world| world.run(&mut NoObserver).unwrap(),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, ping, thesis_sensor);
+criterion_main!(benches);

@@ -21,6 +21,9 @@ use super::grid::Grid;
 use super::observer::{Observer, PingView, Telemetry};
 use super::world::VehicleId;
 
+/// Up to this many vehicles, a ping tests them all rather than the grid.
+pub const SMALL_WORLD: usize = 16;
+
 /// The parts of an FLS follower.
 #[derive(Debug, Clone)]
 pub struct SonarFollower {
@@ -52,11 +55,10 @@ impl SonarFollower {
     ) -> (Command, Telemetry) {
         let own = states[me];
         let truth = Contact::between(&own, &states[self.target]);
-        let in_fov = self
-            .sonar
-            .fan
-            .contains(truth.dx_m, truth.dy_m, trig)
-            .is_some();
+        let fan = &self.sonar.fan;
+        let in_fov = truth.range_m >= fan.min_range_m
+            && truth.range_m <= fan.max_range_m
+            && truth.dx_m * trig.0 + truth.dy_m * trig.1 >= fan.cos_half_fov * truth.range_m;
         if self.tracker.predict(t_s) {
             self.search.start_lost(t_s);
         }
@@ -64,12 +66,19 @@ impl SonarFollower {
         if ping {
             self.sonar.begin();
             let sonar = &mut self.sonar;
-            grid.for_each_near(own.x_m, own.y_m, |j| {
+            let offer = |j: usize| {
                 if j != me {
                     let s = &states[j];
                     sonar.offer(j, s.x_m - own.x_m, s.y_m - own.y_m, trig);
                 }
-            });
+            };
+            // A few vehicles are cheaper to test directly than through the grid;
+            // the sonar sorts what it is offered, so the result is the same.
+            if states.len() <= SMALL_WORLD {
+                (0..states.len()).for_each(offer);
+            } else {
+                grid.for_each_near(own.x_m, own.y_m, offer);
+            }
             self.sonar.fire();
             let (sr, sb) = self.sonar.measurement_sigmas();
             let dets = &self.sonar.ping.detections;

@@ -331,7 +331,7 @@ impl World {
                 }
                 Pilot::SonarFollow(f) => {
                     let ping = f.sonar.due(t_s);
-                    if ping && !grid_fresh {
+                    if ping && !grid_fresh && self.states.len() > super::sonar_pilot::SMALL_WORLD {
                         self.grid.rebuild(&self.states);
                         grid_fresh = true;
                     }

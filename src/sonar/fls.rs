@@ -25,7 +25,7 @@ use crate::angle::deg_to_rad;
 use super::SonarParams;
 use super::equation::SonarEquation;
 use super::fan::Fan;
-use super::noise::{exponential, poisson, sensor_rng, standard_normal, uniform};
+use super::noise::{Normals, exponential, poisson_below, sensor_rng, uniform};
 use super::ping::{PingClock, effective_rate_hz};
 
 /// One detection: where the sonar saw an echo, and how strong it was.
@@ -74,9 +74,11 @@ pub struct Fls {
     range_sigma_m: f64,
     bearing_sigma_rad: f64,
     clutter_per_ping: f64,
+    exp_neg_clutter: f64,
     rate_hz: f64,
     clock: PingClock,
     rng: ChaCha8Rng,
+    normals: Normals,
     candidates: Vec<Candidate>,
     beam_stamp: Vec<u32>,
     stamp: u32,
@@ -100,9 +102,11 @@ impl Fls {
             range_sigma_m: p.range_sigma_m,
             bearing_sigma_rad: deg_to_rad(p.bearing_sigma_deg),
             clutter_per_ping: p.clutter_per_ping,
+            exp_neg_clutter: (-p.clutter_per_ping).exp(),
             rate_hz,
             clock: PingClock::new(rate_hz),
             rng: sensor_rng(seed, vehicle),
+            normals: Normals::default(),
             candidates: Vec::with_capacity(64),
             beam_stamp: vec![0; fan.beams as usize],
             stamp: 0,
@@ -186,12 +190,12 @@ impl Fls {
             }
             *slot = self.stamp;
             let snr = self.equation.snr_db(c.range_m)
-                + self.equation.fluctuation_db * standard_normal(&mut self.rng);
+                + self.equation.fluctuation_db * self.normals.draw(&mut self.rng);
             if snr < self.equation.threshold_db {
                 continue;
             }
-            let r = c.range_m + self.range_sigma_m * standard_normal(&mut self.rng);
-            let b = c.bearing_rad + self.bearing_sigma_rad * standard_normal(&mut self.rng);
+            let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
+            let b = c.bearing_rad + self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
             let (Some(cell), Some(beam)) = (fan.cell_of(r), fan.beam_of(b)) else {
                 continue;
             };
@@ -204,7 +208,11 @@ impl Fls {
                 Origin::Vehicle(c.id),
             ));
         }
-        let k = poisson(&mut self.rng, self.clutter_per_ping);
+        let k = if self.clutter_per_ping > 0.0 {
+            poisson_below(&mut self.rng, self.exp_neg_clutter)
+        } else {
+            0
+        };
         for _ in 0..k {
             let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
             let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);

@@ -31,13 +31,45 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// Standard normal draws by Marsaglia's polar method (no trigonometry), using
+/// both values of each pair.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Normals {
+    spare: Option<f64>,
+}
+
+impl Normals {
+    /// The next standard normal draw.
+    #[inline]
+    pub fn draw(&mut self, rng: &mut ChaCha8Rng) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        loop {
+            let u = 2.0 * uniform(rng) - 1.0;
+            let v = 2.0 * uniform(rng) - 1.0;
+            let s = u * u + v * v;
+            if s > 0.0 && s < 1.0 {
+                let f = (-2.0 * s.ln() / s).sqrt();
+                self.spare = Some(v * f);
+                return u * f;
+            }
+        }
+    }
+}
+
 /// Poisson draw with mean `lambda` by Knuth's multiplication method (exact;
 /// O(lambda) uniforms, meant for the few false detections per ping).
 pub fn poisson(rng: &mut ChaCha8Rng, lambda: f64) -> u32 {
     if lambda <= 0.0 {
         return 0;
     }
-    let l = (-lambda).exp();
+    poisson_below(rng, (-lambda).exp())
+}
+
+/// [`poisson`] given `exp(-lambda)`.
+#[inline]
+pub fn poisson_below(rng: &mut ChaCha8Rng, l: f64) -> u32 {
     let mut k = 0u32;
     let mut p = uniform(rng);
     while p > l {
@@ -73,6 +105,25 @@ mod tests {
         assert!((s / n).abs() < 0.01);
         assert!((s2 / n - 1.0).abs() < 0.015);
         assert!((s4 / n - 3.0).abs() < 0.06);
+    }
+
+    #[test]
+    fn paired_normals_are_independent_standard() {
+        let mut rng = sensor_rng(11, 2);
+        let mut g = Normals::default();
+        let n = 100_000;
+        let (mut s, mut s2, mut sxy) = (0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let (a, b) = (g.draw(&mut rng), g.draw(&mut rng));
+            s += a + b;
+            s2 += a * a + b * b;
+            sxy += a * b;
+        }
+        let m = 2.0 * n as f64;
+        assert!((s / m).abs() < 0.01);
+        assert!((s2 / m - 1.0).abs() < 0.015);
+        // The two values of a pair are uncorrelated: standard error 1/sqrt(n).
+        assert!((sxy / n as f64).abs() < 0.015);
     }
 
     #[test]

@@ -31,11 +31,12 @@ impl WorldFix {
     /// with standard deviations `sr` (m) and `sb` (rad).
     pub fn from_polar(x: f64, y: f64, psi: f64, r: f64, b: f64, sr: f64, sb: f64) -> WorldFix {
         let (s, c) = (psi + b).sin_cos();
-        let j = Matrix2::new(c, -r * s, s, r * c);
-        let d = Matrix2::new(sr * sr, 0.0, 0.0, sb * sb);
+        // J diag(sr^2, sb^2) J' with J = [c, -r s; s, r c], written out.
+        let (a, t) = (sr * sr, r * r * sb * sb);
+        let off = c * s * (a - t);
         WorldFix {
             z: Vector2::new(x + r * c, y + r * s),
-            r: j * d * j.transpose(),
+            r: Matrix2::new(c * c * a + s * s * t, off, off, s * s * a + c * c * t),
         }
     }
 }
@@ -86,17 +87,25 @@ impl CvKalman {
         if t == 0.0 {
             return;
         }
-        let mut f = Matrix4::identity();
-        f[(0, 2)] = t;
-        f[(1, 3)] = t;
+        // F P F' by its structure: rows 0-1 gain t rows 2-3, then columns likewise.
+        let p = &mut self.p;
+        for i in 0..2 {
+            for j in 0..4 {
+                p[(i, j)] += t * p[(i + 2, j)];
+            }
+        }
+        for j in 0..2 {
+            for i in 0..4 {
+                p[(i, j)] += t * p[(i, j + 2)];
+            }
+        }
         let (a, b, c) = (self.q * t * t * t / 3.0, self.q * t * t / 2.0, self.q * t);
-        let qm = Matrix4::new(
-            a, 0.0, b, 0.0, //
-            0.0, a, 0.0, b, //
-            b, 0.0, c, 0.0, //
-            0.0, b, 0.0, c,
-        );
-        self.p = f * self.p * f.transpose() + qm;
+        for k in 0..2 {
+            p[(k, k)] += a;
+            p[(k, k + 2)] += b;
+            p[(k + 2, k)] += b;
+            p[(k + 2, k + 2)] += c;
+        }
         self.t_cov_s = self.t_s;
     }
 
@@ -109,22 +118,18 @@ impl CvKalman {
         ((nu.transpose() * si * nu)[0], si)
     }
 
-    /// The Kalman update with a fix (covariance must be current). Joseph form
-    /// keeps P symmetric and positive.
+    /// The Kalman update with a fix (covariance must be current):
+    /// `K = P H' S^-1`, `x += K nu`, `P -= K H P`, then symmetrised.
     pub fn update(&mut self, fix: &WorldFix) {
         let (_, si) = self.distance2(fix);
         let nu = fix.z - self.x.fixed_rows::<2>(0).into_owned();
         let pht = self.p.fixed_view::<4, 2>(0, 0).into_owned();
         let k = pht * si;
         self.x += k * nu;
-        let mut ikh = Matrix4::identity();
-        ikh.fixed_view_mut::<4, 2>(0, 0).copy_from(&(-k));
-        for i in 0..2 {
-            ikh[(i, i)] += 1.0;
-        }
-        let mut krk = k * fix.r * k.transpose();
-        krk = (krk + krk.transpose()) * 0.5;
-        self.p = ikh * self.p * ikh.transpose() + krk;
+        let hp = self.p.fixed_view::<2, 4>(0, 0).into_owned();
+        self.p -= k * hp;
+        let pt = self.p.transpose();
+        self.p = (self.p + pt) * 0.5;
     }
 }
 

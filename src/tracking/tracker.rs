@@ -195,8 +195,19 @@ impl Tracker {
             return Some(i);
         };
         f.predict_covariance();
+        // Pre-gate without trigonometry: the world distance of a detection from
+        // the prediction is at least the difference of their ranges, and
+        // d^2 >= distance^2 / trace(S), so a detection with
+        // (r - r_pred)^2 > gate trace(S) cannot pass the gate.
+        let (px, py) = (f.x[0] - own.x_m, f.x[1] - own.y_m);
+        let r_pred = (px * px + py * py).sqrt();
+        let p_tr = f.p[(0, 0)] + f.p[(1, 1)] + sr * sr;
         let mut best: Option<(usize, f64, WorldFix)> = None;
         for (i, d) in detections.iter().enumerate() {
+            let dr = d.range_m - r_pred;
+            if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
+                continue;
+            }
             let w = fix(d);
             let (d2, _) = f.distance2(&w);
             if d2 <= self.p.gate_chi2 && best.is_none_or(|b| d2 < b.1) {
