@@ -1,0 +1,143 @@
+//! The follower flying on its FLS and tracker alone: the thesis mission with
+//! `thesis-sonar` against the ideal-sensor run, `lost-contact` finding its
+//! leader, a lost-and-found track, and reproducibility from the seed.
+
+use shoal::output::{write_detections_csv, write_trace_csv};
+use shoal::run::{RunOutput, run};
+use shoal::scenario::{self, Override};
+use shoal::tracking::ContactState;
+
+fn run_preset(name: &str, sets: &[&str]) -> RunOutput {
+    let p = scenario::preset(name).unwrap();
+    let o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    let sc = scenario::load(p.toml, name, name, &o).unwrap().scenario;
+    run(&sc, Some(1)).unwrap()
+}
+
+#[test]
+fn thesis_sonar_converges_and_keeps_the_commanded_range() {
+    let ideal = run_preset("thesis", &[]);
+    let sonar = run_preset("thesis-sonar", &[]);
+    let (fi, fs) = (&ideal.summary.followers[0], &sonar.summary.followers[0]);
+    let (ai, as_) = (
+        fi.after_convergence.as_ref().unwrap(),
+        fs.after_convergence.as_ref().unwrap(),
+    );
+    eprintln!(
+        "ideal: converged {:?} s, RMS {:.4} m; thesis-sonar: converged {:?} s, RMS {:.4} m, range {:.3}-{:.3} m",
+        fi.time_to_converge_s,
+        ai.range_rms_error_m,
+        fs.time_to_converge_s,
+        as_.range_rms_error_m,
+        as_.range_min_m,
+        as_.range_max_m
+    );
+    // Converges within a few seconds of the ideal run and keeps 10 m within 1 m.
+    assert!((fs.time_to_converge_s.unwrap() - fi.time_to_converge_s.unwrap()).abs() < 5.0);
+    assert!(as_.range_rms_error_m < 0.2, "{}", as_.range_rms_error_m);
+    assert!(as_.range_min_m > 9.0 && as_.range_max_m < 11.0);
+    assert!(as_.range_rms_error_m < 3.0 * ai.range_rms_error_m);
+    let so = fs.sonar.as_ref().unwrap();
+    assert!(so.track_losses.is_empty());
+    assert_eq!(so.false_associations, 0);
+    assert!(so.first_track_at_s.unwrap() < 1.0);
+    assert!(so.range_est_rms_error_m.unwrap() < so.range_meas_rms_error_m.unwrap());
+    // The trace's measured and estimated columns are there on the follower's rows.
+    let f_rows: Vec<_> = sonar.trace.rows.iter().filter(|r| r.vehicle == 1).collect();
+    let with_meas = f_rows
+        .iter()
+        .filter(|r| r.telemetry.range_meas_m.is_finite())
+        .count();
+    let associated = sonar
+        .trace
+        .detections
+        .iter()
+        .filter(|d| d.associated)
+        .count();
+    assert_eq!(with_meas, associated);
+    assert!(associated as f64 > 0.99 * so.target_detections as f64);
+    assert!(
+        f_rows[100..]
+            .iter()
+            .all(|r| r.telemetry.contact == ContactState::Tracking
+                || r.telemetry.contact == ContactState::Coasting)
+    );
+}
+
+#[test]
+fn lost_contact_finds_the_leader_then_holds_formation() {
+    let out = run_preset("lost-contact", &[]);
+    let f = &out.summary.followers[0];
+    let so = f.sonar.as_ref().unwrap();
+    let rows: Vec<_> = out.trace.rows.iter().filter(|r| r.vehicle == 1).collect();
+    // At the start the leader is behind, out of view, and the follower searches.
+    assert!(!rows[0].telemetry.target_in_fov);
+    assert_ne!(rows[1].telemetry.contact, ContactState::Tracking);
+    let found = so.first_track_at_s.expect("acquires the leader");
+    eprintln!(
+        "lost-contact: first track at {found} s, converged at {:?}",
+        f.time_to_converge_s
+    );
+    assert!(found > 1.0 && found < 60.0);
+    let conv = f.time_to_converge_s.unwrap();
+    assert!(conv > found);
+    let a = f.after_convergence.as_ref().unwrap();
+    assert!(a.range_rms_error_m < 0.3 && a.range_max_m < 12.0, "{a:?}");
+    // Never far (the leader flies away at 1.5 m/s while the follower turns
+    // around: at most about 41 m), never NaN.
+    for r in &rows {
+        assert!(r.state.is_finite() && r.telemetry.range_m < 60.0);
+    }
+}
+
+#[test]
+fn a_lost_track_is_coasted_searched_for_and_reacquired() {
+    // A 30 degree fan loses the leader in the mission's turns.
+    let out = run_preset("thesis-sonar", &["vehicles.follower.sonar.fov_deg=30"]);
+    let so = out.summary.followers[0].sonar.as_ref().unwrap();
+    assert!(!so.track_losses.is_empty());
+    let states: Vec<ContactState> = out
+        .trace
+        .rows
+        .iter()
+        .filter(|r| r.vehicle == 1)
+        .map(|r| r.telemetry.contact)
+        .collect();
+    for l in &so.track_losses {
+        let back = l.reacquired_at_s.expect("reacquired");
+        assert!(back > l.lost_at_s);
+    }
+    // Coasting precedes every loss; lost precedes searching.
+    for w in states.windows(2) {
+        if w[0].has_target() && !w[1].has_target() {
+            assert_eq!(w[0], ContactState::Coasting);
+        }
+        if w[1] == ContactState::Searching && w[0] != ContactState::Searching {
+            assert!(matches!(w[0], ContactState::Lost | ContactState::Tentative));
+        }
+    }
+    assert!(states.contains(&ContactState::Lost));
+    for r in &out.trace.rows {
+        assert!(r.state.is_finite());
+    }
+}
+
+#[test]
+fn same_seed_same_bits_other_seed_other_noise() {
+    let csv = |o: &RunOutput| {
+        (
+            write_trace_csv(&o.trace.rows, &o.summary.vehicles),
+            write_detections_csv(&o.trace.detections, &o.summary.vehicles),
+        )
+    };
+    let short = "simulation.duration_s=60";
+    let a = csv(&run_preset("thesis-sonar", &[short]));
+    let b = csv(&run_preset("thesis-sonar", &[short]));
+    assert_eq!(a, b);
+    let c = csv(&run_preset(
+        "thesis-sonar",
+        &[short, "simulation.seed=2006"],
+    ));
+    assert_ne!(a.1, c.1);
+    assert_ne!(a.0, c.0);
+}
