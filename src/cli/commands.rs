@@ -113,6 +113,17 @@ pub fn run(
         let input = plot_input(sc, &result);
         plotted = plots::write_all(&dir.path(""), &input)
             .map_err(|e| failed(format!("plotting: {e}")))?;
+        let inputs = sonar_plot_inputs(sc, &result);
+        if !inputs.is_empty() {
+            let more = output::sonar_plots::write_sonar(
+                &dir.path(""),
+                &result.trace.rows,
+                &result.trace.detections,
+                &inputs,
+            )
+            .map_err(|e| failed(format!("plotting: {e}")))?;
+            plotted.extend(more);
+        }
     }
     let out = dir.commit().map_err(io)?;
     print_summary(&result.summary, &out, &plotted);
@@ -142,6 +153,32 @@ fn plot_input<'a>(sc: &'a scenario::Scenario, r: &'a run::RunOutput) -> plots::P
         current: (sc.current.north, sc.current.east),
         summary: &r.summary,
     }
+}
+
+fn sonar_plot_inputs<'a>(
+    sc: &'a scenario::Scenario,
+    r: &'a run::RunOutput,
+) -> Vec<output::sonar_plots::SonarPlotInput<'a>> {
+    let names = &r.summary.vehicles;
+    let fan_time_s = sc.output.fan_time_s.unwrap_or(r.summary.end_time_s / 2.0);
+    sc.vehicles
+        .iter()
+        .enumerate()
+        .filter_map(|(i, (name, v))| {
+            let s = v.sonar.as_ref()?;
+            let f = v.follow.as_ref()?;
+            (s.kind == shoal::sonar::SonarKind::Fls).then(|| output::sonar_plots::SonarPlotInput {
+                title: sc.name(),
+                name: name.as_str(),
+                vehicle: i as u32,
+                target: names.iter().position(|n| *n == f.target).unwrap_or(0) as u32,
+                fov_rad: shoal::angle::deg_to_rad(s.fov_deg),
+                min_range_m: s.min_range_m,
+                max_range_m: s.max_range_m,
+                fan_time_s,
+            })
+        })
+        .collect()
 }
 
 fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {

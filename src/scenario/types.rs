@@ -101,6 +101,9 @@ pub struct OutputSpec {
     pub record_every: u64,
     /// Write PNG and SVG plots.
     pub plots: bool,
+    /// Time of the `sonar_fan` plot, s (the ping nearest it); absent = mid-run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fan_time_s: Option<f64>,
 }
 
 impl Default for OutputSpec {
@@ -108,6 +111,7 @@ impl Default for OutputSpec {
         OutputSpec {
             record_every: 1,
             plots: true,
+            fan_time_s: None,
         }
     }
 }
@@ -213,6 +217,9 @@ impl Scenario {
         finite("current.north", self.current.north)?;
         finite("current.east", self.current.east)?;
         non_negative("metrics.converge_tol_m", self.metrics.converge_tol_m)?;
+        if let Some(t) = self.output.fan_time_s {
+            non_negative("output.fan_time_s", t)?;
+        }
         if self.output.record_every == 0 {
             return Err(Invalid::new("output.record_every", "must be at least 1"));
         }

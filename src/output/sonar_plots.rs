@@ -1,0 +1,362 @@
+//! Plots of an FLS follower: measured and estimated against true range and
+//! bearing (`sonar_range_bearing`), and the sonar fan with one ping's
+//! detections (`sonar_fan`).
+
+use std::error::Error;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::angle::{rad_to_deg, ssa};
+use crate::run::{DetectionRow, TraceRow};
+
+type PlotResult = Result<(), Box<dyn Error>>;
+
+/// One FLS follower to plot.
+#[derive(Debug, Clone)]
+pub struct SonarPlotInput<'a> {
+    /// Scenario name for titles.
+    pub title: &'a str,
+    /// Follower name.
+    pub name: &'a str,
+    /// Arena index of the follower.
+    pub vehicle: u32,
+    /// Arena index of its target.
+    pub target: u32,
+    /// Full field of view, rad.
+    pub fov_rad: f64,
+    /// Minimum range, m.
+    pub min_range_m: f64,
+    /// Maximum range, m.
+    pub max_range_m: f64,
+    /// Time of the fan plot, s (the ping nearest it is drawn).
+    pub fan_time_s: f64,
+}
+
+const TRUE: RGBColor = RGBColor(20, 20, 20);
+const EST: RGBColor = RGBColor(30, 80, 200);
+const MEAS: RGBColor = RGBColor(220, 110, 0);
+
+/// Writes `sonar_range_bearing` (and `_<name>` suffixes for further followers)
+/// and `sonar_fan` as PNG and SVG; returns the names written.
+pub fn write_sonar(
+    dir: &Path,
+    rows: &[TraceRow],
+    detections: &[DetectionRow],
+    inputs: &[SonarPlotInput<'_>],
+) -> Result<Vec<String>, Box<dyn Error>> {
+    super::plots::register_font();
+    let mut written = Vec::new();
+    for (k, p) in inputs.iter().enumerate() {
+        let suffix = if k == 0 {
+            String::new()
+        } else {
+            format!("_{}", p.name)
+        };
+        let mine: Vec<&TraceRow> = rows.iter().filter(|r| r.vehicle == p.vehicle).collect();
+        let name = format!("sonar_range_bearing{suffix}");
+        draw(
+            dir,
+            &name,
+            (1100, 800),
+            &|r| range_bearing(r, p, &mine),
+            &|r| range_bearing(r, p, &mine),
+        )?;
+        written.push(name);
+        let name = format!("sonar_fan{suffix}");
+        // Equal metres per pixel on both axes.
+        let half = p.fov_rad / 2.0;
+        let aspect = 2.0 * half.sin().max(0.3) * 1.08 / (1.05 + 0.05);
+        let size = ((700.0 * aspect) as u32 + 80, 760);
+        draw(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
+            fan(r, p, rows, detections)
+        })?;
+        written.push(name);
+    }
+    Ok(written)
+}
+
+fn draw(
+    dir: &Path,
+    name: &str,
+    size: (u32, u32),
+    f: &dyn Fn(DrawingArea<BitMapBackend, Shift>) -> PlotResult,
+    g: &dyn Fn(DrawingArea<SVGBackend, Shift>) -> PlotResult,
+) -> PlotResult {
+    let png = dir.join(format!("{name}.png"));
+    let svg = dir.join(format!("{name}.svg"));
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        f(root.clone())?;
+        root.present()?;
+    }
+    let root = SVGBackend::new(&svg, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    g(root.clone())?;
+    root.present()?;
+    Ok(())
+}
+
+fn range_bearing<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &SonarPlotInput<'_>,
+    rows: &[&TraceRow],
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let (top, bottom) = root.split_vertically(400);
+    let t1 = rows.last().map_or(1.0, |r| r.t_s.max(1.0));
+    let rmax = rows
+        .iter()
+        .flat_map(|r| [r.telemetry.range_m, r.telemetry.range_est_m])
+        .filter(|v| v.is_finite())
+        .fold(1.0f64, f64::max)
+        .min(p.max_range_m * 1.5);
+    type Pick = fn(&TraceRow) -> (f64, f64, f64);
+    let panels: [(DrawingArea<DB, Shift>, &str, (f64, f64), Pick); 2] = [
+        (top, "range (m)", (0.0, rmax * 1.05), |r| {
+            let t = &r.telemetry;
+            (t.range_m, t.range_est_m, t.range_meas_m)
+        }),
+        (bottom, "bearing (deg)", (-70.0, 70.0), |r| {
+            let t = &r.telemetry;
+            let d = |b: f64| rad_to_deg(ssa(b));
+            (
+                d(t.bearing_rad),
+                d(t.bearing_est_rad),
+                d(t.bearing_meas_rad),
+            )
+        }),
+    ];
+    let half = rad_to_deg(p.fov_rad / 2.0);
+    for (i, (area, label, (y0, y1), pick)) in panels.into_iter().enumerate() {
+        let (y0, y1) = if i == 1 {
+            (y0.min(-half - 5.0), y1.max(half + 5.0))
+        } else {
+            (y0, y1)
+        };
+        let caption = if i == 0 {
+            format!(
+                "{}: {} sonar, measured and estimated against true",
+                p.title, p.name
+            )
+        } else {
+            String::new()
+        };
+        let mut chart = ChartBuilder::on(&area)
+            .caption(caption, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc(label)
+            .label_style(("sans-serif", 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        let pts = |k: usize| {
+            rows.iter()
+                .map(move |r| {
+                    let v = pick(r);
+                    (r.t_s, [v.0, v.1, v.2][k])
+                })
+                .filter(|(_, v)| v.is_finite())
+        };
+        chart
+            .draw_series(pts(2).map(|(t, v)| Circle::new((t, v), 1, MEAS.filled())))?
+            .label("measured (associated detection)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, MEAS.filled()));
+        // Lines broken where the estimate is absent.
+        let mut seg: Vec<(f64, f64)> = Vec::new();
+        let mut segs = Vec::new();
+        for r in rows {
+            let v = pick(r).1;
+            if v.is_finite() {
+                seg.push((r.t_s, v));
+            } else if !seg.is_empty() {
+                segs.push(std::mem::take(&mut seg));
+            }
+        }
+        segs.push(seg);
+        for (j, s) in segs.into_iter().enumerate() {
+            let series = chart.draw_series(LineSeries::new(s, EST.stroke_width(2)))?;
+            if j == 0 {
+                series.label("estimate (tracker)").legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], EST.stroke_width(2))
+                });
+            }
+        }
+        chart
+            .draw_series(LineSeries::new(pts(0), TRUE.stroke_width(1)))?
+            .label("true")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], TRUE.stroke_width(1)));
+        if i == 1 {
+            for b in [-half, half] {
+                chart.draw_series(DashedLineSeries::new(
+                    vec![(0.0, b), (t1, b)],
+                    6,
+                    4,
+                    RGBColor(150, 150, 150).stroke_width(1),
+                ))?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(if i == 0 {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::LowerRight
+            })
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// The fan in the sonar's frame: starboard to the right, ahead up.
+fn fan<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    p: &SonarPlotInput<'_>,
+    rows: &[TraceRow],
+    detections: &[DetectionRow],
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let mine: Vec<&DetectionRow> = detections
+        .iter()
+        .filter(|d| d.vehicle == p.vehicle)
+        .collect();
+    // The ping nearest the chosen time.
+    let t_ping = mine
+        .iter()
+        .map(|d| d.t_s)
+        .min_by(|a, b| {
+            (a - p.fan_time_s)
+                .abs()
+                .total_cmp(&(b - p.fan_time_s).abs())
+        })
+        .unwrap_or(p.fan_time_s);
+    let ping: Vec<&&DetectionRow> = mine.iter().filter(|d| d.t_s == t_ping).collect();
+    let at = |v: u32| {
+        rows.iter()
+            .filter(|r| r.vehicle == v)
+            .min_by(|a, b| (a.t_s - t_ping).abs().total_cmp(&(b.t_s - t_ping).abs()))
+    };
+    let r = p.max_range_m;
+    let half = p.fov_rad / 2.0;
+    let xr = r * half.sin().max(0.3) * 1.08;
+    // The target in the sonar frame (ahead, starboard), shown even outside the fan.
+    let target = match (at(p.vehicle), at(p.target)) {
+        (Some(me), Some(tg)) => {
+            let (dx, dy) = (tg.state.x_m - me.state.x_m, tg.state.y_m - me.state.y_m);
+            let (s, c) = me.state.psi_rad.sin_cos();
+            Some((me, dx * c + dy * s, -dx * s + dy * c))
+        }
+        _ => None,
+    };
+    let mut y0 = if half > std::f64::consts::FRAC_PI_2 {
+        r * half.cos()
+    } else {
+        0.0
+    };
+    if let Some((_, ahead, _)) = target {
+        y0 = y0.min(ahead.max(-r) - 5.0);
+    }
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "{}: {} sonar fan at t = {t_ping:.2} s ({} detections)",
+                p.title,
+                p.name,
+                ping.len()
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(-xr..xr, (y0 - 5.0)..(r * 1.05))?;
+    chart
+        .configure_mesh()
+        .x_desc("starboard (m)")
+        .y_desc("ahead (m)")
+        .label_style(("sans-serif", 13))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()?;
+    let polar = |rr: f64, b: f64| (rr * b.sin(), rr * b.cos());
+    const GREY: RGBColor = RGBColor(170, 170, 170);
+    let grey = GREY;
+    // Outline: edges and arcs every 20 m.
+    let n = 90;
+    let arc = |rr: f64| (0..=n).map(move |k| polar(rr, -half + 2.0 * half * k as f64 / n as f64));
+    chart.draw_series(LineSeries::new(arc(r), BLACK.stroke_width(1)))?;
+    let mut rr = 20.0;
+    while rr < r {
+        chart.draw_series(LineSeries::new(arc(rr), grey.stroke_width(1)))?;
+        rr += 20.0;
+    }
+    for b in [-half, half] {
+        chart.draw_series(LineSeries::new(
+            vec![polar(p.min_range_m, b), polar(r, b)],
+            BLACK.stroke_width(1),
+        ))?;
+    }
+    // Detections.
+    chart
+        .draw_series(ping.iter().filter(|d| !d.associated).map(|d| {
+            Cross::new(
+                polar(d.detection.range_m, d.detection.bearing_rad),
+                4,
+                grey.stroke_width(2),
+            )
+        }))?
+        .label("detection, not used")
+        .legend(|(x, y)| Cross::new((x + 10, y), 4, GREY.stroke_width(2)));
+    chart
+        .draw_series(ping.iter().filter(|d| d.associated).map(|d| {
+            Circle::new(
+                polar(d.detection.range_m, d.detection.bearing_rad),
+                5,
+                MEAS.filled(),
+            )
+        }))?
+        .label("detection associated with the target")
+        .legend(|(x, y)| Circle::new((x + 10, y), 4, MEAS.filled()));
+    if let Some((me, ahead, right)) = target {
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (right, ahead),
+                7,
+                RED.stroke_width(2),
+            )))?
+            .label("target, true position")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, RED.stroke_width(2)));
+        let t = &me.telemetry;
+        if t.range_est_m.is_finite() {
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new(
+                    polar(t.range_est_m, t.bearing_est_rad),
+                    6,
+                    EST.filled(),
+                )))?
+                .label(format!("estimate ({})", t.contact.as_str()))
+                .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, EST.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()?;
+    Ok(())
+}
