@@ -151,6 +151,24 @@ mod tests {
     }
 
     #[test]
+    fn a_750_khz_130_degree_device() {
+        // docs/sonar.md: SL 210, 750 kHz; alpha ~238 dB/km; Pd 0.76 at 90 m.
+        let p = SonarParams {
+            fov_deg: 130.0,
+            beams: 512,
+            max_range_m: 120.0,
+            frequency_khz: 750.0,
+            source_level_db: 210.0,
+            ..SonarParams::default()
+        };
+        let e = SonarEquation::new(&p);
+        assert!((e.alpha_db_per_m * 1000.0 - 238.4).abs() < 0.5);
+        assert!((e.detection_probability(90.0) - 0.758).abs() < 0.005);
+        assert!(e.detection_probability(60.0) > 0.9999);
+        assert!(e.detection_probability(120.0) < 0.01);
+    }
+
+    #[test]
     fn normal_cdf_values() {
         for (x, p) in [
             (0.0, 0.5),
