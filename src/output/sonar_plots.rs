@@ -116,7 +116,8 @@ where
         .fold(1.0f64, f64::max)
         .min(p.max_range_m * 1.5);
     type Pick = fn(&TraceRow) -> (f64, f64, f64);
-    let panels: [(DrawingArea<DB, Shift>, &str, (f64, f64), Pick); 2] = [
+    type Panel<'a, DB> = (DrawingArea<DB, Shift>, &'a str, (f64, f64), Pick);
+    let panels: [Panel<'_, DB>; 2] = [
         (top, "range (m)", (0.0, rmax * 1.05), |r| {
             let t = &r.telemetry;
             (t.range_m, t.range_est_m, t.range_meas_m)
