@@ -141,3 +141,42 @@ fn same_seed_same_bits_other_seed_other_noise() {
     assert_ne!(a.1, c.1);
     assert_ne!(a.0, c.0);
 }
+
+#[test]
+fn a_column_of_twenty_sees_each_other_through_the_grid() {
+    // A leader and 19 fls followers in a column, each following the one ahead:
+    // more vehicles than the direct-test threshold, so pings go through the
+    // grid; every other vehicle is a target, nearer ones occlude farther ones.
+    let mut toml = String::from(
+        "name = \"column\"\n[simulation]\nduration_s = 120.0\nseed = 3\n\
+         [output]\nplots = false\n\
+         [vehicles.v0]\nstart = { x_m = 0.0, y_m = 0.0 }\n\
+         [vehicles.v0.mission]\nspeed_mps = 1.543\nwaypoints = [[400.0, 0.0]]\n",
+    );
+    for i in 1..20 {
+        toml.push_str(&format!(
+            "[vehicles.v{i}]\nstart = {{ x_m = {}, y_m = {} }}\n\
+             [vehicles.v{i}.follow]\ntarget = \"v{}\"\nspeed_heading = \"own\"\nrudder_limit_deg = 9.0\n\
+             [vehicles.v{i}.sonar]\nkind = \"fls\"\nmin_range_m = 1.0\n",
+            -10.0 * i as f64,
+            if i % 2 == 0 { 1.0 } else { -1.0 },
+            i - 1
+        ));
+    }
+    let sc = scenario::load(&toml, "column", "column", &[])
+        .unwrap()
+        .scenario;
+    let out = run(&sc, Some(1)).unwrap();
+    let mut others = 0;
+    for f in &out.summary.followers {
+        let so = f.sonar.as_ref().unwrap();
+        others += so.other_vehicle_detections;
+        assert!(so.first_track_at_s.unwrap() < 2.0, "{}", f.name);
+        let a = f.after_convergence.as_ref().expect("converges");
+        assert!(a.range_rms_error_m < 0.5, "{}: {a:?}", f.name);
+    }
+    assert!(others > 0);
+    for r in &out.trace.rows {
+        assert!(r.state.is_finite());
+    }
+}

@@ -72,7 +72,8 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 Pilot::SonarFollow(Box::new(SonarFollower {
                     target,
                     sonar,
-                    tracker: Tracker::new(&v.tracker.unwrap_or_default()),
+                    tracker: Tracker::new(&v.tracker.unwrap_or_default())
+                        .with_slot(law.range_cmd_m(), law.bearing_cmd_rad()),
                     search: Search::new(&v.search.unwrap_or_default()),
                     law,
                 }))

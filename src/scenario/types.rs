@@ -447,6 +447,7 @@ fn validate_fls(
     positive(&k("tracker.init_speed_sigma_mps"), t.init_speed_sigma_mps)?;
     positive(&k("tracker.gate_chi2"), t.gate_chi2)?;
     positive(&k("tracker.coast_s"), t.coast_s)?;
+    non_negative(&k("tracker.init_window_db"), t.init_window_db)?;
     if t.confirm_hits == 0 || t.confirm_pings > 32 || t.confirm_hits > t.confirm_pings {
         return Err(Invalid::new(
             k("tracker.confirm_hits"),

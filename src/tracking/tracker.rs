@@ -1,7 +1,12 @@
 //! One track on the follower's target.
 //!
-//! - Start: with no track, a ping's strongest detection starts a tentative track
-//!   at rest (velocity standard deviation `init_speed_sigma_mps`).
+//! - Start: with no track, a tentative track starts at rest (velocity standard
+//!   deviation `init_speed_sigma_mps`) on one of the ping's strong detections:
+//!   among those within `init_window_db` of the strongest, the one nearest the
+//!   follower's commanded slot (its commanded range and bearing). Clutter is
+//!   weak beside a vehicle's echo, and of several vehicles in view the one where
+//!   the leader should be is chosen (in a column, the next vehicle ahead, not
+//!   the one behind it).
 //! - Gating and association: at each ping the detection with the smallest
 //!   Mahalanobis distance `d^2` inside the gate (`gate_chi2`, chi-square with 2
 //!   degrees of freedom; 13.8 keeps 99.9% of true detections) updates the track;
@@ -37,6 +42,9 @@ pub struct TrackerParams {
     pub confirm_pings: u32,
     /// A confirmed track with no association for this long is lost, s (5).
     pub coast_s: f64,
+    /// A new track starts on a detection at most this much weaker than the
+    /// ping's strongest, dB (20).
+    pub init_window_db: f64,
 }
 
 impl Default for TrackerParams {
@@ -48,6 +56,7 @@ impl Default for TrackerParams {
             confirm_hits: 3,
             confirm_pings: 4,
             coast_s: 5.0,
+            init_window_db: 20.0,
         }
     }
 }
@@ -113,6 +122,7 @@ pub struct Tracker {
     last_update_s: f64,
     missed_last: bool,
     last_known: Option<Estimate>,
+    slot: (f64, f64),
 }
 
 impl Tracker {
@@ -128,7 +138,16 @@ impl Tracker {
             last_update_s: f64::NEG_INFINITY,
             missed_last: false,
             last_known: None,
+            slot: (0.0, 0.0),
         }
+    }
+
+    /// Sets the commanded slot (range m, bearing rad relative to own heading)
+    /// where a new track is looked for first.
+    pub fn with_slot(mut self, range_m: f64, bearing_rad: f64) -> Tracker {
+        let (s, c) = bearing_rad.sin_cos();
+        self.slot = (range_m * c, range_m * s);
+        self
     }
 
     /// Moves the prediction to `t_s`; drops a confirmed track that has coasted
@@ -177,10 +196,20 @@ impl Tracker {
             )
         };
         let Some(f) = &mut self.filter else {
+            let strongest = detections
+                .iter()
+                .map(|d| d.intensity_db)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let slot = self.slot;
+            let off = |d: &Detection| {
+                let (s, c) = d.bearing_rad.sin_cos();
+                (d.range_m * c - slot.0).powi(2) + (d.range_m * s - slot.1).powi(2)
+            };
             let (i, d) = detections
                 .iter()
                 .enumerate()
-                .max_by(|a, b| a.1.intensity_db.total_cmp(&b.1.intensity_db))?;
+                .filter(|(_, d)| d.intensity_db >= strongest - self.p.init_window_db)
+                .min_by(|a, b| off(a.1).total_cmp(&off(b.1)))?;
             self.filter = Some(CvKalman::start(
                 t_s,
                 &fix(d),
@@ -317,6 +346,21 @@ mod tests {
         assert_eq!(t.status(), TrackStatus::None);
         let lk = t.last_known().unwrap();
         assert!((lk.x_m - 10.0).abs() < 0.5 && lk.y_m.abs() < 0.5);
+    }
+
+    #[test]
+    fn a_new_track_starts_on_the_strong_echo_nearest_the_slot() {
+        let own = VehicleState::default();
+        let dets = [
+            det(9.0, 0.9, 14.0),  // weak clutter near the slot
+            det(10.2, 0.2, 75.0), // the vehicle ahead
+            det(20.0, 0.0, 80.0), // the one beyond it, stronger this ping
+        ];
+        let mut t = Tracker::new(&TrackerParams::default()).with_slot(10.0, 0.0);
+        assert_eq!(t.on_ping(0.0, &own, &dets, 0.1, 0.01), Some(1));
+        // With no slot preference (slot far ahead), the far one wins.
+        let mut t = Tracker::new(&TrackerParams::default()).with_slot(30.0, 0.0);
+        assert_eq!(t.on_ping(0.0, &own, &dets, 0.1, 0.01), Some(2));
     }
 
     #[test]
