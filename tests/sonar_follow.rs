@@ -180,3 +180,34 @@ fn a_column_of_twenty_sees_each_other_through_the_grid() {
         assert!(r.state.is_finite());
     }
 }
+
+#[test]
+fn a_weak_sonar_misses_and_the_counts_add_up() {
+    // 40 dB less source level and a 25 m formation: SE = 80 - 2 TL(25) - 10 =
+    // 8.8 dB, Pd = 0.94 at 25 m (sonar equation); an all-round fan keeps the
+    // leader in view.
+    let out = run_preset(
+        "thesis-sonar",
+        &[
+            "vehicles.follower.sonar.source_level_db=155",
+            "vehicles.follower.sonar.fov_deg=360",
+            "vehicles.follower.follow.range_m=25",
+            "simulation.duration_s=120",
+        ],
+    );
+    let so = out.summary.followers[0].sonar.as_ref().unwrap();
+    assert_eq!(so.target_in_fov_percent, 100.0);
+    // Every ping either detects the leader or misses it (nothing occludes it).
+    assert_eq!(so.target_detections + so.missed_detections, so.pings);
+    let miss = so.missed_detections as f64 / so.pings as f64;
+    assert!(miss > 0.03 && miss < 0.2, "{miss}");
+    assert_eq!(
+        so.detections,
+        so.target_detections + so.false_detections + so.other_vehicle_detections
+    );
+    assert_eq!(out.trace.detections.len() as u64, so.detections);
+    assert!(so.first_track_at_s.is_some());
+    for r in &out.trace.rows {
+        assert!(r.state.is_finite());
+    }
+}
