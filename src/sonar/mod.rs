@@ -58,7 +58,7 @@ impl Contact {
 /// `kind`, `fov_deg`, `min_range_m` and `max_range_m` apply to every kind; the
 /// rest only to `kind = "fls"` (defaults: a 400 kHz, 120 degree, 110 m, 1 degree
 /// beam FLS after the thesis; docs/sonar.md gives each term's source).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SonarParams {
     /// What kind of sensor.
@@ -99,7 +99,6 @@ pub struct SonarParams {
     /// Rayleigh-fading echo).
     pub fluctuation_db: f64,
     /// Absorption, dB/km; absent = Ainslie-McColm at 10 C, 35 psu, pH 8, 0 m (fls).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub absorption_db_per_km: Option<f64>,
     /// Mean number of false detections (clutter) per ping in the fan (fls; 2).
     pub clutter_per_ping: f64,
@@ -128,6 +127,40 @@ impl Default for SonarParams {
             absorption_db_per_km: None,
             clutter_per_ping: 2.0,
         }
+    }
+}
+
+/// Written out with the keys its kind reads: the fan for every kind, the rest
+/// for an fls only (so a gate run's `scenario.toml` lists no unused terms).
+impl Serialize for SonarParams {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let fls = self.kind == SonarKind::Fls;
+        let mut st = ser.serialize_struct("SonarParams", if fls { 19 } else { 4 })?;
+        st.serialize_field("kind", &self.kind)?;
+        st.serialize_field("fov_deg", &self.fov_deg)?;
+        st.serialize_field("max_range_m", &self.max_range_m)?;
+        st.serialize_field("min_range_m", &self.min_range_m)?;
+        if fls {
+            st.serialize_field("beams", &self.beams)?;
+            st.serialize_field("range_resolution_m", &self.range_resolution_m)?;
+            st.serialize_field("ping_rate_hz", &self.ping_rate_hz)?;
+            st.serialize_field("sound_speed_mps", &self.sound_speed_mps)?;
+            st.serialize_field("range_sigma_m", &self.range_sigma_m)?;
+            st.serialize_field("bearing_sigma_deg", &self.bearing_sigma_deg)?;
+            st.serialize_field("frequency_khz", &self.frequency_khz)?;
+            st.serialize_field("source_level_db", &self.source_level_db)?;
+            st.serialize_field("target_strength_db", &self.target_strength_db)?;
+            st.serialize_field("noise_level_db", &self.noise_level_db)?;
+            st.serialize_field("directivity_index_db", &self.directivity_index_db)?;
+            st.serialize_field("detection_threshold_db", &self.detection_threshold_db)?;
+            st.serialize_field("fluctuation_db", &self.fluctuation_db)?;
+            if let Some(a) = self.absorption_db_per_km {
+                st.serialize_field("absorption_db_per_km", &a)?;
+            }
+            st.serialize_field("clutter_per_ping", &self.clutter_per_ping)?;
+        }
+        st.end()
     }
 }
 
@@ -232,6 +265,23 @@ mod tests {
                 .sense(&c, (1.0, 0.0))
                 .is_some()
         );
+    }
+
+    #[test]
+    fn serialised_tables_round_trip_with_the_keys_of_their_kind() {
+        let gate = SonarParams::default();
+        let text = toml::to_string(&gate).unwrap();
+        assert_eq!(text.lines().count(), 4, "{text}");
+        assert_eq!(toml::from_str::<SonarParams>(&text).unwrap(), gate);
+        let fls = SonarParams {
+            kind: SonarKind::Fls,
+            beams: 512,
+            absorption_db_per_km: Some(90.0),
+            ..SonarParams::default()
+        };
+        let text = toml::to_string(&fls).unwrap();
+        assert_eq!(toml::from_str::<SonarParams>(&text).unwrap(), fls);
+        assert!(text.contains("fov_deg") && text.contains("beams = 512"));
     }
 
     #[test]
