@@ -65,9 +65,10 @@ impl Fan {
     /// Beam index of a relative bearing, if inside the fan.
     #[inline]
     pub fn beam_of(&self, bearing_rad: f64) -> Option<u32> {
-        // 1e-9 of a beam absorbs the rounding of fov / beams at beam edges.
-        let i = ((bearing_rad + self.half_fov_rad) / self.beam_width_rad + 1e-9).floor();
-        (i >= 0.0 && i < self.beams as f64).then_some(i as u32)
+        // 1e-9 of a beam absorbs the rounding of fov / beams at beam edges; for
+        // x >= 0 the integer cast is the floor (no libm call).
+        let x = (bearing_rad + self.half_fov_rad) / self.beam_width_rad + 1e-9;
+        (x >= 0.0 && x < self.beams as f64).then(|| x as u32)
     }
 
     /// Centre bearing of a beam, rad.
@@ -79,8 +80,8 @@ impl Fan {
     /// Range cell index of a range, if inside.
     #[inline]
     pub fn cell_of(&self, range_m: f64) -> Option<u32> {
-        let j = ((range_m - self.min_range_m) / self.cell_m + 1e-9).floor();
-        (j >= 0.0 && j < self.cells as f64).then_some(j as u32)
+        let x = (range_m - self.min_range_m) / self.cell_m + 1e-9;
+        (x >= 0.0 && x < self.cells as f64).then(|| x as u32)
     }
 
     /// Centre range of a cell, m.

@@ -174,11 +174,13 @@ impl Fls {
             self.beam_stamp.fill(0);
             self.stamp = 1;
         }
-        self.candidates.sort_unstable_by(|a, b| {
-            a.range_m
-                .total_cmp(&b.range_m)
-                .then_with(|| a.id.cmp(&b.id))
-        });
+        if self.candidates.len() > 1 {
+            self.candidates.sort_unstable_by(|a, b| {
+                a.range_m
+                    .total_cmp(&b.range_m)
+                    .then_with(|| a.id.cmp(&b.id))
+            });
+        }
         self.scratch.clear();
         let fan = self.fan;
         for c in &self.candidates {

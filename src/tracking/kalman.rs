@@ -122,6 +122,12 @@ impl CvKalman {
     /// `K = P H' S^-1`, `x += K nu`, `P -= K H P`, then symmetrised.
     pub fn update(&mut self, fix: &WorldFix) {
         let (_, si) = self.distance2(fix);
+        self.update_with(fix, &si);
+    }
+
+    /// [`CvKalman::update`] given the innovation covariance's inverse from
+    /// [`CvKalman::distance2`].
+    pub fn update_with(&mut self, fix: &WorldFix, si: &Matrix2<f64>) {
         let nu = fix.z - self.x.fixed_rows::<2>(0).into_owned();
         let pht = self.p.fixed_view::<4, 2>(0, 0).into_owned();
         let k = pht * si;

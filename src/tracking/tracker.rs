@@ -231,22 +231,22 @@ impl Tracker {
         let (px, py) = (f.x[0] - own.x_m, f.x[1] - own.y_m);
         let r_pred = (px * px + py * py).sqrt();
         let p_tr = f.p[(0, 0)] + f.p[(1, 1)] + sr * sr;
-        let mut best: Option<(usize, f64, WorldFix)> = None;
+        let mut best: Option<(usize, f64, WorldFix, nalgebra::Matrix2<f64>)> = None;
         for (i, d) in detections.iter().enumerate() {
             let dr = d.range_m - r_pred;
             if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
                 continue;
             }
             let w = fix(d);
-            let (d2, _) = f.distance2(&w);
+            let (d2, si) = f.distance2(&w);
             if d2 <= self.p.gate_chi2 && best.is_none_or(|b| d2 < b.1) {
-                best = Some((i, d2, w));
+                best = Some((i, d2, w, si));
             }
         }
         self.pings_in_track += 1;
         self.hits <<= 1;
-        let used = best.map(|(i, _, w)| {
-            f.update(&w);
+        let used = best.map(|(i, _, w, si)| {
+            f.update_with(&w, &si);
             self.hits |= 1;
             self.last_update_s = t_s;
             i
