@@ -14,6 +14,7 @@ use super::range_bearing::FollowParams;
 use super::slot::SlotFrame;
 use crate::angle::{deg_to_rad, rad_to_deg};
 use crate::sonar::SonarParams;
+use crate::tracking::{SearchParams, TrackerParams};
 
 /// The shapes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -80,6 +81,12 @@ pub struct FormationSpec {
     /// Every follower's sonar (the thesis's by default).
     #[serde(default)]
     pub sonar: SonarParams,
+    /// Every follower's tracker, with an `fls` sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracker: Option<TrackerParams>,
+    /// Every follower's search manoeuvre, with an `fls` sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchParams>,
 }
 
 fn d_spacing() -> f64 {

@@ -106,6 +106,32 @@ pub struct Separation {
 
 /// Fleets at least this large look for neighbours on all cores.
 const PARALLEL_FROM: usize = 256;
+/// Fleets this small compare every pair instead of building the grid.
+const SMALL_FLEET: usize = 12;
+
+/// Every vehicle within `r` of (x, y): through the grid, or by a scan of all.
+#[inline]
+fn within(
+    grid: &Grid,
+    small: bool,
+    states: &[crate::model::VehicleState],
+    x: f64,
+    y: f64,
+    r: f64,
+    mut f: impl FnMut(usize, f64),
+) {
+    if small {
+        for (j, s) in states.iter().enumerate() {
+            let (dx, dy) = (s.x_m - x, s.y_m - y);
+            let d2 = dx * dx + dy * dy;
+            if d2 <= r * r {
+                f(j, d2.sqrt());
+            }
+        }
+    } else {
+        grid.for_each_within(x, y, r, f);
+    }
+}
 
 impl Separation {
     /// Statistics for `n` vehicles.
@@ -130,7 +156,10 @@ impl Separation {
         if states.len() < 2 {
             return;
         }
-        self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
+        let small = states.len() <= SMALL_FLEET;
+        if !small {
+            self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
+        }
         for a in &mut self.active {
             a.seen = false;
         }
@@ -141,7 +170,7 @@ impl Separation {
         let nearest = |(i, slot): (usize, &mut (f64, u32, bool))| {
             let s = &states[i];
             let mut best = (f64::INFINITY, u32::MAX, false);
-            grid.for_each_within(s.x_m, s.y_m, r, |j, d| {
+            within(grid, small, states, s.x_m, s.y_m, r, |j, d| {
                 if j != i {
                     if d < best.0 || (d == best.0 && (j as u32) < best.1) {
                         best.0 = d;
@@ -152,9 +181,14 @@ impl Separation {
             });
             *slot = best;
         };
-        self.nearest.resize(states.len(), (f64::INFINITY, u32::MAX, false));
+        self.nearest
+            .resize(states.len(), (f64::INFINITY, u32::MAX, false));
         if states.len() >= PARALLEL_FROM {
-            self.nearest.par_iter_mut().enumerate().with_min_len(256).for_each(nearest);
+            self.nearest
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(256)
+                .for_each(nearest);
         } else {
             self.nearest.iter_mut().enumerate().for_each(nearest);
         }
@@ -167,30 +201,50 @@ impl Separation {
                 step_min = d;
             }
             if d < self.min.0 {
-                let (a, b) = if (i as u32) < j { (i as u32, j) } else { (j, i as u32) };
+                let (a, b) = if (i as u32) < j {
+                    (i as u32, j)
+                } else {
+                    (j, i as u32)
+                };
                 self.min = (d, a, b, t);
             }
             if close {
                 // Rare: every pair (i, j > i) inside the near-miss distance.
                 let s = &states[i];
                 let active = &mut self.active;
-                self.grid.for_each_within(s.x_m, s.y_m, near_miss, |j, d| {
-                    if j <= i {
-                        return;
-                    }
-                    let (a, b) = (i as u32, j as u32);
-                    match active.iter_mut().find(|e| e.a == a && e.b == b) {
-                        Some(e) => {
-                            e.seen = true;
-                            e.last_s = t;
-                            if d < e.min_m {
-                                e.min_m = d;
-                                e.min_at_s = t;
-                            }
+                within(
+                    &self.grid,
+                    small,
+                    states,
+                    s.x_m,
+                    s.y_m,
+                    near_miss,
+                    |j, d| {
+                        if j <= i {
+                            return;
                         }
-                        None => active.push(Active { a, b, start_s: t, last_s: t, min_m: d, min_at_s: t, seen: true }),
-                    }
-                });
+                        let (a, b) = (i as u32, j as u32);
+                        match active.iter_mut().find(|e| e.a == a && e.b == b) {
+                            Some(e) => {
+                                e.seen = true;
+                                e.last_s = t;
+                                if d < e.min_m {
+                                    e.min_m = d;
+                                    e.min_at_s = t;
+                                }
+                            }
+                            None => active.push(Active {
+                                a,
+                                b,
+                                start_s: t,
+                                last_s: t,
+                                min_m: d,
+                                min_at_s: t,
+                                seen: true,
+                            }),
+                        }
+                    },
+                );
             }
         }
         self.step_min_m = step_min;

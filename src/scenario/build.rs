@@ -7,8 +7,9 @@ use crate::guidance::LosGuidance;
 use crate::metrics::{FollowerSpec, Metrics, Thresholds};
 use crate::model::{SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
-use crate::sim::{FollowLaw, Pilot, Vehicle, World};
-use crate::sonar::Sonar;
+use crate::sim::{FollowLaw, Pilot, SonarFollower, Vehicle, World};
+use crate::sonar::{Fls, Sonar, SonarKind};
+use crate::tracking::{Search, Tracker};
 
 use super::{Invalid, Scenario};
 
@@ -60,7 +61,9 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 target: f.target.clone(),
                 range_cmd_m: rb.range_cmd_m(),
                 bearing_cmd_rad: rb.bearing_cmd_rad(),
+                fls: None,
             });
+            let (range_cmd, bearing_cmd) = (rb.range_cmd_m(), rb.bearing_cmd_rad());
             let law = match f.frame {
                 SlotFrame::Follower => FollowLaw::RangeBearing(rb),
                 SlotFrame::Target => {
@@ -82,10 +85,27 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                     }
                 }
             };
-            Pilot::Follow {
-                target,
-                sonar: Sonar::new(&v.sonar.unwrap_or_default()),
-                law,
+            let sp = v.sonar.unwrap_or_default();
+            if sp.kind == SonarKind::Fls {
+                let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
+                if let Some(f) = followers.last_mut() {
+                    f.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
+                }
+                Pilot::SonarFollow(Box::new(SonarFollower {
+                    target,
+                    sonar,
+                    tracker: Tracker::new(&v.tracker.unwrap_or_default())
+                        .with_slot(range_cmd, bearing_cmd),
+                    search: Search::new(&v.search.unwrap_or_default()),
+                    law,
+                    pinged: None,
+                }))
+            } else {
+                Pilot::Follow {
+                    target,
+                    sonar: Sonar::new(&sp),
+                    law,
+                }
             }
         };
         vehicles.push(Vehicle {

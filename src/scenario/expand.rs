@@ -49,6 +49,8 @@ impl Scenario {
                 mission: None,
                 follow: Some(m.follow),
                 sonar: Some(f.sonar),
+                tracker: f.tracker,
+                search: f.search,
             };
             self.vehicles.insert(m.name, v);
         }

@@ -164,11 +164,17 @@ pub fn load(
     if scenario.name.is_none() {
         scenario.name = Some(default_name.to_string());
     }
-    // 4. Templates, then meaning.
+    // 4. Templates, then meaning. Every follower's sonar table is written out in
+    // full (a viewer draws fans from fov_deg, min_range_m and max_range_m).
     scenario.expand_formation().map_err(|inv| {
         let (line, key, from_override) = place(Some(inv.key.clone()));
         err_at(line, key, from_override, inv.message)
     })?;
+    for v in scenario.vehicles.values_mut() {
+        if v.follow.is_some() && v.sonar.is_none() {
+            v.sonar = Some(Default::default());
+        }
+    }
     scenario.validate().map_err(|inv| {
         let (line, key, from_override) = place(Some(inv.key.clone()));
         err_at(line, key, from_override, inv.message)

@@ -29,6 +29,16 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/thesis-corrected.toml"),
     },
     Preset {
+        name: "thesis-sonar",
+        summary: "the thesis mission with a realistic FLS and a Kalman tracker (docs/sonar.md), seeded",
+        toml: include_str!("../../scenarios/thesis-sonar.toml"),
+    },
+    Preset {
+        name: "lost-contact",
+        summary: "the leader starts behind the follower, out of its sonar's view: search, acquire, follow",
+        toml: include_str!("../../scenarios/lost-contact.toml"),
+    },
+    Preset {
         name: "wedge-5",
         summary: "a leader and four followers in a wedge on the thesis mission",
         toml: include_str!("../../scenarios/wedge-5.toml"),

@@ -3,8 +3,10 @@
 
 mod integrator;
 mod observer;
+mod sonar_pilot;
 mod world;
 
 pub use integrator::Integrator;
-pub use observer::{NoObserver, Observer, StepView, Telemetry};
+pub use observer::{NoObserver, Observer, PingView, StepView, Telemetry};
+pub use sonar_pilot::{PingOutcome, SonarFollower};
 pub use world::{FollowLaw, Pilot, SimError, StopReason, Vehicle, VehicleId, World};

@@ -19,9 +19,11 @@ use crate::model::{Command, SteeringDerivative, SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
 use crate::sonar::{Contact, Sonar};
 use crate::spatial::Grid;
+use crate::tracking::ContactState;
 
 use super::integrator::{Integrator, advance};
-use super::observer::{Observer, StepView, Telemetry};
+use super::observer::{Observer, PingView, StepView, Telemetry};
+use super::sonar_pilot::SonarFollower;
 
 /// Index of a vehicle in the world's arena.
 pub type VehicleId = usize;
@@ -47,6 +49,8 @@ pub enum Pilot {
         /// The follower law.
         law: FollowLaw,
     },
+    /// A follower with a forward-looking sonar and a tracker.
+    SonarFollow(Box<SonarFollower>),
 }
 
 /// How a follower turns what it senses into a command.
@@ -136,6 +140,8 @@ pub struct World {
 
 /// Fleets at least this large compute their commands on all cores.
 const PARALLEL_FROM: usize = 128;
+/// Up to this many vehicles, neighbour queries scan them all instead of a grid.
+pub const SMALL_WORLD: usize = 16;
 
 impl World {
     /// A world with these vehicles at these initial states.
@@ -155,7 +161,8 @@ impl World {
             "one initial state per vehicle"
         );
         let n = vehicles.len();
-        // The widest neighbourhood any pilot asks about (collision avoidance).
+        // The widest neighbourhood any pilot asks about: collision avoidance, and
+        // the sonar's reach (a ping looks only at the vehicles within it).
         let neighbour_radius_m = vehicles
             .iter()
             .filter_map(|v| match &v.pilot {
@@ -163,6 +170,7 @@ impl World {
                     law: FollowLaw::Slot { law, .. },
                     ..
                 } if law.avoids() => Some(law.avoidance_radius_m()),
+                Pilot::SonarFollow(f) => Some(f.reach_m()),
                 _ => None,
             })
             .fold(0.0, f64::max);
@@ -254,11 +262,27 @@ impl World {
             self.ground_vel[i] =
                 crate::model::kinematics(c, self.commands[i].speed_mps, s.v_mps, cos, sin);
         }
-        if self.neighbour_radius_m > 0.0 {
+        if self.neighbour_radius_m > 0.0 && self.states.len() > SMALL_WORLD {
             self.grid
                 .rebuild(self.states.iter().map(|s| (s.x_m, s.y_m)));
         }
-        self.command_all();
+        self.command_all(t_s);
+        // Pings are shown to the observers after the commands, in arena order.
+        for (i, v) in self.vehicles.iter_mut().enumerate() {
+            if let Pilot::SonarFollow(f) = &mut v.pilot {
+                if let Some(p) = f.pinged.take() {
+                    obs.on_ping(&PingView {
+                        vehicle: i,
+                        target: f.target,
+                        t_s,
+                        detections: &f.sonar.ping.detections,
+                        origins: &f.sonar.ping.origins,
+                        associated: p.associated,
+                        target_in_fov: p.target_in_fov,
+                    });
+                }
+            }
+        }
         obs.on_step(&StepView {
             step: self.step,
             t_s,
@@ -324,13 +348,15 @@ impl World {
     /// on all cores for large fleets (each vehicle reads only the shared snapshot
     /// and writes only its own pilot, command and telemetry, so the result does not
     /// depend on the thread count).
-    fn command_all(&mut self) {
+    fn command_all(&mut self, t_s: f64) {
         let ctx = Snapshot {
             states: &self.states,
             trig: &self.trig,
             ground_vel: &self.ground_vel,
-            grid: (self.neighbour_radius_m > 0.0).then_some(&self.grid),
+            grid: (self.neighbour_radius_m > 0.0 && self.states.len() > SMALL_WORLD)
+                .then_some(&self.grid),
             dt_s: self.dt_s,
+            t_s,
         };
         let work = self
             .vehicles
@@ -354,17 +380,18 @@ impl World {
 }
 
 /// The start-of-step view every vehicle computes its command from.
-struct Snapshot<'a> {
-    states: &'a [VehicleState],
-    trig: &'a [(f64, f64)],
-    ground_vel: &'a [(f64, f64)],
-    grid: Option<&'a Grid>,
-    dt_s: f64,
+pub(super) struct Snapshot<'a> {
+    pub(super) states: &'a [VehicleState],
+    pub(super) trig: &'a [(f64, f64)],
+    pub(super) ground_vel: &'a [(f64, f64)],
+    pub(super) grid: Option<&'a Grid>,
+    pub(super) dt_s: f64,
+    pub(super) t_s: f64,
 }
 
 impl Snapshot<'_> {
     #[inline]
-    fn command(&self, i: usize, pilot: &mut Pilot) -> (Command, Telemetry) {
+    pub(super) fn command(&self, i: usize, pilot: &mut Pilot) -> (Command, Telemetry) {
         let own = self.states[i];
         match pilot {
             Pilot::Mission {
@@ -395,11 +422,9 @@ impl Snapshot<'_> {
                 let target_state = self.states[*target];
                 let truth = Contact::between(&own, &target_state);
                 let seen = sonar.sense(&truth, self.trig[i]);
-                let (cmd, slot) = match law {
+                let cmd = match law {
                     FollowLaw::RangeBearing(law) => {
-                        let cmd =
-                            law.command(&own, self.trig[i], self.trig[*target], seen.as_ref());
-                        (cmd, law.slot(self.trig[i], &target_state))
+                        law.command(&own, self.trig[i], self.trig[*target], seen.as_ref())
                     }
                     FollowLaw::Slot {
                         law,
@@ -408,49 +433,89 @@ impl Snapshot<'_> {
                     } => {
                         let measured = seen.map(|c| (own.x_m + c.dx_m, own.y_m + c.dy_m));
                         let est = estimator.update(self.dt_s, measured);
-                        if let Some(grid) = self.grid.filter(|_| law.avoids()) {
-                            law.begin_avoidance();
-                            grid.for_each_within(
-                                own.x_m,
-                                own.y_m,
-                                law.avoidance_radius_m(),
-                                |j, d| {
-                                    if j != i {
-                                        let o = &self.states[j];
-                                        law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
-                                    }
-                                },
-                            );
-                        }
-                        let (cmd, _) = law.command(
-                            &own,
-                            est.as_ref(),
-                            estimator.is_lost(),
-                            autopilot,
-                            self.dt_s,
-                        );
-                        // The true slot: from the target's true position and course.
-                        let (vx, vy) = self.ground_vel[*target];
-                        let truth_est = crate::formation::TargetEstimate {
-                            x_m: target_state.x_m,
-                            y_m: target_state.y_m,
-                            vx_mps: vx,
-                            vy_mps: vy,
-                        };
-                        (cmd, law.slot(&truth_est, target_state.psi_rad))
+                        self.avoid(law, i);
+                        let lost = estimator.is_lost();
+                        law.command(&own, est.as_ref(), lost, autopilot, self.dt_s)
+                            .0
                     }
                 };
+                let slot = self.slot_truth(law, i, *target);
                 let tel = Telemetry {
                     rudder_rad: cmd.rudder_rad,
                     speed_mps: cmd.speed_mps,
                     waypoint: 0,
                     range_m: truth.range_m,
                     bearing_rad: truth.bearing_rad,
-                    contact: seen.is_some(),
+                    contact: if seen.is_some() {
+                        ContactState::Direct
+                    } else {
+                        ContactState::Unseen
+                    },
+                    target_in_fov: seen.is_some(),
                     slot_x_m: slot.0,
                     slot_y_m: slot.1,
+                    ..Telemetry::default()
                 };
                 (cmd, tel)
+            }
+            Pilot::SonarFollow(f) => {
+                let ping = f.sonar.due(self.t_s);
+                f.step(i, ping, self)
+            }
+        }
+    }
+
+    /// Every vehicle within `r_m` of (x, y) with its distance: through the grid,
+    /// or for a small world by looking at them all.
+    #[inline]
+    pub(super) fn near(&self, x: f64, y: f64, r_m: f64, mut f: impl FnMut(usize, f64)) {
+        match self.grid {
+            Some(grid) => grid.for_each_within(x, y, r_m, f),
+            None => {
+                for (j, s) in self.states.iter().enumerate() {
+                    let (dx, dy) = (s.x_m - x, s.y_m - y);
+                    let d2 = dx * dx + dy * dy;
+                    if d2 <= r_m * r_m {
+                        f(j, d2.sqrt());
+                    }
+                }
+            }
+        }
+    }
+
+    /// Feeds the slot law's avoidance term with vehicle `i`'s neighbours.
+    #[inline]
+    pub(super) fn avoid(&self, law: &mut SlotFollower, i: usize) {
+        if !law.avoids() {
+            return;
+        }
+        law.begin_avoidance();
+        let own = &self.states[i];
+        self.near(own.x_m, own.y_m, law.avoidance_radius_m(), |j, d| {
+            if j != i {
+                let o = &self.states[j];
+                law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
+            }
+        });
+    }
+
+    /// Where follower `i` should be, from the true positions: the thesis's slot
+    /// (target at the commanded range and bearing from the follower's heading), or
+    /// the target-frame slot off the target's true course over ground.
+    #[inline]
+    pub(super) fn slot_truth(&self, law: &FollowLaw, i: usize, target: usize) -> (f64, f64) {
+        let t = &self.states[target];
+        match law {
+            FollowLaw::RangeBearing(law) => law.slot(self.trig[i], t),
+            FollowLaw::Slot { law, .. } => {
+                let (vx, vy) = self.ground_vel[target];
+                let truth = crate::formation::TargetEstimate {
+                    x_m: t.x_m,
+                    y_m: t.y_m,
+                    vx_mps: vx,
+                    vy_mps: vy,
+                };
+                law.slot(&truth, t.psi_rad)
             }
         }
     }
