@@ -70,12 +70,13 @@ impl TraceRecorder {
             .iter()
             .filter_map(|v| match &v.pilot {
                 Pilot::SonarFollow(f) => Some(
-                    (t * f.sonar.rate_hz() + 1.0) * (f.sonar.clutter_per_ping() + n as f64 + 4.0),
+                    (t * f.sonar.rate_hz() + 1.0) * (f.sonar.clutter_per_ping() + n.min(16) as f64 + 4.0),
                 ),
                 _ => None,
             })
             .sum();
-        self.detections.reserve(cap as usize);
+        // Sized for the recorded pings; a crowded fan may still grow it.
+        self.detections.reserve((cap / self.every as f64) as usize);
     }
 }
 
@@ -96,6 +97,10 @@ impl Observer for TraceRecorder {
     }
 
     fn on_ping(&mut self, p: &PingView<'_>) {
+        // Pings are kept at the trace's own sampling: those of recorded steps.
+        if !p.step.is_multiple_of(self.every) {
+            return;
+        }
         for (k, d) in p.detections.iter().enumerate() {
             self.detections.push(DetectionRow {
                 t_s: p.t_s,

@@ -36,19 +36,24 @@ fn wedge_5_expands_into_four_followers_in_their_slots() {
         (-2.0 * h, 100.0 + 2.0 * h),
         (-2.0 * h, 100.0 - 2.0 * h),
     ];
-    for (name, (x, y)) in ["f1", "f2", "f3", "f4"].iter().zip(expect) {
+    let targets = ["leader", "leader", "f1", "f2"];
+    for ((name, (x, y)), target) in ["f1", "f2", "f3", "f4"].iter().zip(expect).zip(targets) {
         let v = &sc.vehicles[*name];
         assert!(
             (v.start.x_m - x).abs() < 1e-9 && (v.start.y_m - y).abs() < 1e-9,
             "{name}"
         );
-        assert_eq!(v.follow.as_ref().unwrap().target, "leader");
+        assert_eq!(v.follow.as_ref().unwrap().target, target);
     }
 }
 
 #[test]
 fn with_the_ideal_sensor_every_wedge_follower_settles_within_1_m_on_straight_legs() {
-    let out = run(&preset("wedge-5", &["formation.sonar.kind=ideal"]));
+    // The ideal sensor needs no keep-in-view constraint.
+    let out = run(&preset(
+        "wedge-5",
+        &["formation.sonar.kind=ideal", "formation.follow.slot_law.keep_in_view_deg=0"],
+    ));
     assert_eq!(out.summary.waypoints[0].reached_s.len(), 7);
     for (name, worst) in worst_on_legs(&out, 40.0) {
         assert!(worst < 1.0, "{name}: {worst} m from its slot");

@@ -65,6 +65,10 @@ pub struct SlotLawParams {
     /// The integral only runs while the slot error is below this, m
     /// (conditional integration: a turn's transient does not wind it up).
     pub integrate_within_m: f64,
+    /// Keep the target in view: the commanded heading stays within this angle
+    /// of the line of sight to the target, degrees (0 = no limit). With a
+    /// 120 degree sonar, 50 keeps the target 10 degrees inside the fan's edge.
+    pub keep_in_view_deg: f64,
 }
 
 impl Default for SlotLawParams {
@@ -75,6 +79,7 @@ impl Default for SlotLawParams {
             ki_per_s2: 0.0025,
             integral_limit_mps: 0.5,
             integrate_within_m: 2.0,
+            keep_in_view_deg: 0.0,
         }
     }
 }
@@ -314,11 +319,20 @@ impl SlotFollower {
         let vx = t.vx_mps + g.kp_per_s * e.0 + g.ki_per_s2 * self.xi.0 + ax;
         let vy = t.vy_mps + g.kp_per_s * e.1 + g.ki_per_s2 * self.xi.1 + ay;
         let speed = (vx * vx + vy * vy).sqrt();
-        let heading = if speed > 1e-6 {
+        let mut heading = if speed > 1e-6 {
             vy.atan2(vx)
         } else {
             self.last_heading_rad.unwrap_or(own.psi_rad)
         };
+        if g.keep_in_view_deg > 0.0 {
+            // Clamp the heading to within the limit of the line of sight.
+            let los = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
+            let limit = deg_to_rad(g.keep_in_view_deg);
+            let off = ssa(heading - los);
+            if off.abs() > limit {
+                heading = los + limit * off.signum();
+            }
+        }
         self.last_heading_rad = Some(heading);
         let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
         let speed = speed.clamp(self.min_speed_mps, self.max_speed_mps);

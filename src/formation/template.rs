@@ -24,11 +24,15 @@ pub enum Template {
     Column,
     /// One line astern, each follower holding station on the vehicle ahead of it.
     Chain,
-    /// A diagonal line to one side, on the leader.
+    /// A diagonal line to one side, each follower on the one ahead of it on the
+    /// line (so none looks at its target through another).
     Echelon,
-    /// A V: alternately starboard and port, ranks further back, on the leader.
+    /// A V: alternately starboard and port, ranks further back; rank 1 follows
+    /// the leader, each further rank the one ahead of it on its arm.
     Wedge,
-    /// Side by side with the leader, alternately starboard and port.
+    /// Side by side with the leader, alternately starboard and port, on the
+    /// leader. Its targets are abeam: outside a forward-looking sonar's fan, so
+    /// this shape needs the `ideal` sensor or a sonar that looks sideways.
     LineAbreast,
     /// `columns` columns behind the leader with a V-shaped front: the head of
     /// each column keeps station on the head of the next column toward the
@@ -142,7 +146,7 @@ impl FormationSpec {
                     .map(|k| {
                         (
                             (-(k as f64) * s * a.cos(), side * k as f64 * s * a.sin()),
-                            lead,
+                            if k == 1 { lead } else { k - 2 },
                         )
                     })
                     .collect()
@@ -156,7 +160,10 @@ impl FormationSpec {
                     } else {
                         (0.0, side * rank * s)
                     };
-                    (at, lead)
+                    // Wedge arms are chains: rank 2 on an arm follows rank 1 on it, so
+                    // no follower looks at the leader through the one ahead of it.
+                    let target = if self.template == Template::Wedge && k > 2 { k - 3 } else { lead };
+                    (at, target)
                 })
                 .collect(),
             Template::Grid => {
@@ -246,14 +253,17 @@ mod tests {
             (-2.0 * h, 2.0 * h, 135.0),
             (-2.0 * h, -2.0 * h, 225.0),
         ];
-        for (m, (x, y, ang)) in m.iter().zip(expect) {
+        // Rank 1 on the leader, rank 2 on rank 1 of its arm: every link 10 m on
+        // the arm's quarter.
+        let targets = ["L", "L", "f1", "f2"];
+        for ((m, (x, y, ang)), target) in m.iter().zip(expect).zip(targets) {
             assert!(
                 (m.at_m.0 - x).abs() < 1e-9 && (m.at_m.1 - y).abs() < 1e-9,
                 "{m:?}"
             );
-            assert_eq!(m.follow.target, "L");
+            assert_eq!(m.follow.target, target);
             assert!((m.follow.angle_deg - ang).abs() < 1e-9);
-            assert!((m.follow.range_m - (x * x + y * y).sqrt()).abs() < 1e-9);
+            assert!((m.follow.range_m - 10.0).abs() < 1e-9);
         }
         assert_eq!(m[0].follow.frame, SlotFrame::Target);
         // The thesis-frame view of the first slot: the leader 45 degrees to port.

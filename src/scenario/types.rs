@@ -474,7 +474,7 @@ fn validate_fls(
     f: &FollowParams,
     v: &VehicleSpec,
 ) -> Result<(), Invalid> {
-    if f.speed_heading == crate::formation::SpeedHeading::Target {
+    if f.frame == SlotFrame::Follower && f.speed_heading == crate::formation::SpeedHeading::Target {
         return Err(Invalid::new(
             k("follow.speed_heading"),
             "\"target\" reads the leader's true heading, which an fls cannot measure; use \"own\"",

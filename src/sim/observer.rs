@@ -88,6 +88,8 @@ pub struct PingView<'a> {
     pub target: usize,
     /// Time of the ping (start of the step), s.
     pub t_s: f64,
+    /// The step it was made in, 0-based.
+    pub step: u64,
     /// The detections.
     pub detections: &'a [Detection],
     /// What made each one (ground truth).

@@ -275,6 +275,7 @@ impl World {
                         vehicle: i,
                         target: f.target,
                         t_s,
+                        step: self.step,
                         detections: &f.sonar.ping.detections,
                         origins: &f.sonar.ping.origins,
                         associated: p.associated,
