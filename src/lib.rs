@@ -55,3 +55,4 @@ pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod sonar;
+pub mod sweep;

@@ -185,3 +185,20 @@ pub fn load(
         source: source.to_string(),
     })
 }
+
+/// Deserialises and validates an already-parsed, already-overridden scenario
+/// table: the fast path for sweeps, which parse the text once and run it many
+/// times. Errors name the key where validation finds one, but no line: check
+/// the text with [`load`] first for those.
+pub fn from_table(table: toml::Table, default_name: &str) -> Result<Scenario, String> {
+    let mut scenario: Scenario = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| e.message().to_string())?;
+    if scenario.name.is_none() {
+        scenario.name = Some(default_name.to_string());
+    }
+    scenario
+        .validate()
+        .map_err(|inv| format!("key '{}': {}", inv.key, inv.message))?;
+    Ok(scenario)
+}
