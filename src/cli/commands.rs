@@ -17,35 +17,38 @@ pub struct Failure {
     pub code: i32,
 }
 
-fn bad_input(message: impl Into<String>) -> Failure {
+pub(super) fn bad_input(message: impl Into<String>) -> Failure {
     Failure {
         message: message.into(),
         code: 2,
     }
 }
 
-fn failed(message: impl Into<String>) -> Failure {
+pub(super) fn failed(message: impl Into<String>) -> Failure {
     Failure {
         message: message.into(),
         code: 1,
     }
 }
 
-/// Resolves a preset name or a file and loads it with the overrides.
-fn load(args: &ScenarioArgs) -> Result<Loaded, Failure> {
-    let overrides = args
-        .set
+/// Parses the `--set` arguments.
+pub(super) fn overrides(args: &ScenarioArgs) -> Result<Vec<Override>, Failure> {
+    args.set
         .iter()
         .map(|s| Override::parse(s))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(bad_input)?;
-    let path = Path::new(&args.scenario);
-    let (text, source, default_name) = if let Some(p) = scenario::preset(&args.scenario) {
-        (
+        .map_err(bad_input)
+}
+
+/// Resolves a preset name or a file: its text, how errors name it, its default name.
+pub(super) fn source_text(scenario: &str) -> Result<(String, String, String), Failure> {
+    let path = Path::new(scenario);
+    if let Some(p) = scenario::preset(scenario) {
+        Ok((
             p.toml.to_string(),
             format!("preset {}", p.name),
             p.name.to_string(),
-        )
+        ))
     } else if path.exists() {
         let text = std::fs::read_to_string(path)
             .map_err(|e| bad_input(format!("{}: cannot read: {e}", path.display())))?;
@@ -54,15 +57,20 @@ fn load(args: &ScenarioArgs) -> Result<Loaded, Failure> {
             .and_then(|s| s.to_str())
             .unwrap_or("scenario")
             .to_string();
-        (text, path.display().to_string(), stem)
+        Ok((text, path.display().to_string(), stem))
     } else {
         let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
-        return Err(bad_input(format!(
-            "'{}' is neither a scenario file nor a preset (presets: {})",
-            args.scenario,
+        Err(bad_input(format!(
+            "'{scenario}' is neither a scenario file nor a preset (presets: {})",
             names.join(", ")
-        )));
-    };
+        )))
+    }
+}
+
+/// Resolves a preset name or a file and loads it with the overrides.
+fn load(args: &ScenarioArgs) -> Result<Loaded, Failure> {
+    let overrides = overrides(args)?;
+    let (text, source, default_name) = source_text(&args.scenario)?;
     scenario::load(&text, &source, &default_name, &overrides).map_err(|e| bad_input(e.to_string()))
 }
 

@@ -1,6 +1,7 @@
 //! Command-line parsing (clap) and the subcommands.
 
 mod commands;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -51,6 +52,20 @@ enum Command {
         #[command(flatten)]
         scenario: ScenarioArgs,
     },
+    /// Run a scenario many times: a grid of values, Monte Carlo draws, seeds;
+    /// in parallel, resumable, shardable. Writes DIR/runs.csv and runs.parquet.
+    Sweep(sweep::SweepArgs),
+    /// Combine sweep directories (shards) into one table.
+    Merge {
+        /// The sweep directories.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<std::path::PathBuf>,
+        /// Where the merged table goes (a new directory, or an earlier merge of the same sweep).
+        #[arg(long, value_name = "DIR")]
+        out: std::path::PathBuf,
+        #[command(flatten)]
+        plots: sweep::PlotArgs,
+    },
     /// List the built-in scenarios.
     Presets,
     /// Print a built-in scenario as TOML, to copy and edit.
@@ -89,6 +104,8 @@ pub fn main() -> i32 {
         }) => commands::run(&scenario, out, every, no_plots),
         Some(Command::Model { scenario }) => commands::model(&scenario),
         Some(Command::Check { scenario }) => commands::check(&scenario),
+        Some(Command::Sweep(a)) => sweep::sweep(&a),
+        Some(Command::Merge { dirs, out, plots }) => sweep::merge(&dirs, &out, &plots),
         Some(Command::Presets) => commands::presets(),
         Some(Command::Show { preset }) => commands::show(&preset),
     };
