@@ -156,11 +156,13 @@ mod tests {
         assert_eq!(got.len(), 3);
         assert_eq!(got[1][0], Field::Long(1));
         assert_eq!(got[1][2], Field::Double(0.1));
-        assert_eq!(got[1][7], Field::Long(11));
-        assert_eq!(got[1][8], Field::Double(0.25));
-        assert_eq!(got[0][9], Field::Bool(true));
+        assert_eq!(got[1][3], Field::Long(7));
+        assert_eq!(got[1][4], Field::Str("ok".into()));
+        assert_eq!(got[1][6], Field::Long(11));
+        assert_eq!(got[1][7], Field::Double(0.25));
+        assert_eq!(got[0][8], Field::Bool(true));
         assert_eq!(got[2][5], Field::Str("boom".into()));
-        assert_eq!(got[2][7], Field::Null);
+        assert_eq!(got[2][6], Field::Null);
         assert_eq!(got[0][5], Field::Null);
     }
 }
