@@ -36,6 +36,16 @@ fn sweep(c: &mut Criterion) {
             })
         });
     }
+    // Baseline: the same runs' scenarios prepared beforehand, run bare on one thread.
+    let prepared: Vec<_> = sw.plan.points.iter().map(|p| sw.scenario(p).unwrap()).collect();
+    g.bench_function("prepared_runs_1_thread", |b| {
+        b.iter(|| {
+            prepared
+                .iter()
+                .map(|sc| shoal::run::run_metrics_only(sc).unwrap())
+                .collect::<Vec<_>>()
+        })
+    });
     // Baseline: the bare simulation of one prepared scenario, per run.
     let sc = sw.scenario(&sw.plan.points[0]).unwrap();
     g.throughput(Throughput::Elements(1));

@@ -276,9 +276,15 @@ impl Progress {
             let b = indicatif::ProgressBar::new(total);
             b.set_style(
                 indicatif::ProgressStyle::with_template(
-                    "{bar:40.cyan/blue} {pos}/{len} runs  {per_sec}  {elapsed} elapsed, {eta} left",
+                    "{bar:40.cyan/blue} {pos}/{len} runs  {rate}  {elapsed} elapsed, {eta} left",
                 )
-                .expect("a valid template"),
+                .expect("a valid template")
+                .with_key(
+                    "rate",
+                    |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = write!(w, "{:.0} runs/s", s.per_sec());
+                    },
+                ),
             );
             b.set_position(before);
             b.reset_eta();
