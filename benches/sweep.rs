@@ -37,7 +37,12 @@ fn sweep(c: &mut Criterion) {
         });
     }
     // Baseline: the same runs' scenarios prepared beforehand, run bare on one thread.
-    let prepared: Vec<_> = sw.plan.points.iter().map(|p| sw.scenario(p).unwrap()).collect();
+    let prepared: Vec<_> = sw
+        .plan
+        .points
+        .iter()
+        .map(|p| sw.scenario(p).unwrap())
+        .collect();
     g.bench_function("prepared_runs_1_thread", |b| {
         b.iter(|| {
             prepared

@@ -287,3 +287,45 @@ fn traces_are_opt_in_and_decimated() {
     ]);
     assert!(!plain.join("traces").exists());
 }
+
+#[test]
+fn monte_carlo_draws_are_reproducible_from_the_draw_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let column = |out: &Path| -> Vec<f64> {
+        read(&out.join("runs.csv"))
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+            .collect()
+    };
+    let mc = |name: &str, extra: &[&str]| -> PathBuf {
+        let out = tmp.path().join(name);
+        let mut args = vec![
+            "sweep",
+            "thesis",
+            "--out",
+            path(&out),
+            "--vary",
+            "current.north=uniform(0,0.3)*5",
+            "--vary",
+            "vehicles.follower.follow.range_m=normal(10,1)*5",
+        ];
+        args.extend(extra);
+        ok(&args);
+        out
+    };
+    let a = mc("a", &[]);
+    let b = mc("b", &["--no-plots"]);
+    let c = mc("c", &["--draw-seed", "9", "--no-plots"]);
+    let d = mc("d", &["--set", "simulation.seed=9", "--no-plots"]);
+    assert_eq!(column(&a), column(&b));
+    assert_ne!(column(&a), column(&c));
+    assert_eq!(
+        column(&c),
+        column(&d),
+        "the draw seed defaults to simulation.seed"
+    );
+    assert!(column(&a).iter().all(|x| (0.0..0.3).contains(x)));
+    assert!(a.join("plots/scatter.png").exists());
+    assert!(a.join("plots/vs_current_north.png").exists());
+}
