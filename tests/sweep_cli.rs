@@ -329,3 +329,56 @@ fn monte_carlo_draws_are_reproducible_from_the_draw_seed() {
     assert!(a.join("plots/scatter.png").exists());
     assert!(a.join("plots/vs_current_north.png").exists());
 }
+
+/// SIGTERM (what a batch scheduler sends at its time limit) stops a sweep with
+/// every finished run committed, and the rerun completes the same table.
+#[cfg(unix)]
+#[test]
+fn a_terminated_sweep_commits_what_finished_and_resumes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("term");
+    let argv = [
+        "sweep",
+        "--out",
+        path(&out),
+        "--vary",
+        "current.north=0:0.3:1500",
+        "--jobs",
+        "1",
+        "--no-plots",
+        "thesis",
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_shoal"))
+        .args(argv)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while committed(&out) == 0 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no batch committed"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SAFETY: sends a signal to our own child.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGTERM) }, 0);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(128 + libc::SIGTERM), "{err}");
+    let kept = committed(&out);
+    assert!(kept > 0 && kept < 1500, "{kept}");
+    assert!(
+        err.contains(&format!("every finished run is committed ({kept} of 1500")),
+        "{err}"
+    );
+    let o = ok(&argv);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&format!("{kept} done before")), "{err}");
+    let whole = tmp.path().join("whole");
+    let mut a = argv;
+    a[2] = path(&whole);
+    ok(&a);
+    assert_eq!(read(&out.join("runs.csv")), read(&whole.join("runs.csv")));
+}

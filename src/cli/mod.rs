@@ -1,6 +1,7 @@
 //! Command-line parsing (clap) and the subcommands.
 
 mod commands;
+mod signals;
 mod sweep;
 
 use clap::{Parser, Subcommand};

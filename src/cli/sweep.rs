@@ -120,6 +120,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         todo.len(),
         if jobs == 1 { "" } else { "s" }
     );
+    super::signals::catch();
     let started = Instant::now();
     run_all(&sw, &todo, jobs, a.traces, &mut dir, &mut rows, share.len())?;
     let wall = started.elapsed().as_secs_f64();
@@ -161,7 +162,7 @@ fn run_all(
         s.spawn(move || {
             pool.install(|| {
                 todo.par_iter().for_each_with(tx, |tx, p| {
-                    if stop.load(Ordering::Relaxed) {
+                    if stop.load(Ordering::Relaxed) || super::signals::caught().is_some() {
                         return;
                     }
                     let Outcome { row, trace } = sw.run(p, traces);
@@ -211,10 +212,20 @@ fn run_all(
         rows.append(&mut batch);
     });
     progress.finish();
-    match error {
-        Some(e) => Err(failed(e)),
-        None => Ok(()),
+    if let Some(e) = error {
+        return Err(failed(e));
     }
+    if let Some(sig) = super::signals::caught() {
+        let left = share - rows.len();
+        return Err(Failure {
+            message: format!(
+                "interrupted: every finished run is committed ({} of {share}, {left} left); rerun the same command to resume",
+                rows.len()
+            ),
+            code: 128 + sig,
+        });
+    }
+    Ok(())
 }
 
 /// Writes the table and plots and prints what was done.
