@@ -102,32 +102,38 @@ impl Sweep {
         let draw_seed = draw_seed.unwrap_or(base_seed);
         let plan = Plan::expand(&varies, seeds, base_seed, draw_seed).map_err(|e| e.to_string())?;
         let name = loaded.scenario.name().to_string();
-        // Validate each value of each key against the base with --set applied.
+        // Validate each value of each key against the base with --set applied,
+        // the others at their first values: quickly from the parsed table, and
+        // through the full loader only for a failure, for its message.
         let base_text = loaded.resolved_toml;
-        let firsts: Vec<toml::Value> = varies
-            .iter()
-            .map(|v| {
-                plan.points
-                    .first()
-                    .map(|p| p.values.iter().find(|x| x.0 == v.key).unwrap().1.clone())
-            })
-            .map(|v| v.expect("a plan has at least one point"))
-            .collect();
+        let base: toml::Table = toml::from_str(&base_text).map_err(|e| e.to_string())?;
+        let first = plan.points.first().expect("a plan has at least one point");
         for (i, v) in varies.iter().enumerate() {
-            let mut seen: Vec<toml::Value> = Vec::new();
+            let mut seen = std::collections::HashSet::new();
             for value in v.values(draw_seed) {
-                if seen.contains(&value) {
+                if !seen.insert(value.to_string()) {
                     continue;
                 }
-                let mut o: Vec<Override> = varies
+                let mut o: Vec<Override> = first
+                    .values
                     .iter()
-                    .zip(&firsts)
-                    .map(|(w, f)| Override {
-                        key: w.key.clone(),
-                        value: f.clone(),
+                    .map(|(key, value)| Override {
+                        key: key.clone(),
+                        value: value.clone(),
                     })
                     .collect();
                 o[i].value = value.clone();
+                let mut table = base.clone();
+                let fast = o
+                    .iter()
+                    .try_for_each(|x| x.apply(&mut table))
+                    .and_then(|()| scenario::from_table(table, &name))
+                    .and_then(|sc| {
+                        scenario::build(&sc)
+                            .map(|_| ())
+                            .map_err(|e| format!("key '{}': {}", e.key, e.message))
+                    });
+                let Err(fast) = fast else { continue };
                 let check = scenario::load(&base_text, source, &name, &o)
                     .map_err(|e| e.to_string())
                     .and_then(|l| {
@@ -135,14 +141,13 @@ impl Sweep {
                             .map(|_| ())
                             .map_err(|e| format!("key '{}': {}", e.key, e.message))
                     });
-                if let Err(e) = check {
-                    let e = e.replace(&format!("--set {}: ", v.key), "");
-                    return Err(format!("--vary {} (value {value}): {e}", v.key));
-                }
-                seen.push(value);
+                let e = match check {
+                    Err(e) => e.replace(&format!("--set {}: ", v.key), ""),
+                    Ok(()) => fast,
+                };
+                return Err(format!("--vary {} (value {value}): {e}", v.key));
             }
         }
-        let base: toml::Table = toml::from_str(&base_text).map_err(|e| e.to_string())?;
         let record = Record {
             format: FORMAT,
             base_toml: base_text,
