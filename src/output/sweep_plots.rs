@@ -36,16 +36,22 @@ pub fn select_metrics<'a>(table: &'a Table, named: &[String]) -> Result<Vec<&'a 
                     .find(|c| &c.name == n)
                     .filter(numeric)
                     .ok_or_else(|| {
-                        let some: Vec<&str> = table
+                        let names: Vec<&str> = table
                             .metrics()
                             .iter()
                             .filter(numeric)
                             .map(|c| c.name.as_str())
-                            .take(8)
                             .collect();
+                        let near: Vec<&str> =
+                            names.iter().copied().filter(|c| c.contains(n.as_str())).collect();
+                        let (what, list) = if near.is_empty() {
+                            ("some are", names.iter().copied().take(8).collect::<Vec<_>>())
+                        } else {
+                            ("did you mean", near)
+                        };
                         format!(
-                            "--plot-metric {n}: no numeric column of that name in runs.csv (some are: {})",
-                            some.join(", ")
+                            "--plot-metric {n}: no numeric column of that name in runs.csv ({what}: {})",
+                            list.join(", ")
                         )
                     })
             })
