@@ -126,24 +126,18 @@ impl Plan {
             ));
         }
         // Axes: each list/range alone; the random ones joined at the first's place.
-        // An axis is a list of columns (key index) and rows of values.
-        let mut axes: Vec<(Vec<usize>, usize)> = Vec::new();
+        // An axis is the indices of its keys and its length.
         let values: Vec<Vec<toml::Value>> = varies.iter().map(|v| v.values(draw_seed)).collect();
-        let mut mc_axis = None;
+        let mut axes: Vec<(Vec<usize>, usize)> = Vec::new();
+        let mut mc_axis: Option<usize> = None;
         for (i, v) in varies.iter().enumerate() {
-            if v.is_random() {
-                match mc_axis {
-                    Some(a) => {
-                        let axis: &mut (Vec<usize>, usize) = &mut axes[a];
-                        axis.0.push(i)
-                    }
-                    None => {
-                        mc_axis = Some(axes.len());
-                        axes.push((vec![i], v.count()));
-                    }
+            match (v.is_random(), mc_axis) {
+                (true, Some(a)) => axes[a].0.push(i),
+                (true, None) => {
+                    mc_axis = Some(axes.len());
+                    axes.push((vec![i], v.count()));
                 }
-            } else {
-                axes.push((vec![i], v.count()));
+                (false, _) => axes.push((vec![i], v.count())),
             }
         }
         let n_points: usize = axes.iter().map(|a| a.1).product();
