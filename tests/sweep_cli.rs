@@ -149,7 +149,7 @@ fn a_killed_sweep_resumes_and_completes_the_same_table() {
         "--out",
         path(&out),
         "--vary",
-        "current.north=0:0.3:1500",
+        "current.north=0:0.3:3000",
         "--jobs",
         "1",
         "--no-plots",
@@ -181,7 +181,7 @@ fn a_killed_sweep_resumes_and_completes_the_same_table() {
     child.wait().unwrap();
     let kept = committed(&out);
     assert!(
-        kept > 0 && kept < 1500,
+        kept > 0 && kept < 3000,
         "interrupted mid-way, {kept} runs kept"
     );
     assert!(
@@ -192,7 +192,7 @@ fn a_killed_sweep_resumes_and_completes_the_same_table() {
     let o = ok(&argv);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains(&format!("{kept} done before, running {}", 1500 - kept)),
+        err.contains(&format!("{kept} done before, running {}", 3000 - kept)),
         "{err}"
     );
     let resumed = read(&out.join("runs.csv"));
@@ -203,7 +203,7 @@ fn a_killed_sweep_resumes_and_completes_the_same_table() {
     a[6] = "2";
     ok(&a);
     assert_eq!(resumed, read(&whole.join("runs.csv")));
-    assert_eq!(resumed.lines().count(), 1501);
+    assert_eq!(resumed.lines().count(), 3001);
 }
 
 #[test]
@@ -342,7 +342,7 @@ fn a_terminated_sweep_commits_what_finished_and_resumes() {
         "--out",
         path(&out),
         "--vary",
-        "current.north=0:0.3:1500",
+        "current.north=0:0.3:3000",
         "--jobs",
         "1",
         "--no-plots",
@@ -368,9 +368,9 @@ fn a_terminated_sweep_commits_what_finished_and_resumes() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(128 + libc::SIGTERM), "{err}");
     let kept = committed(&out);
-    assert!(kept > 0 && kept < 1500, "{kept}");
+    assert!(kept > 0 && kept < 3000, "{kept}");
     assert!(
-        err.contains(&format!("every finished run is committed ({kept} of 1500")),
+        err.contains(&format!("every finished run is committed ({kept} of 3000")),
         "{err}"
     );
     let o = ok(&argv);
