@@ -59,4 +59,5 @@ pub mod scenario;
 pub mod sim;
 pub mod sonar;
 pub mod spatial;
+pub mod sweep;
 pub mod tracking;

@@ -70,7 +70,8 @@ impl TraceRecorder {
             .iter()
             .filter_map(|v| match &v.pilot {
                 Pilot::SonarFollow(f) => Some(
-                    (t * f.sonar.rate_hz() + 1.0) * (f.sonar.clutter_per_ping() + n.min(16) as f64 + 4.0),
+                    (t * f.sonar.rate_hz() + 1.0)
+                        * (f.sonar.clutter_per_ping() + n.min(16) as f64 + 4.0),
                 ),
                 _ => None,
             })

@@ -52,7 +52,10 @@ fn with_the_ideal_sensor_every_wedge_follower_settles_within_1_m_on_straight_leg
     // The ideal sensor needs no keep-in-view constraint.
     let out = run(&preset(
         "wedge-5",
-        &["formation.sonar.kind=ideal", "formation.follow.slot_law.keep_in_view_deg=0"],
+        &[
+            "formation.sonar.kind=ideal",
+            "formation.follow.slot_law.keep_in_view_deg=0",
+        ],
     ));
     assert_eq!(out.summary.waypoints[0].reached_s.len(), 7);
     for (name, worst) in worst_on_legs(&out, 40.0) {

@@ -162,7 +162,11 @@ impl FormationSpec {
                     };
                     // Wedge arms are chains: rank 2 on an arm follows rank 1 on it, so
                     // no follower looks at the leader through the one ahead of it.
-                    let target = if self.template == Template::Wedge && k > 2 { k - 3 } else { lead };
+                    let target = if self.template == Template::Wedge && k > 2 {
+                        k - 3
+                    } else {
+                        lead
+                    };
                     (at, target)
                 })
                 .collect(),
@@ -296,8 +300,11 @@ mod tests {
         let mut e = spec(Template::Echelon, 2);
         e.side = Side::Port;
         let m = e.expand();
+        // The second follows the first, one spacing along the port arm.
         assert!((m[1].follow.angle_deg - 225.0).abs() < 1e-9);
-        assert!((m[1].follow.range_m - 20.0).abs() < 1e-9);
+        assert!((m[1].follow.range_m - 10.0).abs() < 1e-9);
+        assert_eq!(m[1].follow.target, "f1");
+        assert!((m[1].at_m.1 + 20.0 * 45f64.to_radians().sin()).abs() < 1e-9);
     }
 
     #[test]
