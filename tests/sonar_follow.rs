@@ -120,6 +120,9 @@ fn a_lost_track_is_coasted_searched_for_and_reacquired() {
     for r in &out.trace.rows {
         assert!(r.state.is_finite());
     }
+    // Clutter does not capture the coasting track: the follower stays close.
+    let a = out.summary.followers[0].after_convergence.as_ref().unwrap();
+    assert!(a.range_max_m < 20.0, "{a:?}");
 }
 
 #[test]

@@ -448,6 +448,13 @@ fn validate_fls(
     positive(&k("tracker.gate_chi2"), t.gate_chi2)?;
     positive(&k("tracker.coast_s"), t.coast_s)?;
     non_negative(&k("tracker.init_window_db"), t.init_window_db)?;
+    non_negative(&k("tracker.level_gate_db"), t.level_gate_db)?;
+    if !(t.level_weight > 0.0 && t.level_weight <= 1.0) {
+        return Err(Invalid::new(
+            k("tracker.level_weight"),
+            format!("must be in (0, 1], got {}", t.level_weight),
+        ));
+    }
     if t.confirm_hits == 0 || t.confirm_pings > 32 || t.confirm_hits > t.confirm_pings {
         return Err(Invalid::new(
             k("tracker.confirm_hits"),

@@ -31,28 +31,78 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-/// Standard normal draws by Marsaglia's polar method (no trigonometry), using
-/// both values of each pair.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// Standard normal draws by the ziggurat method (Marsaglia and Tsang, "The
+/// ziggurat method for generating random variables", J. Stat. Softw. 5(8),
+/// 2000), with 256 layers: one u64 per draw in about 99% of cases, no
+/// logarithm or square root outside the rare wedges and tail.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Normals {
-    spare: Option<f64>,
+    /// Layer edges x_0 > x_1 = R > ... > x_256 = 0.
+    x: [f64; 257],
+    /// exp(-x_i^2 / 2).
+    f: [f64; 257],
+}
+
+/// Right edge of the base layer's rectangle (256 layers).
+const ZIG_R: f64 = 3.654_152_885_361_009;
+/// Area of each layer.
+const ZIG_V: f64 = 0.004_928_673_233_992_336_5;
+
+impl Default for Normals {
+    fn default() -> Self {
+        let pdf = |x: f64| (-0.5 * x * x).exp();
+        let mut x = [0.0; 257];
+        x[0] = ZIG_V / pdf(ZIG_R);
+        x[1] = ZIG_R;
+        for i in 1..256 {
+            let y = ZIG_V / x[i] + pdf(x[i]);
+            x[i + 1] = if y >= 1.0 {
+                0.0
+            } else {
+                (-2.0 * y.ln()).sqrt()
+            };
+        }
+        x[256] = 0.0;
+        let mut f = [0.0; 257];
+        for i in 0..257 {
+            f[i] = pdf(x[i]);
+        }
+        Normals { x, f }
+    }
 }
 
 impl Normals {
+    /// The tables, computed once and shared by every sensor.
+    pub fn shared() -> &'static Normals {
+        static TABLES: std::sync::OnceLock<Normals> = std::sync::OnceLock::new();
+        TABLES.get_or_init(Normals::default)
+    }
+
     /// The next standard normal draw.
     #[inline]
-    pub fn draw(&mut self, rng: &mut ChaCha8Rng) -> f64 {
-        if let Some(z) = self.spare.take() {
-            return z;
-        }
+    pub fn draw(&self, rng: &mut ChaCha8Rng) -> f64 {
         loop {
-            let u = 2.0 * uniform(rng) - 1.0;
-            let v = 2.0 * uniform(rng) - 1.0;
-            let s = u * u + v * v;
-            if s > 0.0 && s < 1.0 {
-                let f = (-2.0 * s.ln() / s).sqrt();
-                self.spare = Some(v * f);
-                return u * f;
+            let bits = rng.random::<u64>();
+            let i = (bits & 0xff) as usize;
+            // 53 high bits -> u in [0, 1), then a sign-symmetric f in [-1, 1).
+            let u = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+            let fx = 2.0 * u - 1.0;
+            let x = fx * self.x[i];
+            if x.abs() < self.x[i + 1] {
+                return x;
+            }
+            if i == 0 {
+                // The tail beyond R (Marsaglia 1964).
+                loop {
+                    let a = -(1.0 - uniform(rng)).ln() / ZIG_R;
+                    let b = -(1.0 - uniform(rng)).ln();
+                    if 2.0 * b >= a * a {
+                        return if fx < 0.0 { -(ZIG_R + a) } else { ZIG_R + a };
+                    }
+                }
+            }
+            if self.f[i + 1] + (self.f[i] - self.f[i + 1]) * uniform(rng) < (-0.5 * x * x).exp() {
+                return x;
             }
         }
     }
@@ -108,9 +158,9 @@ mod tests {
     }
 
     #[test]
-    fn paired_normals_are_independent_standard() {
+    fn ziggurat_normals_are_independent_standard() {
         let mut rng = sensor_rng(11, 2);
-        let mut g = Normals::default();
+        let g = Normals::default();
         let n = 100_000;
         let (mut s, mut s2, mut sxy) = (0.0, 0.0, 0.0);
         for _ in 0..n {
@@ -122,8 +172,32 @@ mod tests {
         let m = 2.0 * n as f64;
         assert!((s / m).abs() < 0.01);
         assert!((s2 / m - 1.0).abs() < 0.015);
-        // The two values of a pair are uncorrelated: standard error 1/sqrt(n).
+        // Successive draws are uncorrelated: standard error 1/sqrt(n).
         assert!((sxy / n as f64).abs() < 0.015);
+    }
+
+    #[test]
+    fn ziggurat_matches_the_normal_cdf_and_tail() {
+        let mut rng = sensor_rng(5, 9);
+        let g = Normals::default();
+        // The layers tile the area under exp(-x^2/2): the top layer closes at
+        // the peak, V / x_255 + f(x_255) = 1 (Marsaglia and Tsang's R and V).
+        assert!((ZIG_V / g.x[255] + g.f[255] - 1.0).abs() < 1e-9);
+        assert!(g.x[0] > ZIG_R && g.x[256] == 0.0);
+        let n = 400_000;
+        let xs: Vec<f64> = (0..n).map(|_| g.draw(&mut rng)).collect();
+        for q in [-3.0, -2.0, -1.0, -0.5, 0.0, 0.3, 1.0, 2.0, 3.0, 3.7] {
+            let p = crate::sonar::equation::normal_cdf(q);
+            let got = xs.iter().filter(|&&x| x < q).count() as f64 / n as f64;
+            let se = (p * (1.0 - p) / n as f64).sqrt();
+            assert!(
+                (got - p).abs() < 5.0 * se + 2e-6,
+                "P(X < {q}) = {got}, want {p}"
+            );
+        }
+        // The tail beyond R = 3.654 is drawn: expected 400000 * 1.29e-4 = 52 each side.
+        let tail = xs.iter().filter(|x| x.abs() > ZIG_R).count();
+        assert!((60..150).contains(&tail), "{tail}");
     }
 
     #[test]

@@ -11,6 +11,12 @@
 //!   Mahalanobis distance `d^2` inside the gate (`gate_chi2`, chi-square with 2
 //!   degrees of freedom; 13.8 keeps 99.9% of true detections) updates the track;
 //!   every other detection (clutter, other vehicles) is ignored.
+//! - Amplitude gate: the track keeps a running level of its echoes (an
+//!   exponential average, weight `level_weight` = 0.3 for the newest), and a
+//!   detection more than `level_gate_db` (20 dB) weaker than it is not
+//!   associated. Clutter sits just above the threshold while a vehicle at
+//!   formation range echoes tens of dB stronger, so a coasting track, whose
+//!   positional gate grows, is not captured by clutter.
 //! - Confirmation: `confirm_hits` associations (M) within `confirm_pings` (N)
 //!   pings make the track confirmed; a tentative track without M hits in its first
 //!   N pings is dropped.
@@ -29,8 +35,9 @@ use super::kalman::{CvKalman, WorldFix};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrackerParams {
-    /// Standard deviation of the target's acceleration, m/s^2 (0.2: a REMUS
-    /// turning at 0.1 rad/s and 1.5 m/s).
+    /// Standard deviation of the target's acceleration, m/s^2 (0.5: a REMUS
+    /// turning at 0.1 rad/s and 1.5 m/s needs 0.15; a followed follower steps
+    /// its speed between 1 and 2 m/s under the thesis's bang-bang speed law).
     pub accel_sigma_mps2: f64,
     /// Velocity standard deviation of a new track, m/s (2).
     pub init_speed_sigma_mps: f64,
@@ -45,18 +52,26 @@ pub struct TrackerParams {
     /// A new track starts on a detection at most this much weaker than the
     /// ping's strongest, dB (20).
     pub init_window_db: f64,
+    /// A detection more than this much weaker than the track's running echo
+    /// level is not associated, dB (20; 3.6 standard deviations of a
+    /// Rayleigh-fading echo).
+    pub level_gate_db: f64,
+    /// Weight of the newest echo in the running level (0.3).
+    pub level_weight: f64,
 }
 
 impl Default for TrackerParams {
     fn default() -> Self {
         TrackerParams {
-            accel_sigma_mps2: 0.2,
+            accel_sigma_mps2: 0.5,
             init_speed_sigma_mps: 2.0,
             gate_chi2: 13.8,
             confirm_hits: 3,
             confirm_pings: 4,
             coast_s: 5.0,
             init_window_db: 20.0,
+            level_gate_db: 20.0,
+            level_weight: 0.3,
         }
     }
 }
@@ -123,6 +138,7 @@ pub struct Tracker {
     missed_last: bool,
     last_known: Option<Estimate>,
     slot: (f64, f64),
+    level_db: f64,
 }
 
 impl Tracker {
@@ -139,6 +155,7 @@ impl Tracker {
             missed_last: false,
             last_known: None,
             slot: (0.0, 0.0),
+            level_db: 0.0,
         }
     }
 
@@ -232,7 +249,11 @@ impl Tracker {
         let r_pred = (px * px + py * py).sqrt();
         let p_tr = f.p[(0, 0)] + f.p[(1, 1)] + sr * sr;
         let mut best: Option<(usize, f64, WorldFix, nalgebra::Matrix2<f64>)> = None;
+        let min_level = self.level_db - self.p.level_gate_db;
         for (i, d) in detections.iter().enumerate() {
+            if d.intensity_db < min_level {
+                continue;
+            }
             let dr = d.range_m - r_pred;
             if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
                 continue;
@@ -247,6 +268,8 @@ impl Tracker {
         self.hits <<= 1;
         let used = best.map(|(i, _, w, si)| {
             f.update_with(&w, &si);
+            let a = self.p.level_weight;
+            self.level_db = (1.0 - a) * self.level_db + a * detections[i].intensity_db;
             self.hits |= 1;
             self.last_update_s = t_s;
             i
