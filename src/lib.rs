@@ -23,7 +23,7 @@
 //! - [`sonar`]: what a follower's forward-looking sonar reports (Ch. III, V.C): the
 //!   thesis's gate, and a real FLS with pings, noise, clutter and occlusion;
 //! - [`tracking`]: the follower's Kalman track of its target, and its search;
-//! - [`ocean`]: currents;
+//! - [`ocean`]: the ocean's currents;
 //! - [`sim`]: the [`World`](sim::World) arena, integration schemes, the fixed-step loop;
 //! - [`metrics`]: statistics computed as the run goes.
 //!
