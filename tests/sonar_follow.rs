@@ -214,3 +214,28 @@ fn a_weak_sonar_misses_and_the_counts_add_up() {
         assert!(r.state.is_finite());
     }
 }
+
+#[test]
+fn the_estimated_heading_speed_law_holds_formation_too() {
+    // docs/sonar.md: with the thesis's always-saturated speed law, own and
+    // estimated heading give the same commands while the leader is ahead.
+    let own = run_preset("thesis-sonar", &["simulation.duration_s=200"]);
+    let track = run_preset(
+        "thesis-sonar",
+        &[
+            "simulation.duration_s=200",
+            "vehicles.follower.follow.speed_heading=\"track\"",
+        ],
+    );
+    let f = &track.summary.followers[0];
+    assert!(f.after_convergence.as_ref().unwrap().range_rms_error_m < 0.2);
+    let speeds = |o: &RunOutput| -> Vec<f64> {
+        o.trace
+            .rows
+            .iter()
+            .filter(|r| r.vehicle == 1)
+            .map(|r| r.telemetry.speed_mps)
+            .collect()
+    };
+    assert_eq!(speeds(&own), speeds(&track));
+}

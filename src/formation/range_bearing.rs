@@ -30,6 +30,9 @@ pub enum SpeedHeading {
     Target,
     /// The follower's own heading, as the text's Eq. 45 writes it.
     Own,
+    /// The target's heading estimated from an FLS track's velocity (the
+    /// follower's own heading while the estimated speed is below 0.2 m/s).
+    Track,
 }
 
 /// A follower's formation parameters as a scenario gives them.
@@ -143,6 +146,11 @@ impl RangeBearingFollower {
         self.bearing_cmd_rad
     }
 
+    /// Whose heading the speed law uses.
+    pub fn speed_heading(&self) -> SpeedHeading {
+        self.speed_heading
+    }
+
     /// Wrapped bearing error of a contact.
     #[inline]
     pub fn bearing_error(&self, bearing_rad: f64) -> f64 {
@@ -152,7 +160,8 @@ impl RangeBearingFollower {
     /// The command for this step.
     ///
     /// `own_trig` and `target_trig` are (cos, sin) of the follower's and the
-    /// target's headings, computed once per step by the caller. With no contact the
+    /// target's headings (true or, for [`SpeedHeading::Track`], estimated),
+    /// computed once per step by the caller. With no contact the
     /// follower holds its last speed and steers with the yaw-rate term alone
     /// (bearing error taken as zero): it keeps its heading until it sees again.
     #[inline]
@@ -170,7 +179,7 @@ impl RangeBearingFollower {
             };
         };
         let (cos_psi, sin_psi) = match self.speed_heading {
-            SpeedHeading::Target => target_trig,
+            SpeedHeading::Target | SpeedHeading::Track => target_trig,
             SpeedHeading::Own => own_trig,
         };
         // (Xf - X, Yf - Y): follower minus target.

@@ -376,6 +376,11 @@ impl VehicleSpec {
                 }
                 if s.kind == SonarKind::Fls {
                     validate_fls(&k, &s, f, self)?;
+                } else if f.speed_heading == crate::formation::SpeedHeading::Track {
+                    return Err(Invalid::new(
+                        k("follow.speed_heading"),
+                        "\"track\" uses an fls tracker's estimate; this follower's sonar is not kind = \"fls\"",
+                    ));
                 } else if self.tracker.is_some() || self.search.is_some() {
                     return Err(Invalid::new(
                         k(if self.tracker.is_some() {
@@ -401,7 +406,7 @@ fn validate_fls(
     if f.speed_heading == crate::formation::SpeedHeading::Target {
         return Err(Invalid::new(
             k("follow.speed_heading"),
-            "\"target\" reads the leader's true heading, which an fls cannot measure; use \"own\"",
+            "\"target\" reads the leader's true heading, which an fls cannot measure; use \"own\" or \"track\"",
         ));
     }
     if s.beams == 0 || s.beams > 4096 {

@@ -10,7 +10,7 @@
 //!    the estimate's range and bearing; otherwise the search manoeuvre steers.
 
 use crate::angle::ssa;
-use crate::formation::RangeBearingFollower;
+use crate::formation::{RangeBearingFollower, SpeedHeading};
 use crate::model::{Command, VehicleState};
 use crate::sonar::{Contact, Fls};
 use crate::tracking::search::Phase;
@@ -96,11 +96,25 @@ impl SonarFollower {
                 target_in_fov: in_fov,
             });
         }
-        let est = self.tracker.estimate().map(|e| e.contact(&own));
+        let estimate = self.tracker.estimate();
+        let est = estimate.map(|e| e.contact(&own));
+        // The target's heading for the speed law: its estimated course (if the
+        // law asks for it and the track moves), else own heading.
+        let target_trig = match (self.law.speed_heading(), &estimate) {
+            (SpeedHeading::Track, Some(e)) => {
+                let v = e.vx_mps.hypot(e.vy_mps);
+                if v > 0.2 {
+                    (e.vx_mps / v, e.vy_mps / v)
+                } else {
+                    trig
+                }
+            }
+            _ => trig,
+        };
         let status = self.tracker.status();
         let (cmd, contact) = match (status, &est) {
             (TrackStatus::Tracking | TrackStatus::Coasting, Some(c)) => (
-                self.law.command(&own, trig, trig, Some(c)),
+                self.law.command(&own, trig, target_trig, Some(c)),
                 if status == TrackStatus::Tracking {
                     ContactState::Tracking
                 } else {
