@@ -68,7 +68,7 @@ impl Fan {
         // 1e-9 of a beam absorbs the rounding of fov / beams at beam edges; for
         // x >= 0 the integer cast is the floor (no libm call).
         let x = (bearing_rad + self.half_fov_rad) / self.beam_width_rad + 1e-9;
-        (x >= 0.0 && x < self.beams as f64).then(|| x as u32)
+        (x >= 0.0 && x < self.beams as f64).then_some(x as u32)
     }
 
     /// Centre bearing of a beam, rad.
@@ -81,7 +81,7 @@ impl Fan {
     #[inline]
     pub fn cell_of(&self, range_m: f64) -> Option<u32> {
         let x = (range_m - self.min_range_m) / self.cell_m + 1e-9;
-        (x >= 0.0 && x < self.cells as f64).then(|| x as u32)
+        (x >= 0.0 && x < self.cells as f64).then_some(x as u32)
     }
 
     /// Centre range of a cell, m.
