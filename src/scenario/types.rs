@@ -452,6 +452,11 @@ impl VehicleSpec {
                 }
                 if s.kind == SonarKind::Fls {
                     validate_fls(&k, &s, f, self)?;
+                } else if f.speed_heading == crate::formation::SpeedHeading::Track {
+                    return Err(Invalid::new(
+                        k("follow.speed_heading"),
+                        "\"track\" uses an fls tracker's estimate; this follower's sonar is not kind = \"fls\"",
+                    ));
                 } else if self.tracker.is_some() || self.search.is_some() {
                     return Err(Invalid::new(
                         k(if self.tracker.is_some() {
@@ -477,7 +482,7 @@ fn validate_fls(
     if f.frame == SlotFrame::Follower && f.speed_heading == crate::formation::SpeedHeading::Target {
         return Err(Invalid::new(
             k("follow.speed_heading"),
-            "\"target\" reads the leader's true heading, which an fls cannot measure; use \"own\"",
+            "\"target\" reads the leader's true heading, which an fls cannot measure; use \"own\" or \"track\"",
         ));
     }
     if s.beams == 0 || s.beams > 4096 {
@@ -524,6 +529,13 @@ fn validate_fls(
     positive(&k("tracker.gate_chi2"), t.gate_chi2)?;
     positive(&k("tracker.coast_s"), t.coast_s)?;
     non_negative(&k("tracker.init_window_db"), t.init_window_db)?;
+    non_negative(&k("tracker.level_gate_db"), t.level_gate_db)?;
+    if !(t.level_weight > 0.0 && t.level_weight <= 1.0) {
+        return Err(Invalid::new(
+            k("tracker.level_weight"),
+            format!("must be in (0, 1], got {}", t.level_weight),
+        ));
+    }
     if t.confirm_hits == 0 || t.confirm_pings > 32 || t.confirm_hits > t.confirm_pings {
         return Err(Invalid::new(
             k("tracker.confirm_hits"),

@@ -16,7 +16,7 @@
 //! computed on all cores.
 
 use crate::angle::ssa;
-use crate::formation::TargetEstimate;
+use crate::formation::{SpeedHeading, TargetEstimate};
 use crate::model::Command;
 use crate::sonar::{Contact, Fls};
 use crate::tracking::search::Phase;
@@ -111,7 +111,18 @@ impl SonarFollower {
         let (cmd, contact) = match (status, &est) {
             (TrackStatus::Tracking | TrackStatus::Coasting, Some(e)) => {
                 let cmd = match &mut self.law {
-                    FollowLaw::RangeBearing(law) => law.command(&own, trig, trig, rel.as_ref()),
+                    FollowLaw::RangeBearing(law) => {
+                        // The target's heading for the speed law: its estimated
+                        // course (if the law asks for it and the track moves),
+                        // else own heading.
+                        let v = e.vx_mps.hypot(e.vy_mps);
+                        let target_trig = if law.speed_heading() == SpeedHeading::Track && v > 0.2 {
+                            (e.vx_mps / v, e.vy_mps / v)
+                        } else {
+                            trig
+                        };
+                        law.command(&own, trig, target_trig, rel.as_ref())
+                    }
                     FollowLaw::Slot { law, autopilot, .. } => {
                         snap.avoid(law, me);
                         let t = TargetEstimate {
