@@ -71,6 +71,7 @@ pub fn run(
     out: Option<PathBuf>,
     every: Option<u64>,
     no_plots: bool,
+    viewers: super::report::Viewers,
 ) -> Result<(), Failure> {
     let loaded = load(args)?;
     let sc = &loaded.scenario;
@@ -106,6 +107,7 @@ pub fn run(
         plotted = plots::write_all(&dir.path(""), &input)
             .map_err(|e| failed(format!("plotting: {e}")))?;
     }
+    plotted.extend(super::report::write_viewers(&dir.path(""), viewers)?);
     let out = dir.commit().map_err(io)?;
     print_summary(&result.summary, &out, &plotted);
     Ok(())
@@ -178,7 +180,7 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
     let plots = if plotted.is_empty() {
         String::new()
     } else {
-        format!(", plots: {}", plotted.join(", "))
+        format!(", {}", plotted.join(", "))
     };
     println!(
         "  wrote {}/: trace.csv, summary.json, scenario.toml{plots}",

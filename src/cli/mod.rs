@@ -1,6 +1,7 @@
 //! Command-line parsing (clap) and the subcommands.
 
 mod commands;
+mod report;
 
 use clap::{Parser, Subcommand};
 
@@ -40,6 +41,23 @@ enum Command {
         /// Do not draw plots.
         #[arg(long)]
         no_plots: bool,
+        /// Also write report.html: an interactive replay with linked plots.
+        #[arg(long)]
+        html: bool,
+        /// Also write run.mcap for Foxglove.
+        #[arg(long)]
+        mcap: bool,
+    },
+    /// Write the viewers for a finished run directory (report.html unless --mcap alone).
+    Report {
+        /// A run directory written by `shoal run`.
+        dir: std::path::PathBuf,
+        /// Write report.html.
+        #[arg(long)]
+        html: bool,
+        /// Write run.mcap.
+        #[arg(long)]
+        mcap: bool,
     },
     /// Print each vehicle's model: A, B, open-loop poles, gains k, sliding surface S, steady turns.
     Model {
@@ -80,13 +98,26 @@ pub fn main() -> i32 {
             None,
             None,
             false,
+            report::Viewers {
+                html: false,
+                mcap: false,
+            },
         ),
         Some(Command::Run {
             scenario,
             out,
             every,
             no_plots,
-        }) => commands::run(&scenario, out, every, no_plots),
+            html,
+            mcap,
+        }) => commands::run(
+            &scenario,
+            out,
+            every,
+            no_plots,
+            report::Viewers { html, mcap },
+        ),
+        Some(Command::Report { dir, html, mcap }) => report::report(&dir, html, mcap),
         Some(Command::Model { scenario }) => commands::model(&scenario),
         Some(Command::Check { scenario }) => commands::check(&scenario),
         Some(Command::Presets) => commands::presets(),

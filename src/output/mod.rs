@@ -1,9 +1,14 @@
-//! Writers at the edge: trace CSV, summary JSON, plots; every file written
-//! atomically (a temporary file in the same directory, then a rename).
+//! Writers at the edge: trace CSV, summary JSON, plots, the HTML report and the
+//! MCAP recording; every file written atomically (a temporary file in the same
+//! directory, then a rename). The report and MCAP writers read a finished run
+//! directory through [`run_dir`], never the simulation.
 
 mod atomic;
 mod csv;
+pub mod html;
+pub mod mcap;
 pub mod plots;
+pub mod run_dir;
 
 pub use atomic::{OutputDir, write_atomic};
 pub use csv::write_trace_csv;

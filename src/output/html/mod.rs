@@ -1,0 +1,303 @@
+//! `report.html`: one self-contained page (no network) with an animated
+//! top-down replay, time-series plots linked to the replay's time, and the
+//! summary table. The page's script and style are `report.js` and
+//! `report.css` beside this file; the run is embedded as JSON with its long
+//! columns as base64 `Float32Array`s, decimated to fixed budgets so a large
+//! fleet stays light (see [`Budgets`]).
+
+mod decimate;
+mod encode;
+
+pub use decimate::{min_max_decimate, stride_for};
+
+use serde_json::{Value, json};
+
+use super::run_dir::{Contact, RunDir};
+use crate::angle::{rad_to_deg, ssa};
+
+const PAGE_JS: &str = include_str!("report.js");
+const PAGE_CSS: &str = include_str!("report.css");
+const PAGE_HTML: &str = include_str!("report.html");
+
+/// How much of a run the page carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budgets {
+    /// Vehicle-frames in the replay; frames are strided to stay under it
+    /// (the thesis mission, 2 x 8690, is kept whole).
+    pub replay_samples: usize,
+    /// Points per time-series plot, shared among its series (min/max per bucket).
+    pub plot_points: usize,
+}
+
+impl Default for Budgets {
+    fn default() -> Self {
+        Budgets {
+            replay_samples: 1_000_000,
+            plot_points: 200_000,
+        }
+    }
+}
+
+/// Renders the report page for a loaded run.
+pub fn report_html(run: &RunDir, budgets: Budgets) -> String {
+    let data = payload(run, budgets);
+    // Inside <script>, "<" must not start "</script>": escape it (valid JSON).
+    let json = serde_json::to_string(&data)
+        .expect("payload serialises")
+        .replace('<', "\\u003c");
+    let title = html_escape(&run.name);
+    PAGE_HTML
+        .replace("{{TITLE}}", &title)
+        .replace("{{CSS}}", PAGE_CSS)
+        .replace("{{JS}}", PAGE_JS)
+        .replacen("{{DATA}}", &json, 1)
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The frames the replay keeps: every `stride`-th, and always the last.
+pub fn replay_frames(run: &RunDir, budgets: Budgets) -> Vec<usize> {
+    let n = run.frames();
+    let stride = stride_for(n * run.vehicles.len().max(1), budgets.replay_samples);
+    let mut f: Vec<usize> = (0..n).step_by(stride).collect();
+    if f.last() != Some(&(n - 1)) {
+        f.push(n - 1);
+    }
+    f
+}
+
+fn payload(run: &RunDir, budgets: Budgets) -> Value {
+    let frames = replay_frames(run, budgets);
+    let nv = run.vehicles.len();
+    let frame_major = |col: &dyn Fn(usize, usize) -> f64| {
+        encode::f32_base64(
+            frames
+                .iter()
+                .flat_map(|&f| (0..nv).map(move |v| (f, v)))
+                .map(|(f, v)| col(v, f)),
+        )
+    };
+    let tr = &run.tracks;
+    let has_meas = tr.iter().any(|t| t.range_meas_m.is_some());
+    let has_slot = tr.iter().any(|t| t.slot_m.is_some());
+    let vehicles: Vec<Value> = run
+        .vehicles
+        .iter()
+        .map(|v| {
+            let m = run.scenario.vehicles.get(&v.name);
+            json!({
+                "name": v.name,
+                "target": v.target,
+                "cmd": v.command.map(|(r, b)| json!([r, rad_to_deg(b)])),
+                "waypoints": v.waypoints,
+                "watch_m": m.and_then(|m| m.mission.as_ref()).map(|m| m.watch_radius_m),
+                "start": v.start,
+                "sonar": v.sonar.map(|s| json!({
+                    "fov_deg": s.fov_deg, "max_range_m": s.max_range_m, "min_range_m": s.min_range_m
+                })),
+            })
+        })
+        .collect();
+    let detections = (!run.detections.is_empty()).then(|| {
+        let d = &run.detections;
+        json!({
+            "t": encode::f32_base64(d.iter().map(|d| d.t_s)),
+            "v": encode::u32_base64(d.iter().map(|d| d.vehicle as u32)),
+            "r": encode::f32_base64(d.iter().map(|d| d.range_m)),
+            "b": encode::f32_base64(d.iter().map(|d| d.bearing_rad)),
+            "a": encode::u8_base64(d.iter().map(|d| d.associated as u8)),
+        })
+    });
+    json!({
+        "name": run.name,
+        "frames": frames.len(),
+        "source_frames": run.frames(),
+        "stride": if frames.len() > 1 { frames[1] - frames[0] } else { 1 },
+        "frame_dt_s": run.frame_dt_s(),
+        "t": encode::f32_base64(frames.iter().map(|&f| run.t_s[f])),
+        "vehicles": vehicles,
+        "x": frame_major(&|v, f| tr[v].x_m[f]),
+        "y": frame_major(&|v, f| tr[v].y_m[f]),
+        "psi": frame_major(&|v, f| tr[v].psi_rad[f]),
+        "contact": encode::u8_base64(
+            frames.iter().flat_map(|&f| tr.iter().map(move |t| t.contact[f] as u8))
+        ),
+        "contact_states": Contact::ALL.map(Contact::as_str),
+        "meas": has_meas.then(|| json!({
+            "r": frame_major(&|v, f| tr[v].range_meas_m.as_ref().map_or(f64::NAN, |c| c[f])),
+            "b": frame_major(&|v, f| tr[v].bearing_meas_rad.as_ref().map_or(f64::NAN, |c| c[f])),
+        })),
+        "slot": has_slot.then(|| json!({
+            "x": frame_major(&|v, f| run.slot(v, f).map_or(f64::NAN, |s| s[0])),
+            "y": frame_major(&|v, f| run.slot(v, f).map_or(f64::NAN, |s| s[1])),
+        })),
+        "detections": detections,
+        "plots": plots(run, budgets),
+        "summary": run.summary,
+    })
+}
+
+/// One plotted quantity of one vehicle, in display units.
+fn series(run: &RunDir, v: usize, points: usize, y: impl Fn(usize) -> f64) -> Value {
+    let ys: Vec<f64> = (0..run.frames()).map(y).collect();
+    let kept = min_max_decimate(&run.t_s, &ys, points);
+    json!({
+        "v": v,
+        "t": encode::f32_base64(kept.iter().map(|&i| run.t_s[i])),
+        "y": encode::f32_base64(kept.iter().map(|&i| ys[i])),
+    })
+}
+
+fn plots(run: &RunDir, budgets: Budgets) -> Vec<Value> {
+    let nv = run.vehicles.len();
+    let followers: Vec<usize> = (0..nv)
+        .filter(|&v| run.vehicles[v].target.is_some())
+        .collect();
+    let all: Vec<usize> = (0..nv).collect();
+    let per = |n: usize| (budgets.plot_points / n.max(1)).max(64);
+    let make = |id: &str,
+                title: &str,
+                unit: &str,
+                who: &[usize],
+                refs: Vec<f64>,
+                y: &dyn Fn(usize, usize) -> f64| {
+        let p = per(who.len());
+        json!({
+            "id": id, "title": title, "unit": unit, "refs": refs,
+            "series": who.iter().map(|&v| series(run, v, p, |f| y(v, f))).collect::<Vec<_>>(),
+        })
+    };
+    let cmds = |pick: fn((f64, f64)) -> f64| -> Vec<f64> {
+        let mut r: Vec<f64> = followers
+            .iter()
+            .filter_map(|&v| run.vehicles[v].command.map(pick))
+            .collect();
+        r.sort_by(f64::total_cmp);
+        r.dedup();
+        r.truncate(8);
+        r
+    };
+    let tr = &run.tracks;
+    vec![
+        make(
+            "range",
+            "Range to target",
+            "m",
+            &followers,
+            cmds(|c| c.0),
+            &|v, f| tr[v].range_m[f],
+        ),
+        make(
+            "bearing",
+            "Bearing to target",
+            "deg",
+            &followers,
+            cmds(|c| rad_to_deg(c.1)),
+            &|v, f| rad_to_deg(ssa(tr[v].bearing_rad[f])),
+        ),
+        make("speed", "Speed", "m/s", &all, vec![], &|v, f| {
+            tr[v].speed_mps[f]
+        }),
+        make("rudder", "Rudder", "deg", &all, vec![0.0], &|v, f| {
+            rad_to_deg(tr[v].rudder_rad[f])
+        }),
+        make("slot", "Slot error", "m", &followers, vec![0.0], &|v, f| {
+            run.slot_error_m(v, f)
+        }),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::run_dir::RunDir;
+
+    fn thesis(every: u64) -> (tempfile::TempDir, RunDir) {
+        let tmp = tempfile::tempdir().unwrap();
+        crate::output::run_dir::tests::thesis_run_dir(tmp.path(), every);
+        let r = RunDir::load(tmp.path()).unwrap();
+        (tmp, r)
+    }
+
+    fn data_of(page: &str) -> Value {
+        let start = page
+            .find(r#"<script type="application/json" id="shoal-data">"#)
+            .unwrap();
+        let body = &page[start..];
+        let open = body.find('>').unwrap() + 1;
+        let close = body.find("</script>").unwrap();
+        serde_json::from_str(&body[open..close]).unwrap()
+    }
+
+    #[test]
+    fn the_page_is_self_contained_and_carries_the_whole_thesis_run() {
+        let (_tmp, run) = thesis(1);
+        let page = report_html(&run, Budgets::default());
+        for bad in [
+            "<script src",
+            "<link",
+            "@import",
+            "http://",
+            "https://",
+            "{{",
+        ] {
+            assert!(!page.contains(bad), "page contains {bad:?}");
+        }
+        let d = data_of(&page);
+        assert_eq!(d["frames"], 8690, "the thesis mission is kept at full rate");
+        assert_eq!(d["stride"], 1);
+        // 8690 frames x 2 vehicles x 4 bytes, in base64.
+        assert_eq!(
+            d["x"].as_str().unwrap().len(),
+            (8690 * 2 * 4usize).div_ceil(3) * 4
+        );
+        assert_eq!(d["plots"].as_array().unwrap().len(), 5);
+        assert_eq!(d["vehicles"][1]["target"], 0);
+        assert!(
+            d["slot"].is_null(),
+            "no slot columns: the page computes the slot"
+        );
+    }
+
+    #[test]
+    fn replay_and_plots_stay_within_their_budgets() {
+        let (_tmp, run) = thesis(1);
+        let b = Budgets {
+            replay_samples: 1000,
+            plot_points: 300,
+        };
+        let frames = replay_frames(&run, b);
+        // 17380 vehicle-frames into 1000: stride 18, 483 frames plus the last.
+        assert_eq!(frames[1], 18);
+        assert_eq!(frames.len(), 8690usize.div_ceil(18) + 1);
+        assert_eq!(*frames.last().unwrap(), 8689);
+        let d = data_of(&report_html(&run, b));
+        assert_eq!(d["frames"], frames.len());
+        for p in d["plots"].as_array().unwrap() {
+            let n_series = p["series"].as_array().unwrap().len();
+            let points: usize = p["series"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s["y"].as_str().unwrap().len() / 4 * 3 / 4)
+                .sum();
+            assert!(points <= 300.max(64 * n_series), "{}: {points}", p["id"]);
+        }
+    }
+
+    #[test]
+    fn names_cannot_break_out_of_the_page() {
+        let (_tmp, mut run) = thesis(200);
+        run.name = "</script><b>x&y".into();
+        run.vehicles[0].name = "</script>".into();
+        let page = report_html(&run, Budgets::default());
+        assert_eq!(page.matches("</script>").count(), 3, "only the page's own");
+        assert!(page.contains("&lt;/script&gt;&lt;b&gt;x&amp;y"));
+        assert_eq!(data_of(&page)["vehicles"][0]["name"], "</script>");
+    }
+}

@@ -1,0 +1,480 @@
+//! `run.mcap`: the recorded run for Foxglove, written with the `mcap` crate.
+//!
+//! Messages are JSON (`message_encoding = "json"`) with JSON Schemas
+//! (`schema encoding = "jsonschema"`). The scene topics use Foxglove's
+//! well-known schema names (`foxglove.FrameTransforms`, `foxglove.PoseInFrame`,
+//! `foxglove.SceneUpdate`), so its 3D panel draws them; the numeric topics
+//! (`shoal.VehicleState`, `shoal.FollowerSonar`) feed plot panels. The schema
+//! texts here describe the fields written, no more.
+//!
+//! Frames: `map` is east-north-up (x east, y north, z up, as Foxglove and
+//! REP-103 expect), so a top-down view shows north up and east right. Each
+//! vehicle has a frame named after it (x forward, y to port), placed by `/tf`
+//! with yaw = pi/2 - psi. Log time = simulated time (ns from t = 0).
+//!
+//! Topics (one message per kept frame unless noted):
+//! - `/tf`: `foxglove.FrameTransforms`, `map` -> every vehicle;
+//! - `/vehicles/<name>/pose`: `foxglove.PoseInFrame` in `map`;
+//! - `/vehicles/<name>/state`: `shoal.VehicleState` (position, heading, speed, rudder);
+//! - `/followers/<name>/sonar`: `shoal.FollowerSonar` (range, bearing, contact
+//!   state, slot error, commands);
+//! - `/scene/static` (once, at the start): waypoints, mission tracks and every
+//!   vehicle's recorded track as lines;
+//! - `/scene/vehicles` (once): hulls, names and sonar fans, locked to the vehicles' frames;
+//! - `/scene/sonar`: each follower's contact (or the detections of
+//!   `detections.csv` within the last recording interval) and its slot.
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+
+use serde_json::{Value, json};
+
+use super::html::stride_for;
+use super::run_dir::RunDir;
+use crate::angle::{rad_to_deg, ssa};
+
+/// Vehicle-frames written at most; frames are strided to stay under it.
+pub const DEFAULT_SAMPLE_BUDGET: usize = 500_000;
+
+/// Points per recorded track in `/scene/static`, at most.
+const TRACK_POINTS: usize = 4000;
+
+/// The frames written: every `stride`-th of the run, and always the last.
+pub fn mcap_frames(run: &RunDir, sample_budget: usize) -> Vec<usize> {
+    let n = run.frames();
+    let stride = stride_for(n * run.vehicles.len().max(1), sample_budget);
+    let mut f: Vec<usize> = (0..n).step_by(stride).collect();
+    if f.last() != Some(&(n - 1)) {
+        f.push(n - 1);
+    }
+    f
+}
+
+/// Nanoseconds from the start of the run (simulated time).
+pub fn time_ns(t_s: f64) -> u64 {
+    (t_s.max(0.0) * 1e9).round() as u64
+}
+
+fn stamp(t_s: f64) -> Value {
+    let ns = time_ns(t_s);
+    json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
+}
+
+/// ENU position of a point given north and east, m.
+fn enu(x_m: f64, y_m: f64) -> Value {
+    json!({"x": y_m, "y": x_m, "z": 0.0})
+}
+
+/// ENU orientation for heading psi (clockwise from north): a yaw of pi/2 - psi about z.
+fn yaw_quat(psi_rad: f64) -> Value {
+    let yaw = std::f64::consts::FRAC_PI_2 - psi_rad;
+    json!({"x": 0.0, "y": 0.0, "z": (yaw / 2.0).sin(), "w": (yaw / 2.0).cos()})
+}
+
+fn identity_pose() -> Value {
+    json!({"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}})
+}
+
+fn color(rgb: [f64; 3], a: f64) -> Value {
+    json!({"r": rgb[0], "g": rgb[1], "b": rgb[2], "a": a})
+}
+
+const LEADER_RGB: [f64; 3] = [0.96, 0.65, 0.14];
+const FOLLOWER_RGB: [[f64; 3]; 6] = [
+    [0.22, 0.74, 0.97],
+    [0.65, 0.55, 0.98],
+    [0.20, 0.83, 0.60],
+    [0.96, 0.45, 0.71],
+    [0.98, 0.80, 0.08],
+    [0.98, 0.44, 0.52],
+];
+
+fn rgb_of(run: &RunDir, v: usize) -> [f64; 3] {
+    if run.vehicles[v].target.is_none() {
+        LEADER_RGB
+    } else {
+        let k = (0..v).filter(|&u| run.vehicles[u].target.is_some()).count();
+        FOLLOWER_RGB[k % FOLLOWER_RGB.len()]
+    }
+}
+
+/// A scene entity with every primitive list present (empty unless given).
+fn entity(t_s: f64, frame: &str, id: &str, frame_locked: bool, parts: Value) -> Value {
+    let mut e = json!({
+        "timestamp": stamp(t_s), "frame_id": frame, "id": id,
+        "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": frame_locked, "metadata": [],
+        "arrows": [], "cubes": [], "spheres": [], "cylinders": [], "lines": [],
+        "triangles": [], "texts": [], "models": [],
+    });
+    if let (Some(e), Some(p)) = (e.as_object_mut(), parts.as_object()) {
+        for (k, v) in p {
+            e.insert(k.clone(), v.clone());
+        }
+    }
+    e
+}
+
+fn line(kind: u8, points: Vec<Value>, thickness: f64, c: Value) -> Value {
+    json!({
+        "type": kind, "pose": identity_pose(), "thickness": thickness, "scale_invariant": true,
+        "points": points, "color": c, "colors": [], "indices": [],
+    })
+}
+
+fn sphere(x_m: f64, y_m: f64, size: f64, c: Value) -> Value {
+    json!({
+        "pose": {"position": enu(x_m, y_m), "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+        "size": {"x": size, "y": size, "z": size}, "color": c,
+    })
+}
+
+/// JSON Schemas for what is written (field names and types of Foxglove's
+/// schemas for the `foxglove.*` names).
+fn schemas() -> Vec<(&'static str, Value)> {
+    let num = json!({"type": "number"});
+    let time = json!({"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}});
+    let vec3 = json!({"type": "object", "properties": {"x": num, "y": num, "z": num}});
+    let quat = json!({"type": "object", "properties": {"x": num, "y": num, "z": num, "w": num}});
+    let pose = json!({"type": "object", "properties": {"position": vec3, "orientation": quat}});
+    let color = json!({"type": "object", "properties": {"r": num, "g": num, "b": num, "a": num}});
+    let arr = |items: &Value| json!({"type": "array", "items": items});
+    let obj = |props: Value| json!({"type": "object", "properties": props});
+    let transform = obj(json!({
+        "timestamp": time, "parent_frame_id": {"type": "string"}, "child_frame_id": {"type": "string"},
+        "translation": vec3, "rotation": quat,
+    }));
+    let line = obj(json!({
+        "type": {"type": "integer", "description": "0 line strip, 1 line loop, 2 line list"},
+        "pose": pose, "thickness": num, "scale_invariant": {"type": "boolean"},
+        "points": arr(&vec3), "color": color, "colors": arr(&color), "indices": arr(&json!({"type": "integer"})),
+    }));
+    let sphere = obj(json!({"pose": pose, "size": vec3, "color": color}));
+    let arrow = obj(json!({
+        "pose": pose, "shaft_length": num, "shaft_diameter": num, "head_length": num,
+        "head_diameter": num, "color": color,
+    }));
+    let triangles = obj(json!({
+        "pose": pose, "points": arr(&vec3), "color": color, "colors": arr(&color), "indices": arr(&json!({"type": "integer"})),
+    }));
+    let text = obj(json!({
+        "pose": pose, "billboard": {"type": "boolean"}, "font_size": num,
+        "scale_invariant": {"type": "boolean"}, "color": color, "text": {"type": "string"},
+    }));
+    let entity = obj(json!({
+        "timestamp": time, "frame_id": {"type": "string"}, "id": {"type": "string"}, "lifetime": time,
+        "frame_locked": {"type": "boolean"},
+        "metadata": arr(&obj(json!({"key": {"type": "string"}, "value": {"type": "string"}}))),
+        "arrows": arr(&arrow), "cubes": arr(&sphere), "spheres": arr(&sphere), "cylinders": arr(&json!({"type": "object"})),
+        "lines": arr(&line), "triangles": arr(&triangles), "texts": arr(&text), "models": arr(&json!({"type": "object"})),
+    }));
+    vec![
+        (
+            "foxglove.FrameTransforms",
+            obj(json!({"transforms": arr(&transform)})),
+        ),
+        (
+            "foxglove.PoseInFrame",
+            obj(json!({"timestamp": time, "frame_id": {"type": "string"}, "pose": pose})),
+        ),
+        (
+            "foxglove.SceneUpdate",
+            obj(json!({
+                "deletions": arr(&obj(json!({"timestamp": time, "type": {"type": "integer"}, "id": {"type": "string"}}))),
+                "entities": arr(&entity),
+            })),
+        ),
+        (
+            "shoal.VehicleState",
+            obj(json!({
+                "t_s": num, "x_m": num, "y_m": num, "heading_deg": num, "yaw_rate_degps": num,
+                "speed_mps": num, "rudder_deg": num,
+            })),
+        ),
+        (
+            "shoal.FollowerSonar",
+            obj(json!({
+                "t_s": num, "range_m": num, "bearing_deg": num, "range_cmd_m": num, "bearing_cmd_deg": num,
+                "slot_error_m": num,
+                "contact": {"type": "integer", "description": "0 none, 1 direct, 2 unseen, 3 tentative, 4 tracking, 5 coasting, 6 lost, 7 searching"},
+                "contact_state": {"type": "string"},
+                "range_meas_m": num, "bearing_meas_deg": num,
+            })),
+        ),
+    ]
+}
+
+/// A finite number or JSON null.
+fn n(v: f64) -> Value {
+    if v.is_finite() { json!(v) } else { Value::Null }
+}
+
+/// Renders the run as MCAP bytes, keeping at most `sample_budget` vehicle-frames.
+pub fn write_mcap(run: &RunDir, sample_budget: usize) -> Result<Vec<u8>, mcap::McapError> {
+    let opts = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .profile("")
+        .library(concat!("shoal ", env!("CARGO_PKG_VERSION")));
+    let mut w = opts.create(Cursor::new(Vec::new()))?;
+    let mut ids = BTreeMap::new();
+    for (name, schema) in schemas() {
+        let text = serde_json::to_vec(&schema).expect("schema serialises");
+        ids.insert(name, w.add_schema(name, "jsonschema", &text)?);
+    }
+    let no_meta = BTreeMap::new();
+    let chan = |w: &mut mcap::Writer<_>, schema: &str, topic: &str| {
+        w.add_channel(ids[schema], topic, "json", &no_meta)
+    };
+    let nv = run.vehicles.len();
+    let tf = chan(&mut w, "foxglove.FrameTransforms", "/tf")?;
+    let scene_static = chan(&mut w, "foxglove.SceneUpdate", "/scene/static")?;
+    let scene_vehicles = chan(&mut w, "foxglove.SceneUpdate", "/scene/vehicles")?;
+    let followers: Vec<usize> = (0..nv)
+        .filter(|&v| run.vehicles[v].target.is_some())
+        .collect();
+    let scene_sonar = if followers.is_empty() {
+        None
+    } else {
+        Some(chan(&mut w, "foxglove.SceneUpdate", "/scene/sonar")?)
+    };
+    let mut pose_ch = Vec::with_capacity(nv);
+    let mut state_ch = Vec::with_capacity(nv);
+    let mut sonar_ch = vec![None; nv];
+    for (v, info) in run.vehicles.iter().enumerate() {
+        let base = format!("/vehicles/{}", info.name);
+        pose_ch.push(chan(
+            &mut w,
+            "foxglove.PoseInFrame",
+            &format!("{base}/pose"),
+        )?);
+        state_ch.push(chan(
+            &mut w,
+            "shoal.VehicleState",
+            &format!("{base}/state"),
+        )?);
+        if info.target.is_some() {
+            sonar_ch[v] = Some(chan(
+                &mut w,
+                "shoal.FollowerSonar",
+                &format!("/followers/{}/sonar", info.name),
+            )?);
+        }
+    }
+    let mut seq: BTreeMap<u16, u32> = BTreeMap::new();
+    let mut put = |w: &mut mcap::Writer<_>, ch: u16, t_s: f64, msg: &Value| {
+        let s = seq.entry(ch).or_insert(0);
+        *s += 1;
+        let header = mcap::records::MessageHeader {
+            channel_id: ch,
+            sequence: *s,
+            log_time: time_ns(t_s),
+            publish_time: time_ns(t_s),
+        };
+        w.write_to_known_channel(&header, &serde_json::to_vec(msg).expect("serialises"))
+    };
+
+    let frames = mcap_frames(run, sample_budget);
+    let t0 = run.t_s[frames[0]];
+    put(&mut w, scene_static, t0, &static_scene(run, t0))?;
+    put(&mut w, scene_vehicles, t0, &vehicle_scene(run, t0))?;
+    let dt = run.frame_dt_s();
+    for &f in &frames {
+        let t = run.t_s[f];
+        let mut transforms = Vec::with_capacity(nv);
+        for (v, info) in run.vehicles.iter().enumerate() {
+            let tr = &run.tracks[v];
+            let (x, y, psi) = (tr.x_m[f], tr.y_m[f], tr.psi_rad[f]);
+            if !(x.is_finite() && y.is_finite() && psi.is_finite()) {
+                continue;
+            }
+            transforms.push(json!({
+                "timestamp": stamp(t), "parent_frame_id": "map", "child_frame_id": info.name,
+                "translation": enu(x, y), "rotation": yaw_quat(psi),
+            }));
+            let pose = json!({
+                "timestamp": stamp(t), "frame_id": "map",
+                "pose": {"position": enu(x, y), "orientation": yaw_quat(psi)},
+            });
+            put(&mut w, pose_ch[v], t, &pose)?;
+            let state = json!({
+                "t_s": t, "x_m": x, "y_m": y, "heading_deg": rad_to_deg(psi),
+                "yaw_rate_degps": n(rad_to_deg(tr.r_radps[f])), "speed_mps": n(tr.speed_mps[f]),
+                "rudder_deg": n(rad_to_deg(tr.rudder_rad[f])),
+            });
+            put(&mut w, state_ch[v], t, &state)?;
+            if let Some(ch) = sonar_ch[v] {
+                let c = tr.contact[f];
+                let (rc, bc) = info.command.unwrap_or((f64::NAN, f64::NAN));
+                let meas = |col: &Option<Vec<f64>>| col.as_ref().map_or(f64::NAN, |c| c[f]);
+                let msg = json!({
+                    "t_s": t, "range_m": n(tr.range_m[f]), "bearing_deg": n(rad_to_deg(ssa(tr.bearing_rad[f]))),
+                    "range_cmd_m": n(rc), "bearing_cmd_deg": n(rad_to_deg(bc)),
+                    "slot_error_m": n(run.slot_error_m(v, f)),
+                    "contact": c as u8, "contact_state": c.as_str(),
+                    "range_meas_m": n(meas(&tr.range_meas_m)),
+                    "bearing_meas_deg": n(rad_to_deg(meas(&tr.bearing_meas_rad))),
+                });
+                put(&mut w, ch, t, &msg)?;
+            }
+        }
+        put(&mut w, tf, t, &json!({ "transforms": transforms }))?;
+        if let Some(ch) = scene_sonar {
+            put(&mut w, ch, t, &sonar_scene(run, &followers, f, dt))?;
+        }
+    }
+    w.finish()?;
+    Ok(w.into_inner().into_inner())
+}
+
+fn static_scene(run: &RunDir, t0: f64) -> Value {
+    let mut entities = Vec::new();
+    for (v, info) in run.vehicles.iter().enumerate() {
+        let rgb = rgb_of(run, v);
+        if !info.waypoints.is_empty() {
+            let mut pts = vec![enu(info.start[0], info.start[1])];
+            pts.extend(info.waypoints.iter().map(|w| enu(w[0], w[1])));
+            let spheres: Vec<Value> = info
+                .waypoints
+                .iter()
+                .map(|w| sphere(w[0], w[1], 4.0, color(rgb, 0.6)))
+                .collect();
+            let texts: Vec<Value> = info.waypoints.iter().enumerate().map(|(k, w)| json!({
+                "pose": {"position": {"x": w[1] + 3.0, "y": w[0] + 3.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                "billboard": true, "font_size": 14.0, "scale_invariant": true, "color": color(rgb, 1.0), "text": format!("{}", k + 1),
+            })).collect();
+            entities.push(entity(
+                t0,
+                "map",
+                &format!("mission/{}", info.name),
+                false,
+                json!({"lines": [line(0, pts, 1.5, color(rgb, 0.5))], "spheres": spheres, "texts": texts}),
+            ));
+        }
+        let tr = &run.tracks[v];
+        let step = stride_for(run.frames(), TRACK_POINTS);
+        let pts: Vec<Value> = (0..run.frames())
+            .step_by(step)
+            .filter(|&f| tr.x_m[f].is_finite() && tr.y_m[f].is_finite())
+            .map(|f| enu(tr.x_m[f], tr.y_m[f]))
+            .collect();
+        entities.push(entity(
+            t0,
+            "map",
+            &format!("track/{}", info.name),
+            false,
+            json!({"lines": [line(0, pts, 1.0, color(rgb, 0.35))]}),
+        ));
+    }
+    json!({"deletions": [], "entities": entities})
+}
+
+fn vehicle_scene(run: &RunDir, t0: f64) -> Value {
+    let mut entities = Vec::new();
+    for (v, info) in run.vehicles.iter().enumerate() {
+        let rgb = rgb_of(run, v);
+        let mut parts = json!({
+            "arrows": [{
+                "pose": {"position": {"x": -0.8, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                "shaft_length": 1.1, "shaft_diameter": 0.19, "head_length": 0.5, "head_diameter": 0.4,
+                "color": color(rgb, 1.0),
+            }],
+            "texts": [{
+                "pose": {"position": {"x": 0.0, "y": 0.0, "z": 1.5}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                "billboard": true, "font_size": 14.0, "scale_invariant": true, "color": color(rgb, 1.0), "text": info.name,
+            }],
+        });
+        if let Some(s) = info.sonar {
+            let half = s.fov_deg.min(360.0).to_radians() / 2.0;
+            let k = 24usize;
+            let arc = |r: f64| -> Vec<[f64; 2]> {
+                (0..=k)
+                    .map(|i| {
+                        let a = -half + 2.0 * half * i as f64 / k as f64;
+                        [r * a.cos(), r * a.sin()]
+                    })
+                    .collect()
+            };
+            let (outer, inner) = (arc(s.max_range_m), arc(s.min_range_m));
+            let p = |q: [f64; 2]| json!({"x": q[0], "y": q[1], "z": 0.0});
+            let mut tri = Vec::with_capacity(6 * k);
+            for i in 0..k {
+                for q in [
+                    inner[i],
+                    outer[i],
+                    outer[i + 1],
+                    inner[i],
+                    outer[i + 1],
+                    inner[i + 1],
+                ] {
+                    tri.push(p(q));
+                }
+            }
+            let mut outline: Vec<Value> = outer.iter().map(|&q| p(q)).collect();
+            outline.extend(inner.iter().rev().map(|&q| p(q)));
+            parts["triangles"] = json!([{
+                "pose": identity_pose(), "points": tri, "color": color(rgb, 0.12), "colors": [], "indices": [],
+            }]);
+            parts["lines"] = json!([line(1, outline, 1.0, color(rgb, 0.5))]);
+        }
+        entities.push(entity(
+            t0,
+            &info.name,
+            &format!("vehicle/{}", info.name),
+            true,
+            parts,
+        ));
+    }
+    json!({"deletions": [], "entities": entities})
+}
+
+fn sonar_scene(run: &RunDir, followers: &[usize], f: usize, dt: f64) -> Value {
+    let t = run.t_s[f];
+    let mut entities = Vec::with_capacity(followers.len());
+    for &v in followers {
+        let info = &run.vehicles[v];
+        let tr = &run.tracks[v];
+        let rgb = rgb_of(run, v);
+        let mut spheres = Vec::new();
+        let mut lines = Vec::new();
+        let (x, y, psi) = (tr.x_m[f], tr.y_m[f], tr.psi_rad[f]);
+        let at = |r: f64, b: f64| (x + r * (psi + b).cos(), y + r * (psi + b).sin());
+        // The contact: measured range/bearing if recorded, else the true target
+        // position while the sensor holds it.
+        let contact = match (&tr.range_meas_m, &tr.bearing_meas_rad) {
+            (Some(r), Some(b)) if r[f].is_finite() && b[f].is_finite() => Some(at(r[f], b[f])),
+            (Some(_), Some(_)) => None,
+            _ if tr.contact[f].held() => info
+                .target
+                .map(|g| (run.tracks[g].x_m[f], run.tracks[g].y_m[f])),
+            _ => None,
+        };
+        if let Some((cx, cy)) = contact {
+            spheres.push(sphere(cx, cy, 1.2, color([1.0, 1.0, 1.0], 0.9)));
+            lines.push(line(0, vec![enu(x, y), enu(cx, cy)], 1.0, color(rgb, 0.6)));
+        }
+        let lo = run.detections.partition_point(|d| d.t_s <= t - dt);
+        for d in run.detections[lo..]
+            .iter()
+            .take_while(|d| d.t_s <= t + 1e-9)
+            .filter(|d| d.vehicle == v)
+        {
+            let (dx, dy) = at(d.range_m, d.bearing_rad);
+            let c = if d.associated {
+                color([1.0, 1.0, 1.0], 1.0)
+            } else {
+                color([0.7, 0.75, 0.8], 0.6)
+            };
+            spheres.push(sphere(dx, dy, 0.8, c));
+        }
+        if let Some(s) = run.slot(v, f) {
+            spheres.push(sphere(s[0], s[1], 0.9, color(rgb, 0.9)));
+        }
+        entities.push(entity(
+            t,
+            "map",
+            &format!("sonar/{}", info.name),
+            false,
+            json!({"spheres": spheres, "lines": lines}),
+        ));
+    }
+    json!({"deletions": [], "entities": entities})
+}
