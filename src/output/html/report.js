@@ -5,6 +5,7 @@
   'use strict';
 
   // ---------- data ----------
+  var INIT_START = performance.now();
   var D = JSON.parse(document.getElementById('shoal-data').textContent);
   function bytes(s) {
     var bin = atob(s || ''), n = bin.length, u = new Uint8Array(n);
@@ -29,6 +30,7 @@
   var BG = [10, 18, 32];
   var LEADER = '#f5a524';
   var PALETTE = ['#38bdf8', '#a78bfa', '#34d399', '#f472b6', '#facc15', '#fb7185', '#2dd4bf', '#c084fc', '#60a5fa', '#a3e635'];
+  var colorCache = {};
   var followers = [], missions = [];
   VS.forEach(function (v, i) { (v.target === null || v.target === undefined ? missions : followers).push(i); });
   var COLOR = VS.map(function (v, i) {
@@ -36,17 +38,29 @@
     var k = followers.indexOf(i);
     return followers.length <= PALETTE.length ? PALETTE[k] : 'hsl(' + Math.round((190 + k * 137.508) % 360) + ',75%,62%)';
   });
+  var WAKE = COLOR.map(function (c) { return rgba(c, 0.45); });
   function rgba(css, a) {
     var c = parseColor(css);
     return 'rgba(' + c[0] + ',' + c[1] + ',' + c[2] + ',' + a + ')';
   }
-  var colorCache = {};
+  // CSS colour to [r, g, b], for the forms used here: #rrggbb and hsl(h,s%,l%).
   function parseColor(css) {
-    if (colorCache[css]) return colorCache[css];
-    var cv = document.createElement('canvas'); cv.width = cv.height = 1;
-    var g = cv.getContext('2d'); g.fillStyle = css; g.fillRect(0, 0, 1, 1);
-    var d = g.getImageData(0, 0, 1, 1).data;
-    return (colorCache[css] = [d[0], d[1], d[2]]);
+    var c = colorCache[css];
+    if (c) return c;
+    var m = /^#([0-9a-f]{2})([0-9a-f]{2})([0-9a-f]{2})$/i.exec(css);
+    if (m) c = [parseInt(m[1], 16), parseInt(m[2], 16), parseInt(m[3], 16)];
+    else {
+      m = /^hsl\(([\d.]+),([\d.]+)%,([\d.]+)%\)$/.exec(css);
+      var h = +m[1] / 360, sa = +m[2] / 100, l = +m[3] / 100;
+      var q = l < 0.5 ? l * (1 + sa) : l + sa - l * sa, p = 2 * l - q;
+      var ch = function (t) {
+        t = t < 0 ? t + 1 : t > 1 ? t - 1 : t;
+        var v = t < 1 / 6 ? p + (q - p) * 6 * t : t < 1 / 2 ? q : t < 2 / 3 ? p + (q - p) * (2 / 3 - t) * 6 : p;
+        return Math.round(255 * v);
+      };
+      c = [ch(h + 1 / 3), ch(h), ch(h - 1 / 3)];
+    }
+    return (colorCache[css] = c);
   }
 
   // ---------- time and interpolation ----------
@@ -197,6 +211,20 @@
     var span = Math.max(1, Math.round(WAKE_S / FRAME_DT));
     var pts = BIG ? 8 : 60, step = Math.max(1, Math.ceil(span / pts));
     g.lineCap = 'round';
+    if (BIG) {
+      g.lineWidth = 1;
+      for (var u = 0; u < NV; u++) {
+        var q = pose(u, fr); if (q[0] !== q[0]) continue;
+        g.beginPath(); g.moveTo(sx(q[1]), sy(q[0]));
+        for (var m = fr.i; m >= Math.max(0, fr.i - span); m -= step) {
+          var kk = m * NV + u; if (X[kk] !== X[kk]) break;
+          g.lineTo(sx(Y[kk]), sy(X[kk]));
+        }
+        g.strokeStyle = WAKE[u]; g.stroke();
+      }
+      g.lineCap = 'butt';
+      return;
+    }
     for (var v = 0; v < NV; v++) {
       var p = pose(v, fr), x1 = sx(p[1]), y1 = sy(p[0]);
       var seg = 0;
@@ -212,7 +240,21 @@
     }
     g.lineCap = 'butt';
   }
+  // Large fleets: every fan in one path, filled and stroked once.
+  function drawFansBatched(fr) {
+    g.beginPath();
+    followers.forEach(function (v) {
+      var s = VS[v].sonar; if (!s) return;
+      var p = pose(v, fr); if (p[0] !== p[0]) return;
+      var x = sx(p[1]), y = sy(p[0]), th = p[2] - Math.PI / 2, h = Math.min(Math.PI, s.fov_deg * Math.PI / 360);
+      var R = s.max_range_m * S.scale;
+      g.moveTo(x, y); g.arc(x, y, R, th - h, th + h); g.closePath();
+    });
+    g.fillStyle = 'rgba(56,189,248,0.05)'; g.fill();
+    g.strokeStyle = 'rgba(56,189,248,0.10)'; g.lineWidth = 1; g.stroke();
+  }
   function drawFans(fr) {
+    if (BIG) return drawFansBatched(fr);
     followers.forEach(function (v) {
       var s = VS[v].sonar; if (!s) return;
       var p = pose(v, fr); if (p[0] !== p[0]) return;
@@ -245,6 +287,7 @@
     }
     // The follower's contact: the measured range and bearing if recorded,
     // else the true target position whenever the sensor held it.
+    if (BIG) g.beginPath();
     followers.forEach(function (v) {
       var c = CON[fr.i * NV + v], held = c === 1 || (c >= 3 && c <= 5);
       var p = pose(v, fr), q = null;
@@ -254,15 +297,25 @@
       } else if (held) { var tp = pose(VS[v].target, fr); q = [tp[0], tp[1]]; }
       if (!q) return;
       var x = sx(q[1]), y = sy(q[0]);
-      if (!BIG) {
-        g.strokeStyle = rgba(COLOR[v], 0.55); g.lineWidth = 1; g.setLineDash([2, 3]);
-        g.beginPath(); g.moveTo(sx(p[1]), sy(p[0])); g.lineTo(x, y); g.stroke(); g.setLineDash([]);
-      }
+      if (BIG) { g.moveTo(x + 3, y); g.arc(x, y, 3, 0, 2 * Math.PI); return; }
+      g.strokeStyle = rgba(COLOR[v], 0.55); g.lineWidth = 1; g.setLineDash([2, 3]);
+      g.beginPath(); g.moveTo(sx(p[1]), sy(p[0])); g.lineTo(x, y); g.stroke(); g.setLineDash([]);
       g.strokeStyle = '#ffffff'; g.lineWidth = 1.5;
-      g.beginPath(); g.arc(x, y, BIG ? 3 : 9, 0, 2 * Math.PI); g.stroke();
+      g.beginPath(); g.arc(x, y, 9, 0, 2 * Math.PI); g.stroke();
     });
+    if (BIG) { g.strokeStyle = 'rgba(255,255,255,0.45)'; g.lineWidth = 1; g.stroke(); }
   }
   function drawSlots(fr) {
+    if (BIG) {
+      g.beginPath();
+      followers.forEach(function (v) {
+        var p = pose(v, fr), s = slotOf(v, fr, p); if (!s) return;
+        var x = sx(s[1]), y = sy(s[0]);
+        g.moveTo(x, y - 3); g.lineTo(x + 3, y); g.lineTo(x, y + 3); g.lineTo(x - 3, y); g.closePath();
+      });
+      g.strokeStyle = 'rgba(214,226,240,0.5)'; g.lineWidth = 1; g.stroke();
+      return;
+    }
     followers.forEach(function (v) {
       var p = pose(v, fr), s = slotOf(v, fr, p); if (!s) return;
       var x = sx(s[1]), y = sy(s[0]), r = BIG ? 3 : 6;
@@ -275,6 +328,20 @@
   var HULL_M = 1.6;
   function drawVehicles(fr) {
     var L = Math.max(BIG ? 7 : 16, HULL_M * S.scale), B = L * 0.36;
+    if (BIG) {
+      for (var u = 0; u < NV; u++) {
+        var q = pose(u, fr); if (q[0] !== q[0]) continue;
+        var cx = sx(q[1]), cy = sy(q[0]), c = Math.cos(q[2]), sn = Math.sin(q[2]);
+        // Nose L/2 ahead, tail corners B/2 to each side: screen (east, -north).
+        g.beginPath();
+        g.moveTo(cx + sn * L / 2, cy - c * L / 2);
+        g.lineTo(cx - sn * L / 2 + c * B / 2, cy + c * L / 2 + sn * B / 2);
+        g.lineTo(cx - sn * L / 2 - c * B / 2, cy + c * L / 2 - sn * B / 2);
+        g.closePath();
+        g.fillStyle = COLOR[u]; g.fill();
+      }
+      return;
+    }
     for (var v = 0; v < NV; v++) {
       var p = pose(v, fr); if (p[0] !== p[0]) continue;
       var x = sx(p[1]), y = sy(p[0]);
@@ -573,6 +640,7 @@
   if (hash.follow !== undefined) { var fi = VS.findIndex(function (v) { return v.name === hash.follow; }); if (fi >= 0) { fsel.value = String(fi); S.follow = fi; } }
   if (hash.zoom !== undefined) S.scale *= +hash.zoom;
   render();
+  var INIT_MS = performance.now() - INIT_START;
   requestAnimationFrame(tick);
 
   // ---------- self-test (report.html#selftest) ----------
@@ -604,7 +672,10 @@
       slider.dispatchEvent(new Event('input', { bubbles: true }));
       out.slider_value = +slider.value;
       out.t_after_slider = S.t;
+      var r0 = performance.now();
       render();
+      out.render_ms = performance.now() - r0;
+      out.init_ms = INIT_MS;
       var b = snapshot(), changed = 0;
       for (var i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) changed++;
       out.pixels_changed = changed;
@@ -618,7 +689,7 @@
       return wait(800);
     }).then(function () {
       out.t_after_play = S.t;
-      el('play').click();
+      if (S.playing) el('play').click();
       out.paused = !S.playing;
       out.errors = window.__shoalErrors.slice();
       return out;
