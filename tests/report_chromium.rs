@@ -179,7 +179,7 @@ fn thesis_report_plays_in_headless_chromium() {
         "--html",
     ]);
     let page = out.join("report.html");
-    let r = self_test(&bin, &page, 5000);
+    let r = self_test(&bin, &page, 15_000);
     eprintln!("self-test: {r}");
     assert_eq!(r["errors"], serde_json::json!([]), "page errors");
     assert_eq!(r["vehicles"], 2);
@@ -216,17 +216,21 @@ fn thesis_report_plays_in_headless_chromium() {
         r["t_before_play"].as_f64().unwrap(),
         r["t_after_play"].as_f64().unwrap(),
     );
-    assert!(t1 > t0, "playing did not advance the time ({t0} -> {t1})");
+    // At the default 10x for at least 0.5 s of page time.
+    assert!(
+        t1 - t0 > 0.5,
+        "playing did not advance the time ({t0} -> {t1})"
+    );
 
     // The screenshot kept as an artefact (and the README's picture).
     let png = artefacts().join("report.png");
     let _ = std::fs::remove_file(&png);
-    let url = format!("file://{}#t=232&follow=follower&zoom=3", page.display());
+    let url = format!("file://{}#t=238&follow=follower&zoom=5", page.display());
     let (_, stderr) = run_chromium(
         &bin,
         &url,
         &[
-            "--window-size=1500,1000",
+            "--window-size=1500,820",
             "--virtual-time-budget=3000",
             &format!("--screenshot={}", png.display()),
         ],
@@ -280,7 +284,7 @@ fn a_thousand_vehicle_report_loads_in_headless_chromium() {
     let page = out.join("report.html");
     let size = std::fs::metadata(&page).unwrap().len();
     eprintln!("1000-vehicle report.html: {size} bytes");
-    let r = self_test(&bin, &page, 20_000);
+    let r = self_test(&bin, &page, 30_000);
     eprintln!(
         "self-test: {}",
         serde_json::to_string(&r)

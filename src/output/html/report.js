@@ -327,7 +327,7 @@
   // REMUS 100 is about 1.6 m long; never drawn smaller than a readable marker.
   var HULL_M = 1.6;
   function drawVehicles(fr) {
-    var L = Math.max(BIG ? 7 : 16, HULL_M * S.scale), B = L * 0.36;
+    var L = Math.max(BIG ? 7 : 20, HULL_M * S.scale), B = L * 0.36;
     if (BIG) {
       for (var u = 0; u < NV; u++) {
         var q = pose(u, fr); if (q[0] !== q[0]) continue;
@@ -553,7 +553,10 @@
   });
   window.addEventListener('resize', resize);
 
-  function tick(now) {
+  // Playback runs on animation frames; a timer stands in when the browser
+  // holds frames back (a busy or headless renderer), so play always moves.
+  var TICKS = 0, LAST_TICK = 0;
+  function advance(now) {
     if (S.playing) {
       if (S.last !== null) {
         setTime(S.t + (now - S.last) / 1000 * S.speed);
@@ -562,8 +565,13 @@
       S.last = now;
     }
     if (S.dirty) render();
+  }
+  function tick() {
+    TICKS++; LAST_TICK = performance.now();
+    advance(LAST_TICK);
     requestAnimationFrame(tick);
   }
+  setInterval(function () { if (performance.now() - LAST_TICK > 150) advance(performance.now()); }, 100);
 
   // ---------- legend and summary ----------
   function legend() {
@@ -686,7 +694,17 @@
       out.t_before_play = S.t;
       el('play').click();
       out.playing = S.playing;
-      return wait(800);
+      // Play for at least 0.5 s and until a few animation frames moved the time.
+      var t0 = S.t, tries = 0;
+      var poll = function () {
+        return wait(100).then(function () {
+          tries++;
+          if ((tries >= 5 && S.t > t0) || tries >= 100) return null;
+          return poll();
+        });
+      };
+      var ticks0 = TICKS;
+      return poll().then(function () { out.play_waits = tries; out.ticks_while_playing = TICKS - ticks0; });
     }).then(function () {
       out.t_after_play = S.t;
       if (S.playing) el('play').click();
