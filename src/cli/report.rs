@@ -15,8 +15,8 @@ pub struct Viewers {
     pub mcap: bool,
 }
 
-/// Reads the run in `dir` and writes `report.html` and/or `run.mcap` into
-/// `dir`; returns the names written.
+/// Reads the run in `dir` and writes `report.html` and/or `run.mcap` (with
+/// `foxglove-layout.json`) into `dir`; returns the names written.
 pub fn write_viewers(dir: &Path, what: Viewers) -> Result<Vec<String>, Failure> {
     let mut written = Vec::new();
     if !what.html && !what.mcap {
@@ -43,6 +43,12 @@ pub fn write_viewers(dir: &Path, what: Viewers) -> Result<Vec<String>, Failure> 
         })?;
         write_atomic(&dir.join("run.mcap"), &bytes).map_err(|e| io("run.mcap", e))?;
         written.push("run.mcap".to_string());
+        write_atomic(
+            &dir.join("foxglove-layout.json"),
+            mcap::foxglove_layout(&run).as_bytes(),
+        )
+        .map_err(|e| io("foxglove-layout.json", e))?;
+        written.push("foxglove-layout.json".to_string());
     }
     Ok(written)
 }

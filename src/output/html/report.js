@@ -301,7 +301,7 @@
       g.strokeStyle = rgba(COLOR[v], 0.55); g.lineWidth = 1; g.setLineDash([2, 3]);
       g.beginPath(); g.moveTo(sx(p[1]), sy(p[0])); g.lineTo(x, y); g.stroke(); g.setLineDash([]);
       g.strokeStyle = '#ffffff'; g.lineWidth = 1.5;
-      g.beginPath(); g.arc(x, y, 9, 0, 2 * Math.PI); g.stroke();
+      g.beginPath(); g.arc(x, y, Math.max(9, 0.8 * Math.max(20, HULL_M * S.scale)), 0, 2 * Math.PI); g.stroke();
     });
     if (BIG) { g.strokeStyle = 'rgba(255,255,255,0.45)'; g.lineWidth = 1; g.stroke(); }
   }
