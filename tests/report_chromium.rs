@@ -49,7 +49,10 @@ fn browser_or_skip(test: &str) -> Option<PathBuf> {
             panic!("{test}: no chromium binary on PATH under CI (run .ci/install-chromium)")
         }
         None => {
-            eprintln!(
+            // Straight to stderr, past the test harness's capture, so the skip shows.
+            use std::io::Write as _;
+            let _ = writeln!(
+                std::io::stderr(),
                 "SKIPPED {test}: no chromium binary on PATH (apt-get install chromium, or set SHOAL_CHROMIUM)"
             );
             None

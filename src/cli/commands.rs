@@ -107,9 +107,12 @@ pub fn run(
         plotted = plots::write_all(&dir.path(""), &input)
             .map_err(|e| failed(format!("plotting: {e}")))?;
     }
-    plotted.extend(super::report::write_viewers(&dir.path(""), viewers)?);
+    let viewers = super::report::write_viewers(&dir.path(""), viewers)?;
     let out = dir.commit().map_err(io)?;
     print_summary(&result.summary, &out, &plotted);
+    if !viewers.is_empty() {
+        println!("  and {}", viewers.join(", "));
+    }
     Ok(())
 }
 
@@ -180,7 +183,7 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
     let plots = if plotted.is_empty() {
         String::new()
     } else {
-        format!(", {}", plotted.join(", "))
+        format!(", plots: {}", plotted.join(", "))
     };
     println!(
         "  wrote {}/: trace.csv, summary.json, scenario.toml{plots}",
