@@ -311,3 +311,131 @@ fn a_thousand_vehicle_report_loads_in_headless_chromium() {
     );
     assert!(t1 > t0, "playing did not advance the time ({t0} -> {t1})");
 }
+
+/// Rewrites a thesis run's trace the way a sensor model with a tracker will:
+/// measured range and bearing columns, track-state words in `contact`, slot
+/// columns, an unknown extra column, and a `detections.csv`.
+fn add_sensor_columns(dir: &Path) {
+    let text = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
+    let mut lines = text.lines();
+    let head = lines.next().unwrap();
+    let cols: Vec<&str> = head.split(',').collect();
+    let at = |n: &str| cols.iter().position(|c| *c == n).unwrap();
+    let (cv, ct, cr, cb, cc, cx, cy) = (
+        at("vehicle"),
+        at("t_s"),
+        at("range_m"),
+        at("bearing_rad"),
+        at("contact"),
+        at("x_m"),
+        at("y_m"),
+    );
+    let states = [
+        "tentative",
+        "tracking",
+        "tracking",
+        "coasting",
+        "lost",
+        "searching",
+        "direct",
+        "unseen",
+    ];
+    let mut out = format!(
+        "{head},range_meas_m,bearing_meas_rad,range_est_m,bearing_est_rad,slot_x_m,slot_y_m,future\n"
+    );
+    let mut det = String::from("t_s,vehicle,range_m,bearing_rad,intensity_db,associated\n");
+    for (k, l) in lines.enumerate() {
+        let mut c: Vec<String> = l.split(',').map(str::to_string).collect();
+        if c[cv] == "follower" {
+            let (r, b): (f64, f64) = (c[cr].parse().unwrap(), c[cb].parse().unwrap());
+            c[cc] = states[(k / 400) % states.len()].to_string();
+            let wobble = ((k as f64) * 0.37).sin();
+            let (x, y): (f64, f64) = (c[cx].parse().unwrap(), c[cy].parse().unwrap());
+            c.push(format!(
+                "{},{},{},{},{},{},x",
+                r + 0.3 * wobble,
+                b + 0.01 * wobble,
+                r,
+                b,
+                x + 2.0,
+                y
+            ));
+            if k % 8 == 1 {
+                det.push_str(&format!(
+                    "{},follower,{},{},-20,1\n",
+                    c[ct],
+                    r + 0.2 * wobble,
+                    b
+                ));
+                det.push_str(&format!(
+                    "{},follower,{},{},-31,0\n",
+                    c[ct],
+                    40.0 + 20.0 * wobble,
+                    0.5 * wobble
+                ));
+            }
+        } else {
+            c.push(",,,,,,x".to_string());
+        }
+        out.push_str(&c.join(","));
+        out.push('\n');
+    }
+    std::fs::write(dir.join("trace.csv"), out).unwrap();
+    std::fs::write(dir.join("detections.csv"), det).unwrap();
+}
+
+#[test]
+fn report_of_a_run_with_sensor_columns_and_detections_plays() {
+    let Some(bin) = browser_or_skip("report_of_a_run_with_sensor_columns_and_detections_plays")
+    else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("thesis");
+    shoal(&[
+        "run",
+        "thesis",
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+        "--every",
+        "4",
+    ]);
+    add_sensor_columns(&out);
+    shoal(&["report", out.to_str().unwrap(), "--html", "--mcap"]);
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        page.contains(r#""meas":{"#)
+            && page.contains(r#""slot":{"#)
+            && page.contains(r#""detections":{"#)
+    );
+    let r = self_test(&bin, &out.join("report.html"), 15_000);
+    assert_eq!(r["errors"], serde_json::json!([]), "page errors");
+    assert_eq!(r["frames"], 8690usize.div_ceil(4));
+    assert_eq!(r["start"]["drawn"], 2, "{}", r["start"]);
+    assert!(r["pixels_changed"].as_u64().unwrap() > 2000);
+    let (t0, t1) = (
+        r["t_before_play"].as_f64().unwrap(),
+        r["t_after_play"].as_f64().unwrap(),
+    );
+    assert!(
+        t1 - t0 > 0.5,
+        "playing did not advance the time ({t0} -> {t1})"
+    );
+    let png = artefacts().join("report-sensor.png");
+    let url = format!(
+        "file://{}#t=150&follow=follower&zoom=4",
+        out.join("report.html").display()
+    );
+    let (_, stderr) = run_chromium(
+        &bin,
+        &url,
+        &[
+            "--window-size=1500,820",
+            "--virtual-time-budget=3000",
+            &format!("--screenshot={}", png.display()),
+        ],
+    );
+    assert!(console_errors(&stderr).is_empty(), "{stderr}");
+    assert!(std::fs::metadata(&png).unwrap().len() > 20_000);
+}

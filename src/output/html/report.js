@@ -358,10 +358,16 @@
       g.restore();
     }
     if (!el('show-labels').checked || NV > 40) return;
-    g.font = '12px system-ui, sans-serif'; g.textAlign = 'left'; g.textBaseline = 'middle';
+    // Names on each vehicle's port side, clear of its track and of a vehicle
+    // ahead or astern of it.
+    g.font = '12px system-ui, sans-serif';
     for (var w = 0; w < NV; w++) {
       var q = pose(w, fr); if (q[0] !== q[0]) continue;
-      g.fillStyle = COLOR[w]; g.fillText(VS[w].name, sx(q[1]) + L * 0.6 + 4, sy(q[0]) - L * 0.4);
+      var a = q[2] - Math.PI / 2, d = L * 0.45 + 6;
+      var dx = Math.sin(a) * d, dy = -Math.cos(a) * d;
+      g.textAlign = dx > d * 0.4 ? 'left' : dx < -d * 0.4 ? 'right' : 'center';
+      g.textBaseline = dy > d * 0.4 ? 'top' : dy < -d * 0.4 ? 'bottom' : 'middle';
+      g.fillStyle = COLOR[w]; g.fillText(VS[w].name, sx(q[1]) + dx, sy(q[0]) + dy);
     }
   }
   function el(id) { return document.getElementById(id); }
