@@ -587,6 +587,65 @@ pub fn foxglove_layout(run: &RunDir) -> String {
 mod tests {
     use super::*;
 
+    fn sonar_messages(bytes: &[u8]) -> Vec<Value> {
+        mcap::MessageStream::new(bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .filter(|m| m.channel.topic == "/scene/sonar")
+            .map(|m| serde_json::from_slice(&m.data).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn frames_are_strided_to_the_budget_and_keep_the_last() {
+        let tmp = tempfile::tempdir().unwrap();
+        crate::output::run_dir::tests::thesis_run_dir(tmp.path(), 1);
+        let run = RunDir::load(tmp.path()).unwrap();
+        assert_eq!(mcap_frames(&run, DEFAULT_SAMPLE_BUDGET).len(), 8690);
+        // 17380 vehicle-frames into 1000: every 18th frame, and the last.
+        let f = mcap_frames(&run, 1000);
+        assert_eq!(f.len(), 8690usize.div_ceil(18) + 1);
+        assert_eq!((f[1], *f.last().unwrap()), (18, 8689));
+        let bytes = write_mcap(&run, 1000).unwrap();
+        let stats = mcap::Summary::read(&bytes).unwrap().unwrap().stats.unwrap();
+        assert_eq!(stats.message_count, 7 * f.len() as u64 + 2);
+        assert_eq!(stats.message_end_time, time_ns(run.t_s[8689]));
+    }
+
+    #[test]
+    fn detections_of_the_last_interval_are_drawn_in_the_sonar_scene() {
+        let tmp = tempfile::tempdir().unwrap();
+        crate::output::run_dir::tests::thesis_run_dir(tmp.path(), 16);
+        // Frames every 1 s; three detections at 2.0 s, one at 2.5 s, one at 3.0 s.
+        std::fs::write(
+            tmp.path().join("detections.csv"),
+            "t_s,vehicle,range_m,bearing_rad,intensity_db,associated\n\
+             2.0,follower,30,0,-20,1\n2.0,follower,50,0.2,-30,0\n2.0,follower,60,-0.2,-30,0\n\
+             2.5,follower,31,0,-20,1\n3.0,follower,32,0,-20,1\n",
+        )
+        .unwrap();
+        let run = RunDir::load(tmp.path()).unwrap();
+        assert_eq!(run.t_s[2], 2.0);
+        let msgs = sonar_messages(&write_mcap(&run, DEFAULT_SAMPLE_BUDGET).unwrap());
+        let spheres = |f: usize| msgs[f]["entities"][0]["spheres"].as_array().unwrap().len();
+        // Each frame has the contact and the slot; plus the detections in (t - 1 s, t].
+        assert_eq!(spheres(1), 2);
+        assert_eq!(spheres(2), 2 + 3);
+        assert_eq!(spheres(3), 2 + 2);
+        assert_eq!(spheres(4), 2);
+        // The 30 m detection straight ahead of the follower, in ENU.
+        let tr = &run.tracks[1];
+        let d = &msgs[2]["entities"][0]["spheres"][1]["pose"]["position"];
+        let (x, y) = (
+            tr.x_m[2] + 30.0 * tr.psi_rad[2].cos(),
+            tr.y_m[2] + 30.0 * tr.psi_rad[2].sin(),
+        );
+        assert!(
+            (d["x"].as_f64().unwrap() - y).abs() < 1e-9
+                && (d["y"].as_f64().unwrap() - x).abs() < 1e-9
+        );
+    }
+
     #[test]
     fn layout_plots_only_topics_and_fields_the_recording_has() {
         let tmp = tempfile::tempdir().unwrap();
