@@ -30,8 +30,11 @@ use std::io::Cursor;
 use serde_json::{Value, json};
 
 use super::html::stride_for;
+
+mod messages;
 use super::run_dir::RunDir;
 use crate::angle::{rad_to_deg, ssa};
+use messages as m;
 
 /// Vehicle-frames written at most; frames are strided to stay under it.
 pub const DEFAULT_SAMPLE_BUDGET: usize = 500_000;
@@ -63,12 +66,6 @@ fn stamp(t_s: f64) -> Value {
 /// ENU position of a point given north and east, m.
 fn enu(x_m: f64, y_m: f64) -> Value {
     json!({"x": y_m, "y": x_m, "z": 0.0})
-}
-
-/// ENU orientation for heading psi (clockwise from north): a yaw of pi/2 - psi about z.
-fn yaw_quat(psi_rad: f64) -> Value {
-    let yaw = std::f64::consts::FRAC_PI_2 - psi_rad;
-    json!({"x": 0.0, "y": 0.0, "z": (yaw / 2.0).sin(), "w": (yaw / 2.0).cos()})
 }
 
 fn identity_pose() -> Value {
@@ -203,15 +200,11 @@ fn schemas() -> Vec<(&'static str, Value)> {
     ]
 }
 
-/// A finite number or JSON null.
-fn n(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
-}
-
 /// Renders the run as MCAP bytes, keeping at most `sample_budget` vehicle-frames.
 pub fn write_mcap(run: &RunDir, sample_budget: usize) -> Result<Vec<u8>, mcap::McapError> {
     let opts = mcap::WriteOptions::new()
         .compression(Some(mcap::Compression::Zstd))
+        .compression_level(1)
         .profile("")
         .library(concat!("shoal ", env!("CARGO_PKG_VERSION")));
     let mut w = opts.create(Cursor::new(Vec::new()))?;
@@ -260,7 +253,8 @@ pub fn write_mcap(run: &RunDir, sample_budget: usize) -> Result<Vec<u8>, mcap::M
         }
     }
     let mut seq: BTreeMap<u16, u32> = BTreeMap::new();
-    let mut put = |w: &mut mcap::Writer<_>, ch: u16, t_s: f64, msg: &Value| {
+    let mut buf: Vec<u8> = Vec::with_capacity(4096);
+    let mut put = |w: &mut mcap::Writer<_>, ch: u16, t_s: f64, msg: &dyn erased::Json| {
         let s = seq.entry(ch).or_insert(0);
         *s += 1;
         let header = mcap::records::MessageHeader {
@@ -269,7 +263,9 @@ pub fn write_mcap(run: &RunDir, sample_budget: usize) -> Result<Vec<u8>, mcap::M
             log_time: time_ns(t_s),
             publish_time: time_ns(t_s),
         };
-        w.write_to_known_channel(&header, &serde_json::to_vec(msg).expect("serialises"))
+        buf.clear();
+        msg.write_json(&mut buf);
+        w.write_to_known_channel(&header, &buf)
     };
 
     let frames = mcap_frames(run, sample_budget);
@@ -277,46 +273,71 @@ pub fn write_mcap(run: &RunDir, sample_budget: usize) -> Result<Vec<u8>, mcap::M
     put(&mut w, scene_static, t0, &static_scene(run, t0))?;
     put(&mut w, scene_vehicles, t0, &vehicle_scene(run, t0))?;
     let dt = run.frame_dt_s();
+    let mut transforms: Vec<m::FrameTransform> = Vec::with_capacity(nv);
     for &f in &frames {
         let t = run.t_s[f];
-        let mut transforms = Vec::with_capacity(nv);
+        let stamp = m::Time::of(t);
+        transforms.clear();
         for (v, info) in run.vehicles.iter().enumerate() {
             let tr = &run.tracks[v];
             let (x, y, psi) = (tr.x_m[f], tr.y_m[f], tr.psi_rad[f]);
             if !(x.is_finite() && y.is_finite() && psi.is_finite()) {
                 continue;
             }
-            transforms.push(json!({
-                "timestamp": stamp(t), "parent_frame_id": "map", "child_frame_id": info.name,
-                "translation": enu(x, y), "rotation": yaw_quat(psi),
-            }));
-            let pose = json!({
-                "timestamp": stamp(t), "frame_id": "map",
-                "pose": {"position": enu(x, y), "orientation": yaw_quat(psi)},
+            let pose = m::Pose {
+                position: m::Vec3::enu(x, y),
+                orientation: m::Quat::heading(psi),
+            };
+            transforms.push(m::FrameTransform {
+                timestamp: stamp,
+                parent_frame_id: "map",
+                child_frame_id: &info.name,
+                translation: pose.position,
+                rotation: pose.orientation,
             });
-            put(&mut w, pose_ch[v], t, &pose)?;
-            let state = json!({
-                "t_s": t, "x_m": x, "y_m": y, "heading_deg": rad_to_deg(psi),
-                "yaw_rate_degps": n(rad_to_deg(tr.r_radps[f])), "speed_mps": n(tr.speed_mps[f]),
-                "rudder_deg": n(rad_to_deg(tr.rudder_rad[f])),
-            });
+            let msg = m::PoseInFrame {
+                timestamp: stamp,
+                frame_id: "map",
+                pose,
+            };
+            put(&mut w, pose_ch[v], t, &msg)?;
+            let state = m::VehicleState {
+                t_s: t,
+                x_m: x,
+                y_m: y,
+                heading_deg: rad_to_deg(psi),
+                yaw_rate_degps: m::finite(rad_to_deg(tr.r_radps[f])),
+                speed_mps: m::finite(tr.speed_mps[f]),
+                rudder_deg: m::finite(rad_to_deg(tr.rudder_rad[f])),
+            };
             put(&mut w, state_ch[v], t, &state)?;
             if let Some(ch) = sonar_ch[v] {
                 let c = tr.contact[f];
                 let (rc, bc) = info.command.unwrap_or((f64::NAN, f64::NAN));
                 let meas = |col: &Option<Vec<f64>>| col.as_ref().map_or(f64::NAN, |c| c[f]);
-                let msg = json!({
-                    "t_s": t, "range_m": n(tr.range_m[f]), "bearing_deg": n(rad_to_deg(ssa(tr.bearing_rad[f]))),
-                    "range_cmd_m": n(rc), "bearing_cmd_deg": n(rad_to_deg(bc)),
-                    "slot_error_m": n(run.slot_error_m(v, f)),
-                    "contact": c as u8, "contact_state": c.as_str(),
-                    "range_meas_m": n(meas(&tr.range_meas_m)),
-                    "bearing_meas_deg": n(rad_to_deg(meas(&tr.bearing_meas_rad))),
-                });
+                let msg = m::FollowerSonar {
+                    t_s: t,
+                    range_m: m::finite(tr.range_m[f]),
+                    bearing_deg: m::finite(rad_to_deg(ssa(tr.bearing_rad[f]))),
+                    range_cmd_m: m::finite(rc),
+                    bearing_cmd_deg: m::finite(rad_to_deg(bc)),
+                    slot_error_m: m::finite(run.slot_error_m(v, f)),
+                    contact: c as u8,
+                    contact_state: c.as_str(),
+                    range_meas_m: m::finite(meas(&tr.range_meas_m)),
+                    bearing_meas_deg: m::finite(rad_to_deg(meas(&tr.bearing_meas_rad))),
+                };
                 put(&mut w, ch, t, &msg)?;
             }
         }
-        put(&mut w, tf, t, &json!({ "transforms": transforms }))?;
+        put(
+            &mut w,
+            tf,
+            t,
+            &m::FrameTransforms {
+                transforms: &transforms,
+            },
+        )?;
         if let Some(ch) = scene_sonar {
             put(&mut w, ch, t, &sonar_scene(run, &followers, f, dt))?;
         }
@@ -426,7 +447,7 @@ fn vehicle_scene(run: &RunDir, t0: f64) -> Value {
     json!({"deletions": [], "entities": entities})
 }
 
-fn sonar_scene(run: &RunDir, followers: &[usize], f: usize, dt: f64) -> Value {
+fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m::SceneUpdate<'a> {
     let t = run.t_s[f];
     let mut entities = Vec::with_capacity(followers.len());
     for &v in followers {
@@ -448,8 +469,20 @@ fn sonar_scene(run: &RunDir, followers: &[usize], f: usize, dt: f64) -> Value {
             _ => None,
         };
         if let Some((cx, cy)) = contact {
-            spheres.push(sphere(cx, cy, 1.2, color([1.0, 1.0, 1.0], 0.9)));
-            lines.push(line(0, vec![enu(x, y), enu(cx, cy)], 1.0, color(rgb, 0.6)));
+            spheres.push(m::Sphere::at(cx, cy, 1.2, m::Color::rgb([1.0; 3], 0.9)));
+            lines.push(m::Line {
+                kind: 0,
+                pose: m::Pose {
+                    position: m::Vec3::enu(0.0, 0.0),
+                    orientation: m::Quat::IDENTITY,
+                },
+                thickness: 1.0,
+                scale_invariant: true,
+                points: vec![m::Vec3::enu(x, y), m::Vec3::enu(cx, cy)],
+                color: m::Color::rgb(rgb, 0.6),
+                colors: [],
+                indices: [],
+            });
         }
         let lo = run.detections.partition_point(|d| d.t_s <= t - dt);
         for d in run.detections[lo..]
@@ -459,24 +492,49 @@ fn sonar_scene(run: &RunDir, followers: &[usize], f: usize, dt: f64) -> Value {
         {
             let (dx, dy) = at(d.range_m, d.bearing_rad);
             let c = if d.associated {
-                color([1.0, 1.0, 1.0], 1.0)
+                m::Color::rgb([1.0; 3], 1.0)
             } else {
-                color([0.7, 0.75, 0.8], 0.6)
+                m::Color::rgb([0.7, 0.75, 0.8], 0.6)
             };
-            spheres.push(sphere(dx, dy, 0.8, c));
+            spheres.push(m::Sphere::at(dx, dy, 0.8, c));
         }
         if let Some(s) = run.slot(v, f) {
-            spheres.push(sphere(s[0], s[1], 0.9, color(rgb, 0.9)));
+            spheres.push(m::Sphere::at(s[0], s[1], 0.9, m::Color::rgb(rgb, 0.9)));
         }
-        entities.push(entity(
-            t,
-            "map",
-            &format!("sonar/{}", info.name),
-            false,
-            json!({"spheres": spheres, "lines": lines}),
-        ));
+        entities.push(m::SceneEntity {
+            timestamp: m::Time::of(t),
+            frame_id: "map",
+            id: format!("sonar/{}", info.name),
+            lifetime: m::Time::ZERO,
+            frame_locked: false,
+            metadata: [],
+            arrows: [],
+            cubes: [],
+            spheres,
+            cylinders: [],
+            lines,
+            triangles: [],
+            texts: [],
+            models: [],
+        });
     }
-    json!({"deletions": [], "entities": entities})
+    m::SceneUpdate {
+        deletions: [],
+        entities,
+    }
+}
+
+/// Serialising either a `serde_json::Value` or a typed message through one
+/// `&dyn` (serde's `Serialize` is not object-safe).
+mod erased {
+    pub trait Json {
+        fn write_json(&self, out: &mut Vec<u8>);
+    }
+    impl<T: serde::Serialize> Json for T {
+        fn write_json(&self, out: &mut Vec<u8>) {
+            serde_json::to_writer(out, self).expect("message serialises");
+        }
+    }
 }
 
 /// A Foxglove layout for `run.mcap` (`foxglove-layout.json`, imported from

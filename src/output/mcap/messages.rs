@@ -1,0 +1,206 @@
+//! Typed forms of the per-frame messages, serialised straight to JSON (the
+//! field names of Foxglove's schemas, and of `shoal.*`). The once-only scene
+//! messages are built as `serde_json::Value`s in the parent module.
+
+use serde::Serialize;
+
+/// A time or duration, `{sec, nsec}`.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Time {
+    pub sec: u64,
+    pub nsec: u64,
+}
+
+impl Time {
+    pub fn of(t_s: f64) -> Time {
+        let ns = super::time_ns(t_s);
+        Time {
+            sec: ns / 1_000_000_000,
+            nsec: ns % 1_000_000_000,
+        }
+    }
+    pub const ZERO: Time = Time { sec: 0, nsec: 0 };
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Vec3 {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+impl Vec3 {
+    /// ENU point from north and east, m.
+    pub fn enu(x_m: f64, y_m: f64) -> Vec3 {
+        Vec3 {
+            x: y_m,
+            y: x_m,
+            z: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Quat {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub w: f64,
+}
+
+impl Quat {
+    pub const IDENTITY: Quat = Quat {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+        w: 1.0,
+    };
+    /// ENU orientation for heading psi (clockwise from north): yaw pi/2 - psi about z.
+    pub fn heading(psi_rad: f64) -> Quat {
+        let yaw = std::f64::consts::FRAC_PI_2 - psi_rad;
+        Quat {
+            x: 0.0,
+            y: 0.0,
+            z: (yaw / 2.0).sin(),
+            w: (yaw / 2.0).cos(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Pose {
+    pub position: Vec3,
+    pub orientation: Quat,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Color {
+    pub r: f64,
+    pub g: f64,
+    pub b: f64,
+    pub a: f64,
+}
+
+impl Color {
+    pub fn rgb(c: [f64; 3], a: f64) -> Color {
+        Color {
+            r: c[0],
+            g: c[1],
+            b: c[2],
+            a,
+        }
+    }
+}
+
+#[derive(Debug, Serialize)]
+pub struct FrameTransform<'a> {
+    pub timestamp: Time,
+    pub parent_frame_id: &'a str,
+    pub child_frame_id: &'a str,
+    pub translation: Vec3,
+    pub rotation: Quat,
+}
+
+#[derive(Debug, Serialize)]
+pub struct FrameTransforms<'a> {
+    pub transforms: &'a [FrameTransform<'a>],
+}
+
+#[derive(Debug, Serialize)]
+pub struct PoseInFrame<'a> {
+    pub timestamp: Time,
+    pub frame_id: &'a str,
+    pub pose: Pose,
+}
+
+#[derive(Debug, Serialize)]
+pub struct VehicleState {
+    pub t_s: f64,
+    pub x_m: f64,
+    pub y_m: f64,
+    pub heading_deg: f64,
+    pub yaw_rate_degps: Option<f64>,
+    pub speed_mps: Option<f64>,
+    pub rudder_deg: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct FollowerSonar<'a> {
+    pub t_s: f64,
+    pub range_m: Option<f64>,
+    pub bearing_deg: Option<f64>,
+    pub range_cmd_m: Option<f64>,
+    pub bearing_cmd_deg: Option<f64>,
+    pub slot_error_m: Option<f64>,
+    pub contact: u8,
+    pub contact_state: &'a str,
+    pub range_meas_m: Option<f64>,
+    pub bearing_meas_deg: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct Sphere {
+    pub pose: Pose,
+    pub size: Vec3,
+    pub color: Color,
+}
+
+impl Sphere {
+    pub fn at(x_m: f64, y_m: f64, size: f64, color: Color) -> Sphere {
+        Sphere {
+            pose: Pose {
+                position: Vec3::enu(x_m, y_m),
+                orientation: Quat::IDENTITY,
+            },
+            size: Vec3 {
+                x: size,
+                y: size,
+                z: size,
+            },
+            color,
+        }
+    }
+}
+
+#[derive(Debug, Serialize)]
+pub struct Line {
+    #[serde(rename = "type")]
+    pub kind: u8,
+    pub pose: Pose,
+    pub thickness: f64,
+    pub scale_invariant: bool,
+    pub points: Vec<Vec3>,
+    pub color: Color,
+    pub colors: [Color; 0],
+    pub indices: [u32; 0],
+}
+
+/// A scene entity with spheres and lines; the other primitive lists are empty.
+#[derive(Debug, Serialize)]
+pub struct SceneEntity<'a> {
+    pub timestamp: Time,
+    pub frame_id: &'a str,
+    pub id: String,
+    pub lifetime: Time,
+    pub frame_locked: bool,
+    pub metadata: [u8; 0],
+    pub arrows: [u8; 0],
+    pub cubes: [u8; 0],
+    pub spheres: Vec<Sphere>,
+    pub cylinders: [u8; 0],
+    pub lines: Vec<Line>,
+    pub triangles: [u8; 0],
+    pub texts: [u8; 0],
+    pub models: [u8; 0],
+}
+
+#[derive(Debug, Serialize)]
+pub struct SceneUpdate<'a> {
+    pub deletions: [u8; 0],
+    pub entities: Vec<SceneEntity<'a>>,
+}
+
+/// A finite number, or None (JSON null).
+pub fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
