@@ -661,9 +661,12 @@
   // Drives the page as a user would and writes what it saw into #selftest,
   // for a test in headless Chromium.
   function snapshot() { return g.getImageData(0, 0, cv.width, cv.height).data; }
-  function pixelAt(x, y) { var d = g.getImageData(Math.round(x * DPR), Math.round(y * DPR), 1, 1).data; return [d[0], d[1], d[2]]; }
   function vehiclesDrawn() {
-    var fr = frameAt(S.t), n = 0, where = [];
+    var fr = frameAt(S.t), n = 0, where = [], img = snapshot();
+    var pixelAt = function (x, y) {
+      var k = 4 * (Math.round(y * DPR) * cv.width + Math.round(x * DPR));
+      return [img[k], img[k + 1], img[k + 2]];
+    };
     for (var v = 0; v < NV; v++) {
       var p = pose(v, fr), x = sx(p[1]), y = sy(p[0]);
       if (x < 0 || y < 0 || x >= W || y >= H) continue;
@@ -705,7 +708,7 @@
       var poll = function () {
         return wait(100).then(function () {
           tries++;
-          if ((tries >= 5 && S.t > t0) || tries >= 100) return null;
+          if ((tries >= 5 && (S.t > t0 || !S.playing)) || tries >= 100) return null;
           return poll();
         });
       };
