@@ -145,6 +145,21 @@ fn mcap_matches_the_thesis_run() {
         (t_min, t_max)
     );
     assert_eq!(stats.channel_count, 9);
+    assert_eq!((stats.attachment_count, stats.metadata_count), (2, 1));
+    let names: Vec<&str> = summary
+        .attachment_indexes
+        .iter()
+        .map(|a| a.name.as_str())
+        .collect();
+    assert_eq!(names, ["scenario.toml", "summary.json"]);
+    let attached = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
+    let scenario: toml::Table =
+        toml::from_str(std::str::from_utf8(&attached.data).unwrap()).unwrap();
+    assert_eq!(scenario["name"].as_str(), Some("thesis"));
+    let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
+    assert_eq!(meta.name, "shoal");
+    assert_eq!(meta.metadata["frames"], "8690");
+    assert_eq!(meta.metadata["frame_stride"], "1");
 
     // Contents: the follower's poses are the trace's positions in east-north-up,
     // with yaw = pi/2 - psi; its sonar topic carries the trace's range.

@@ -23,6 +23,10 @@
 //! - `/scene/vehicles` (once): hulls, names and sonar fans, locked to the vehicles' frames;
 //! - `/scene/sonar`: each follower's contact (or the detections of
 //!   `detections.csv` within the last recording interval) and its slot.
+//!
+//! The file also carries the run's `scenario.toml` and `summary.json` as
+//! attachments, and a `shoal` metadata record (scenario name, frames kept,
+//! stride).
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -342,6 +346,41 @@ pub fn write_mcap(run: &RunDir, sample_budget: usize) -> Result<Vec<u8>, mcap::M
             put(&mut w, ch, t, &sonar_scene(run, &followers, f, dt))?;
         }
     }
+    // The run's own description beside the messages: its scenario and summary
+    // as attachments, and what was kept as metadata.
+    let t_end = time_ns(run.t_s[*frames.last().expect("a run has frames")]);
+    let scenario = toml::to_string(&run.scenario).expect("scenario serialises");
+    let summary = serde_json::to_string_pretty(&run.summary).expect("summary serialises");
+    for (name, media, data) in [
+        ("scenario.toml", "application/toml", scenario.as_bytes()),
+        ("summary.json", "application/json", summary.as_bytes()),
+    ] {
+        w.attach(&mcap::Attachment {
+            log_time: t_end,
+            create_time: t_end,
+            name: name.into(),
+            media_type: media.into(),
+            data: std::borrow::Cow::Borrowed(data),
+        })?;
+    }
+    let stride = if frames.len() > 1 {
+        frames[1] - frames[0]
+    } else {
+        1
+    };
+    w.write_metadata(&mcap::records::Metadata {
+        name: "shoal".into(),
+        metadata: BTreeMap::from([
+            ("scenario".to_string(), run.name.clone()),
+            ("recorded_frames".to_string(), run.frames().to_string()),
+            ("frames".to_string(), frames.len().to_string()),
+            ("frame_stride".to_string(), stride.to_string()),
+            (
+                "frame_map".to_string(),
+                "ENU: x east, y north, z up".to_string(),
+            ),
+        ]),
+    })?;
     w.finish()?;
     Ok(w.into_inner().into_inner())
 }
