@@ -26,8 +26,9 @@
 //! - [`metrics`]: statistics computed as the run goes.
 //!
 //! The edges: [`scenario`] (files, presets, overrides, validation) and [`output`]
-//! (trace CSV, summary JSON, plots, atomic writes). The binary `shoal` is the
-//! command line, the only place that prints or exits.
+//! (trace CSV, summary JSON, plots, atomic writes, and the HTML replay and MCAP
+//! recording, which read a finished run directory back). The binary `shoal` is
+//! the command line, the only place that prints or exits.
 //!
 //! ## Example
 //!
