@@ -124,29 +124,20 @@ pub fn load(
         o.apply(&mut table)
             .map_err(|m| err_at(None, Some(o.key.clone()), true, m))?;
     }
-    let overridden = |path: &str| {
-        overrides.iter().any(|o| {
-            path == o.key
-                || path.starts_with(&format!("{}.", o.key))
-                || o.key.starts_with(&format!("{path}."))
-        })
-    };
-    // Where a key path sits: an override, or a line of the source text.
+    // Where a key path sits: the override that wrote it (or a table above or
+    // below it), or else a line of the source text.
     let place = |path: Option<String>| -> (Option<usize>, Option<String>, bool) {
-        match path {
-            Some(p) if overridden(&p) => {
-                let key = overrides
-                    .iter()
-                    .find(|o| {
-                        p == o.key
-                            || p.starts_with(&format!("{}.", o.key))
-                            || o.key.starts_with(&format!("{p}."))
-                    })
-                    .map(|o| o.key.clone());
-                (None, key.or(Some(p)), true)
-            }
-            Some(p) => (locate::line_of_path(text, &p), Some(p), false),
-            None => (None, None, false),
+        let Some(p) = path else {
+            return (None, None, false);
+        };
+        let touches = |o: &&Override| {
+            p == o.key
+                || p.starts_with(&format!("{}.", o.key))
+                || o.key.starts_with(&format!("{p}."))
+        };
+        match overrides.iter().find(touches) {
+            Some(o) => (None, Some(o.key.clone()), true),
+            None => (locate::line_of_path(text, &p), Some(p), false),
         }
     };
     // 3. Structure and types. With no overrides, deserialise the user's own text
@@ -184,4 +175,21 @@ pub fn load(
         resolved_toml,
         source: source.to_string(),
     })
+}
+
+/// Deserialises and validates an already-parsed, already-overridden scenario
+/// table: the fast path for sweeps, which parse the text once and run it many
+/// times. Errors name the key where validation finds one, but no line: check
+/// the text with [`load`] first for those.
+pub fn from_table(table: toml::Table, default_name: &str) -> Result<Scenario, String> {
+    let mut scenario: Scenario = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| e.message().to_string())?;
+    if scenario.name.is_none() {
+        scenario.name = Some(default_name.to_string());
+    }
+    scenario
+        .validate()
+        .map_err(|inv| format!("key '{}': {}", inv.key, inv.message))?;
+    Ok(scenario)
 }
