@@ -79,6 +79,7 @@ pub fn run(
     out: Option<PathBuf>,
     every: Option<u64>,
     no_plots: bool,
+    viewers: super::report::Viewers,
 ) -> Result<(), Failure> {
     let loaded = load(args)?;
     let sc = &loaded.scenario;
@@ -133,8 +134,12 @@ pub fn run(
             plotted.extend(more);
         }
     }
+    let viewers = super::report::write_viewers(&dir.path(""), viewers)?;
     let out = dir.commit().map_err(io)?;
     print_summary(&result.summary, &out, &plotted);
+    if !viewers.is_empty() {
+        println!("  and {}", viewers.join(", "));
+    }
     Ok(())
 }
 
