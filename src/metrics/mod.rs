@@ -219,7 +219,8 @@ impl Metrics {
                 .filter(|_| n_vehicles > 1)
                 .map(|th| Separation::new(n_vehicles, th)),
             every,
-            samples: Vec::with_capacity(if sampling.1 > 0 {
+            // The fleet series is for fleets (it feeds the formation plot).
+            samples: Vec::with_capacity(if sampling.1 > 0 && n_vehicles > 2 {
                 (sampling.1 / every + 1) as usize
             } else {
                 0

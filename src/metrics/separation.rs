@@ -189,6 +189,30 @@ impl Separation {
                 .enumerate()
                 .with_min_len(256)
                 .for_each(nearest);
+        } else if small {
+            // Each pair once, the same tie rule (nearer, then lower index).
+            let better =
+                |b: &(f64, u32, bool), d: f64, j: usize| d < b.0 || (d == b.0 && (j as u32) < b.1);
+            for n in self.nearest.iter_mut() {
+                *n = (f64::INFINITY, u32::MAX, false);
+            }
+            for i in 0..states.len() {
+                for j in i + 1..states.len() {
+                    let (dx, dy) = (states[j].x_m - states[i].x_m, states[j].y_m - states[i].y_m);
+                    let d = (dx * dx + dy * dy).sqrt();
+                    if d > r {
+                        continue;
+                    }
+                    for (a, b) in [(i, j), (j, i)] {
+                        let n = &mut self.nearest[a];
+                        if better(n, d, b) {
+                            n.0 = d;
+                            n.1 = b as u32;
+                        }
+                        n.2 |= d < near_miss;
+                    }
+                }
+            }
         } else {
             self.nearest.iter_mut().enumerate().for_each(nearest);
         }

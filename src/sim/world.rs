@@ -136,6 +136,8 @@ pub struct World {
     missions_left: usize,
     grid: Grid,
     neighbour_radius_m: f64,
+    /// Some follower holds a target-frame slot (needs ground velocities).
+    target_frame: bool,
 }
 
 /// Fleets at least this large compute their commands on all cores.
@@ -174,6 +176,11 @@ impl World {
                 _ => None,
             })
             .fold(0.0, f64::max);
+        let target_frame = vehicles.iter().any(|v| match &v.pilot {
+            Pilot::Follow { law, .. } => matches!(law, FollowLaw::Slot { .. }),
+            Pilot::SonarFollow(f) => matches!(f.law, FollowLaw::Slot { .. }),
+            Pilot::Mission { .. } => false,
+        });
         let missions_left = vehicles
             .iter()
             .filter(|v| matches!(v.pilot, Pilot::Mission { .. }))
@@ -194,6 +201,7 @@ impl World {
             missions_left,
             grid: Grid::new(neighbour_radius_m.max(1.0)),
             neighbour_radius_m,
+            target_frame,
         }
     }
 
@@ -258,9 +266,11 @@ impl World {
             self.trig[i] = (cos, sin);
             // Velocity over ground with last step's speed: what the true slot of a
             // target-frame follower is measured against.
-            let c = self.current.at(s.x_m, s.y_m, t_s);
-            self.ground_vel[i] =
-                crate::model::kinematics(c, self.commands[i].speed_mps, s.v_mps, cos, sin);
+            if self.target_frame {
+                let c = self.current.at(s.x_m, s.y_m, t_s);
+                self.ground_vel[i] =
+                    crate::model::kinematics(c, self.commands[i].speed_mps, s.v_mps, cos, sin);
+            }
         }
         if self.neighbour_radius_m > 0.0 && self.states.len() > SMALL_WORLD {
             self.grid
@@ -269,19 +279,19 @@ impl World {
         self.command_all(t_s);
         // Pings are shown to the observers after the commands, in arena order.
         for (i, v) in self.vehicles.iter_mut().enumerate() {
-            if let Pilot::SonarFollow(f) = &mut v.pilot {
-                if let Some(p) = f.pinged.take() {
-                    obs.on_ping(&PingView {
-                        vehicle: i,
-                        target: f.target,
-                        t_s,
-                        step: self.step,
-                        detections: &f.sonar.ping.detections,
-                        origins: &f.sonar.ping.origins,
-                        associated: p.associated,
-                        target_in_fov: p.target_in_fov,
-                    });
-                }
+            if let Pilot::SonarFollow(f) = &mut v.pilot
+                && let Some(p) = f.pinged.take()
+            {
+                obs.on_ping(&PingView {
+                    vehicle: i,
+                    target: f.target,
+                    t_s,
+                    step: self.step,
+                    detections: &f.sonar.ping.detections,
+                    origins: &f.sonar.ping.origins,
+                    associated: p.associated,
+                    target_in_fov: p.target_in_fov,
+                });
             }
         }
         obs.on_step(&StepView {
