@@ -137,7 +137,7 @@ impl SlidingModeHeading {
     #[inline]
     pub fn rudder(&self, r: f64, psi_err: f64) -> f64 {
         let sigma = self.sigma(r, psi_err);
-        let d = -self.k[1] * r - self.eta * (sigma / self.phi).tanh();
+        let d = -self.k[1] * r - self.eta * tanh_exact(sigma / self.phi);
         if d.abs() > self.rudder_limit_rad {
             self.rudder_limit_rad * d.signum()
         } else {
@@ -146,10 +146,32 @@ impl SlidingModeHeading {
     }
 }
 
+/// `tanh`, skipping the library call where the result is exactly +/-1 in f64:
+/// for |x| >= 19.1, 1 - tanh|x| = 2 e^(-2|x|) / (1 + e^(-2|x|)) < 2.6e-17, below
+/// half an ulp of 1 (1.1e-16), so tanh rounds to exactly 1. Not an approximation.
+#[inline]
+fn tanh_exact(x: f64) -> f64 {
+    if x.abs() >= 19.1 {
+        x.signum()
+    } else {
+        x.tanh()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::{SteeringModel, SteeringParams};
+
+    #[test]
+    fn tanh_shortcut_is_exact() {
+        for k in 0..20_000 {
+            let x = 15.0 + k as f64 * 0.001;
+            assert_eq!(tanh_exact(x), x.tanh(), "{x}");
+            assert_eq!(tanh_exact(-x), (-x).tanh(), "{x}");
+        }
+        assert_eq!(tanh_exact(1e300), 1.0);
+    }
 
     #[test]
     fn thesis_sliding_surface() {
