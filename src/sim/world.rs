@@ -138,6 +138,8 @@ pub struct World {
     neighbour_radius_m: f64,
     /// Some follower holds a target-frame slot (needs ground velocities).
     target_frame: bool,
+    /// Some follower carries an FLS (its pings go to the observers).
+    has_sonar: bool,
 }
 
 /// Fleets at least this large compute their commands on all cores.
@@ -181,6 +183,9 @@ impl World {
             Pilot::SonarFollow(f) => matches!(f.law, FollowLaw::Slot { .. }),
             Pilot::Mission { .. } => false,
         });
+        let has_sonar = vehicles
+            .iter()
+            .any(|v| matches!(v.pilot, Pilot::SonarFollow(_)));
         let missions_left = vehicles
             .iter()
             .filter(|v| matches!(v.pilot, Pilot::Mission { .. }))
@@ -202,6 +207,7 @@ impl World {
             grid: Grid::new(neighbour_radius_m.max(1.0)),
             neighbour_radius_m,
             target_frame,
+            has_sonar,
         }
     }
 
@@ -278,7 +284,12 @@ impl World {
         }
         self.command_all(t_s);
         // Pings are shown to the observers after the commands, in arena order.
-        for (i, v) in self.vehicles.iter_mut().enumerate() {
+        for (i, v) in self
+            .vehicles
+            .iter_mut()
+            .enumerate()
+            .filter(|_| self.has_sonar)
+        {
             if let Pilot::SonarFollow(f) = &mut v.pilot
                 && let Some(p) = f.pinged.take()
             {
@@ -381,10 +392,10 @@ impl World {
                 .zip(self.telemetry.par_iter_mut())
                 .enumerate()
                 .with_min_len((self.states.len() / (2 * rayon::current_num_threads())).max(64))
-                .for_each(|(i, ((v, c), t))| (*c, *t) = ctx.command(i, &mut v.pilot));
+                .for_each(|(i, ((v, c), t))| ctx.command(i, &mut v.pilot, c, t));
         } else {
             for (i, ((v, c), t)) in work.enumerate() {
-                (*c, *t) = ctx.command(i, &mut v.pilot);
+                ctx.command(i, &mut v.pilot, c, t);
             }
         }
     }
@@ -402,7 +413,13 @@ pub(super) struct Snapshot<'a> {
 
 impl Snapshot<'_> {
     #[inline]
-    pub(super) fn command(&self, i: usize, pilot: &mut Pilot) -> (Command, Telemetry) {
+    pub(super) fn command(
+        &self,
+        i: usize,
+        pilot: &mut Pilot,
+        cmd_out: &mut Command,
+        tel_out: &mut Telemetry,
+    ) {
         let own = self.states[i];
         match pilot {
             Pilot::Mission {
@@ -427,7 +444,8 @@ impl Snapshot<'_> {
                     waypoint: guidance.active_waypoint() as u32,
                     ..Telemetry::default()
                 };
-                (cmd, tel)
+                *cmd_out = cmd;
+                *tel_out = tel;
             }
             Pilot::Follow { target, sonar, law } => {
                 let target_state = self.states[*target];
@@ -467,11 +485,12 @@ impl Snapshot<'_> {
                     slot_y_m: slot.1,
                     ..Telemetry::default()
                 };
-                (cmd, tel)
+                *cmd_out = cmd;
+                *tel_out = tel;
             }
             Pilot::SonarFollow(f) => {
                 let ping = f.sonar.due(self.t_s);
-                f.step(i, ping, self)
+                (*cmd_out, *tel_out) = f.step(i, ping, self);
             }
         }
     }
