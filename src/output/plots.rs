@@ -115,20 +115,7 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
                     f: &dyn Fn(DrawingArea<BitMapBackend, Shift>) -> PlotResult,
                     g: &dyn Fn(DrawingArea<SVGBackend, Shift>) -> PlotResult|
      -> PlotResult {
-        let png = dir.join(format!("{name}.png"));
-        let svg = dir.join(format!("{name}.svg"));
-        {
-            let root = BitMapBackend::new(&png, size).into_drawing_area();
-            root.fill(&WHITE)?;
-            f(root.clone())?;
-            root.present()?;
-        }
-        {
-            let root = SVGBackend::new(&svg, size).into_drawing_area();
-            root.fill(&WHITE)?;
-            g(root.clone())?;
-            root.present()?;
-        }
+        draw_png_svg(dir, name, size, f, g)?;
         written.push(name.to_string());
         Ok(())
     };
@@ -271,6 +258,50 @@ impl Window {
     }
 }
 
+/// Draws one figure twice, as `<name>.png` and `<name>.svg` in `dir`.
+pub(crate) fn draw_png_svg(
+    dir: &Path,
+    name: &str,
+    size: (u32, u32),
+    f: &dyn Fn(DrawingArea<BitMapBackend, Shift>) -> PlotResult,
+    g: &dyn Fn(DrawingArea<SVGBackend, Shift>) -> PlotResult,
+) -> PlotResult {
+    let png = dir.join(format!("{name}.png"));
+    let svg = dir.join(format!("{name}.svg"));
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        f(root.clone())?;
+        root.present()?;
+    }
+    let root = SVGBackend::new(&svg, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    g(root.clone())?;
+    root.present()?;
+    Ok(())
+}
+
+/// The house legend: a framed, translucent box at `pos`, labels at `font_px`.
+pub(crate) fn legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    pos: SeriesLabelPosition,
+    font_px: u32,
+) -> PlotResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_px))
+        .draw()?;
+    Ok(())
+}
+
 pub(crate) fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
@@ -351,13 +382,7 @@ where
             chart.draw_series(std::iter::once(TriangleMarker::new(pts[0], 7, c.filled())))?;
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight, 15)?;
     Ok(())
 }
 
@@ -525,12 +550,7 @@ where
             .label(format!("commanded range {rc} m"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     Ok(())
 }
 
@@ -592,12 +612,7 @@ where
             .label(format!("commanded bearing {bc} deg"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::MiddleRight, 15)?;
     Ok(())
 }
 
@@ -666,12 +681,7 @@ where
         ))?
         .label("worst follower")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     let finite: Vec<(f64, f64)> = p
         .fleet
         .iter()
@@ -721,12 +731,7 @@ where
                 });
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     Ok(())
 }
 
@@ -790,12 +795,6 @@ where
         ))?
         .label("maximum")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
     Ok(())
 }

@@ -56,7 +56,7 @@ pub fn write_sonar(
         };
         let mine: Vec<&TraceRow> = rows.iter().filter(|r| r.vehicle == p.vehicle).collect();
         let name = format!("sonar_range_bearing{suffix}");
-        draw(
+        super::plots::draw_png_svg(
             dir,
             &name,
             (1100, 800),
@@ -69,34 +69,12 @@ pub fn write_sonar(
         let half = p.fov_rad / 2.0;
         let aspect = 2.0 * half.sin().max(0.3) * 1.08 / (1.05 + 0.05);
         let size = ((700.0 * aspect) as u32 + 80, 760);
-        draw(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
+        super::plots::draw_png_svg(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
             fan(r, p, rows, detections)
         })?;
         written.push(name);
     }
     Ok(written)
-}
-
-fn draw(
-    dir: &Path,
-    name: &str,
-    size: (u32, u32),
-    f: &dyn Fn(DrawingArea<BitMapBackend, Shift>) -> PlotResult,
-    g: &dyn Fn(DrawingArea<SVGBackend, Shift>) -> PlotResult,
-) -> PlotResult {
-    let png = dir.join(format!("{name}.png"));
-    let svg = dir.join(format!("{name}.svg"));
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        root.fill(&WHITE)?;
-        f(root.clone())?;
-        root.present()?;
-    }
-    let root = SVGBackend::new(&svg, size).into_drawing_area();
-    root.fill(&WHITE)?;
-    g(root.clone())?;
-    root.present()?;
-    Ok(())
 }
 
 fn range_bearing<DB: DrawingBackend>(
@@ -352,12 +330,6 @@ where
                 .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, EST.filled()));
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()?;
+    super::plots::legend(&mut chart, SeriesLabelPosition::LowerRight, 13)?;
     Ok(())
 }
