@@ -19,6 +19,17 @@ pub fn rad_to_deg(rad: f64) -> f64 {
     rad * 180.0 / PI
 }
 
+/// A heading's (cos, sin), as the kinematics and every frame change use them.
+///
+/// From the `libm` crate (a port of musl's `sin`/`cos` kernels, error under
+/// 1 ulp like the C library's); it is faster than glibc's `sincos` in the step
+/// loop, which saves and restores the floating-point environment on each call.
+#[inline]
+pub fn cos_sin(psi_rad: f64) -> (f64, f64) {
+    let (s, c) = libm::sincos(psi_rad);
+    (c, s)
+}
+
 /// Smallest signed angle (Fossen's `ssa`): maps any finite angle into [-pi, pi).
 ///
 /// Angles within three half-turns of zero (all the loop ever sees) take a

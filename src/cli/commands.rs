@@ -415,7 +415,7 @@ pub fn model(args: &ScenarioArgs) -> Result<(), Failure> {
                 println!(
                     "  eta = {}, phi = {}, rudder limit {:.2} deg",
                     autopilot.eta,
-                    autopilot.phi,
+                    autopilot.phi(),
                     rad_to_deg(autopilot.rudder_limit_rad)
                 );
                 autopilot.rudder_limit_rad

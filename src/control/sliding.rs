@@ -100,8 +100,10 @@ pub struct SlidingModeHeading {
     pub s: Vector3<f64>,
     /// Switching gain.
     pub eta: f64,
-    /// Boundary layer.
-    pub phi: f64,
+    /// Boundary layer (read with [`phi`](Self::phi)).
+    phi: f64,
+    /// `1 / phi`: a multiplication on the loop's critical path instead of a division.
+    inv_phi: f64,
     /// Commanded yaw rate, rad/s.
     pub r_com_radps: f64,
     /// Rudder limit, rad.
@@ -122,9 +124,15 @@ impl SlidingModeHeading {
             s,
             eta: p.eta,
             phi: p.phi,
+            inv_phi: 1.0 / p.phi,
             r_com_radps: p.r_com_radps,
             rudder_limit_rad: deg_to_rad(p.rudder_limit_deg),
         })
+    }
+
+    /// The boundary-layer thickness phi.
+    pub fn phi(&self) -> f64 {
+        self.phi
     }
 
     /// Sliding variable `sigma = S2 (r_com - r) + S3 psi_err`.
@@ -137,7 +145,7 @@ impl SlidingModeHeading {
     #[inline]
     pub fn rudder(&self, r: f64, psi_err: f64) -> f64 {
         let sigma = self.sigma(r, psi_err);
-        let d = -self.k[1] * r - self.eta * tanh_exact(sigma / self.phi);
+        let d = -self.k[1] * r - self.eta * tanh_exact(sigma * self.inv_phi);
         if d.abs() > self.rudder_limit_rad {
             self.rudder_limit_rad * d.signum()
         } else {

@@ -20,9 +20,12 @@
 //!
 //! `sin(dp)` is evaluated without trigonometry as
 //! `(dy xe - dx ye) / (L ss)`, the sine of the difference of the two angles
-//! whose sines and cosines are the normalised vectors.
+//! whose sines and cosines are the normalised vectors, and
+//! `psi_com - atan2(cte, rabbit)` with one arctangent ([`los_minus_rabbit`]).
 
 use serde::{Deserialize, Serialize};
+
+use std::f64::consts::PI;
 
 use crate::angle::AngleWrap;
 
@@ -74,6 +77,8 @@ struct Segment {
     dx: f64,
     dy: f64,
     len: f64,
+    /// `1 / len`: multiplications instead of divisions on the loop's critical path.
+    inv_len: f64,
     track_rad: f64,
 }
 
@@ -86,8 +91,6 @@ pub struct LosOutput {
     pub ss_m: f64,
     /// Cross-track error, m.
     pub cte_m: f64,
-    /// Line-of-sight heading to the waypoint, rad.
-    pub psi_com_rad: f64,
     /// Heading error fed to the autopilot, rad.
     pub psi_err_rad: f64,
 }
@@ -134,6 +137,7 @@ impl LosGuidance {
                     dx,
                     dy,
                     len: (dx * dx + dy * dy).sqrt(),
+                    inv_len: 1.0 / (dx * dx + dy * dy).sqrt(),
                     track_rad: dy.atan2(dx),
                 }
             })
@@ -167,14 +171,14 @@ impl LosGuidance {
         let xe = seg.to[0] - x_m;
         let ye = seg.to[1] - y_m;
         let psi_cont = self.wrap.heading(psi_rad);
-        let s = (xe * seg.dx + ye * seg.dy) / seg.len;
+        let s = (xe * seg.dx + ye * seg.dy) * seg.inv_len;
         let ss = (xe * xe + ye * ye).sqrt();
-        let los = ye.atan2(xe);
         // sin(dp) = sin(track - los); the appendix's "if dp > pi" wrap leaves it unchanged.
         let sin_dp = if ss > 0.0 {
-            (seg.dy * xe - seg.dx * ye) / (seg.len * ss)
+            (seg.dy * xe - seg.dx * ye) * seg.inv_len / ss
         } else {
-            (seg.track_rad - los).sin()
+            // At the waypoint itself los = atan2(0, 0) = 0 (MATLAB and IEEE agree).
+            seg.track_rad.sin()
         };
         let cte = match self.cross_track {
             CrossTrack::Projected => s * sin_dp,
@@ -182,12 +186,11 @@ impl LosGuidance {
         };
         let psi_err = self
             .wrap
-            .error(los - psi_cont - cte.atan2(self.lookahead_m));
+            .error(los_minus_rabbit(xe, ye, cte, self.lookahead_m) - psi_cont);
         self.last = LosOutput {
             s_m: s,
             ss_m: ss,
             cte_m: cte,
-            psi_com_rad: los,
             psi_err_rad: psi_err,
         };
         self.last
@@ -211,6 +214,30 @@ impl LosGuidance {
         } else {
             Progress::EnRoute
         }
+    }
+}
+
+/// `atan2(ye, xe) - atan2(cte, rabbit)` with one arctangent.
+///
+/// The difference of two angles is the angle of the first vector turned back by
+/// the second: `atan2(ye L - xe cte, xe L + ye cte)` (L = rabbit > 0), which is
+/// the difference up to a whole turn. The whole turn is restored from the
+/// quadrant of (xe, ye), so the value is the appendix's unwrapped difference,
+/// in (-3 pi / 2, 3 pi / 2), and its single wrap acts on the same number:
+/// - xe >= 0: atan2(ye, xe) is in [-pi/2, pi/2], the difference in (-pi, pi);
+/// - xe < 0, ye >= +0: atan2(ye, xe) is in (pi/2, pi], the difference in (0, 3 pi / 2);
+/// - xe < 0, ye <= -0: atan2(ye, xe) is in [-pi, -pi/2), the difference in (-3 pi / 2, 0).
+#[inline]
+pub fn los_minus_rabbit(xe: f64, ye: f64, cte: f64, rabbit_m: f64) -> f64 {
+    let a = (ye * rabbit_m - xe * cte).atan2(xe * rabbit_m + ye * cte);
+    if xe >= 0.0 || xe.is_nan() {
+        a
+    } else if ye.is_sign_positive() {
+        if a < 0.0 { a + 2.0 * PI } else { a }
+    } else if a > 0.0 {
+        a - 2.0 * PI
+    } else {
+        a
     }
 }
 
@@ -268,6 +295,32 @@ mod tests {
         );
         // The perpendicular form gives exactly the 3 m offset.
         assert!((p.guide(60.0, 3.0, 0.0).cte_m - 3.0).abs() < 1e-12);
+    }
+
+    proptest::proptest! {
+        /// One arctangent gives the appendix's difference of two, unwrapped.
+        #[test]
+        fn one_arctangent_is_the_difference_of_two(
+            xe in -1.0e3f64..1.0e3,
+            ye in -1.0e3f64..1.0e3,
+            cte in -1.0e3f64..1.0e3,
+            rabbit in 0.1f64..100.0,
+        ) {
+            let two = ye.atan2(xe) - cte.atan2(rabbit);
+            let one = los_minus_rabbit(xe, ye, cte, rabbit);
+            proptest::prop_assert!((one - two).abs() < 1e-12, "{one} vs {two}");
+        }
+    }
+
+    #[test]
+    fn one_arctangent_keeps_the_quadrant_edges() {
+        // Behind the vehicle, just either side of the -x axis: the unwrapped
+        // difference is near +pi or -pi, never folded to the other side.
+        for (ye, cte) in [(1e-9f64, 5.0f64), (-1e-9, -5.0), (0.0, -5.0), (-0.0, 5.0)] {
+            let two = ye.atan2(-10.0) - cte.atan2(7.0);
+            let one = los_minus_rabbit(-10.0, ye, cte, 7.0);
+            assert!((one - two).abs() < 1e-12, "{ye} {cte}: {one} vs {two}");
+        }
     }
 
     #[test]

@@ -10,6 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::angle::cos_sin;
 use crate::model::{Command, SteeringDerivative, SteeringModel, VehicleState, kinematics};
 use crate::ocean::CurrentField;
 
@@ -70,7 +71,7 @@ pub(crate) fn advance(
                 current,
                 t_s + dt / 2.0,
                 &s1,
-                sin_cos(s1.psi_rad),
+                cos_sin(s1.psi_rad),
                 cmd,
             );
             let mut s2 = s0;
@@ -80,12 +81,12 @@ pub(crate) fn advance(
                 current,
                 t_s + dt / 2.0,
                 &s2,
-                sin_cos(s2.psi_rad),
+                cos_sin(s2.psi_rad),
                 cmd,
             );
             let mut s3 = s0;
             apply(&mut s3, &k3, dt);
-            let k4 = rate(model, current, t_s + dt, &s3, sin_cos(s3.psi_rad), cmd);
+            let k4 = rate(model, current, t_s + dt, &s3, cos_sin(s3.psi_rad), cmd);
             let mut k = [0.0; 5];
             for i in 0..5 {
                 k[i] = (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0;
@@ -93,12 +94,6 @@ pub(crate) fn advance(
             apply(s, &k, dt);
         }
     }
-}
-
-#[inline]
-fn sin_cos(psi: f64) -> (f64, f64) {
-    let (s, c) = psi.sin_cos();
-    (c, s)
 }
 
 /// The full state derivative [Xdot, Ydot, psidot, vdot, rdot].
@@ -146,7 +141,7 @@ mod tests {
         };
         let n = (t_end / dt).round() as usize;
         for i in 0..n {
-            let trig = sin_cos(s.psi_rad);
+            let trig = cos_sin(s.psi_rad);
             advance(
                 scheme,
                 &model,

@@ -268,7 +268,7 @@ impl World {
         let t_s = self.time_s();
         for i in 0..self.states.len() {
             let s = &self.states[i];
-            let (sin, cos) = s.psi_rad.sin_cos();
+            let (cos, sin) = crate::angle::cos_sin(s.psi_rad);
             self.trig[i] = (cos, sin);
             // Velocity over ground with last step's speed: what the true slot of a
             // target-frame follower is measured against.
