@@ -174,19 +174,28 @@ impl LosGuidance {
         let s = (xe * seg.dx + ye * seg.dy) * seg.inv_len;
         let ss = (xe * xe + ye * ye).sqrt();
         // sin(dp) = sin(track - los); the appendix's "if dp > pi" wrap leaves it unchanged.
-        let sin_dp = if ss > 0.0 {
-            (seg.dy * xe - seg.dx * ye) * seg.inv_len / ss
+        let (cte, los_minus_rabbit_rad) = if ss > 0.0 {
+            // ss sin(dp): the signed distance from the track line.
+            let off = (seg.dy * xe - seg.dx * ye) * seg.inv_len;
+            match self.cross_track {
+                // cte = s off / ss; the arctangent takes (s off, L ss), the same
+                // direction as (cte, L), so the division is off its path.
+                CrossTrack::Projected => (
+                    s * off / ss,
+                    los_minus_rabbit(xe, ye, s * off, self.lookahead_m * ss),
+                ),
+                CrossTrack::Perpendicular => (off, los_minus_rabbit(xe, ye, off, self.lookahead_m)),
+            }
         } else {
             // At the waypoint itself los = atan2(0, 0) = 0 (MATLAB and IEEE agree).
-            seg.track_rad.sin()
+            let sin_dp = seg.track_rad.sin();
+            let cte = match self.cross_track {
+                CrossTrack::Projected => s * sin_dp,
+                CrossTrack::Perpendicular => ss * sin_dp,
+            };
+            (cte, los_minus_rabbit(xe, ye, cte, self.lookahead_m))
         };
-        let cte = match self.cross_track {
-            CrossTrack::Projected => s * sin_dp,
-            CrossTrack::Perpendicular => ss * sin_dp,
-        };
-        let psi_err = self
-            .wrap
-            .error(los_minus_rabbit(xe, ye, cte, self.lookahead_m) - psi_cont);
+        let psi_err = self.wrap.error(los_minus_rabbit_rad - psi_cont);
         self.last = LosOutput {
             s_m: s,
             ss_m: ss,
@@ -217,7 +226,8 @@ impl LosGuidance {
     }
 }
 
-/// `atan2(ye, xe) - atan2(cte, rabbit)` with one arctangent.
+/// `atan2(ye, xe) - atan2(cte, rabbit)` with one arctangent; (cte, rabbit) may be
+/// scaled by any common positive factor.
 ///
 /// The difference of two angles is the angle of the first vector turned back by
 /// the second: `atan2(ye L - xe cte, xe L + ye cte)` (L = rabbit > 0), which is
@@ -305,10 +315,13 @@ mod tests {
             ye in -1.0e3f64..1.0e3,
             cte in -1.0e3f64..1.0e3,
             rabbit in 0.1f64..100.0,
+            scale in 1.0e-3f64..1.0e3,
         ) {
             let two = ye.atan2(xe) - cte.atan2(rabbit);
             let one = los_minus_rabbit(xe, ye, cte, rabbit);
             proptest::prop_assert!((one - two).abs() < 1e-12, "{one} vs {two}");
+            let scaled = los_minus_rabbit(xe, ye, cte * scale, rabbit * scale);
+            proptest::prop_assert!((scaled - two).abs() < 1e-12, "{scaled} vs {two}");
         }
     }
 
