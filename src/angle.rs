@@ -30,6 +30,13 @@ pub fn cos_sin(psi_rad: f64) -> (f64, f64) {
     (c, s)
 }
 
+/// `atan2(y, x)`, rad, from the `libm` crate (musl's, error under 1 ulp), for
+/// the same reason as [`cos_sin`].
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
 /// Smallest signed angle (Fossen's `ssa`): maps any finite angle into [-pi, pi).
 ///
 /// Angles within three half-turns of zero (all the loop ever sees) take a

@@ -239,7 +239,7 @@ impl LosGuidance {
 /// - xe < 0, ye <= -0: atan2(ye, xe) is in [-pi, -pi/2), the difference in (-3 pi / 2, 0).
 #[inline]
 pub fn los_minus_rabbit(xe: f64, ye: f64, cte: f64, rabbit_m: f64) -> f64 {
-    let a = (ye * rabbit_m - xe * cte).atan2(xe * rabbit_m + ye * cte);
+    let a = crate::angle::atan2(ye * rabbit_m - xe * cte, xe * rabbit_m + ye * cte);
     if xe >= 0.0 || xe.is_nan() {
         a
     } else if ye.is_sign_positive() {

@@ -46,7 +46,7 @@ impl Contact {
         let dy = target.y_m - own.y_m;
         Contact {
             range_m: (dy * dy + dx * dx).sqrt(),
-            bearing_rad: dy.atan2(dx) - own.psi_rad,
+            bearing_rad: crate::angle::atan2(dy, dx) - own.psi_rad,
             dx_m: dx,
             dy_m: dy,
         }
