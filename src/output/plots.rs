@@ -8,6 +8,7 @@ use std::error::Error;
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::angle::{rad_to_deg, ssa};
@@ -164,31 +165,20 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
     }
     // Close-ups with a current: a straight leg and a turn.
     if p.current != (0.0, 0.0) {
-        if let Some((a, b)) = straight_window(p) {
+        let windows = [
+            ("closeup_straight", "a straight leg", straight_window(p)),
+            ("closeup_turn", "a turn", turn_window(p)),
+        ];
+        for (name, what, window) in windows {
+            let Some((a, b)) = window else { continue };
             let w = Window::time(p, a, b);
             let title = format!(
-                "{}: close-up of a straight leg, t = {a:.0}-{b:.0} s ({current_txt})",
+                "{}: close-up of {what}, t = {a:.0}-{b:.0} s ({current_txt})",
                 p.title
             );
-            both(
-                "closeup_straight",
-                w.size(800),
-                &|r| closeup(r, p, &w, &title),
-                &|r| closeup(r, p, &w, &title),
-            )?;
-        }
-        if let Some((a, b)) = turn_window(p) {
-            let w = Window::time(p, a, b);
-            let title = format!(
-                "{}: close-up of a turn, t = {a:.0}-{b:.0} s ({current_txt})",
-                p.title
-            );
-            both(
-                "closeup_turn",
-                w.size(800),
-                &|r| closeup(r, p, &w, &title),
-                &|r| closeup(r, p, &w, &title),
-            )?;
+            both(name, w.size(800), &|r| closeup(r, p, &w, &title), &|r| {
+                closeup(r, p, &w, &title)
+            })?;
         }
     }
     Ok(written)
@@ -302,6 +292,60 @@ where
     Ok(())
 }
 
+/// A chart of f64 against f64, as every plot here draws.
+pub(crate) type XyChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The house mesh: axis names (an empty one is left out), tick labels at
+/// `font_px` and light grid lines.
+pub(crate) fn mesh<DB: DrawingBackend>(
+    chart: &mut XyChart<'_, DB>,
+    x_desc: &str,
+    y_desc: &str,
+    font_px: u32,
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let mut m = chart.configure_mesh();
+    m.x_desc(x_desc);
+    if !y_desc.is_empty() {
+        m.y_desc(y_desc);
+    }
+    m.label_style(("sans-serif", font_px))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    Ok(())
+}
+
+/// A legend swatch: a short line in this colour and width.
+pub(crate) fn swatch(c: RGBColor, width: u32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width))
+}
+
+/// A dashed horizontal reference line at `value` across the time axis, with
+/// its legend entry (a commanded value, a threshold).
+pub(crate) fn reference_line<DB: DrawingBackend>(
+    chart: &mut XyChart<'_, DB>,
+    (t0, t1): (f64, f64),
+    value: f64,
+    c: RGBColor,
+    label: String,
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .draw_series(DashedLineSeries::new(
+            vec![(t0, value), (t1, value)],
+            8,
+            5,
+            c.stroke_width(1),
+        ))?
+        .label(label)
+        .legend(swatch(c, 1));
+    Ok(())
+}
+
 pub(crate) fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
@@ -322,13 +366,7 @@ where
         .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d(w.east.0..w.east.1, w.north.0..w.north.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("Y, east (m)")
-        .y_desc("X, north (m)")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, "Y, east (m)", "X, north (m)", 14)?;
     let inside = |wp: &[f64; 2]| {
         wp[1] >= w.east.0 && wp[1] <= w.east.1 && wp[0] >= w.north.0 && wp[0] <= w.north.1
     };
@@ -515,13 +553,7 @@ where
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(t0..t1, ylim.0..ylim.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("range (m)")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, "time (s)", "range (m)", 14)?;
     for (i, s) in p.series.iter().enumerate() {
         let Some(Some((rc, _))) = p.commands.get(i) else {
             continue;
@@ -538,17 +570,15 @@ where
         chart
             .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
             .label(format!("{} range", s.name))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+            .legend(swatch(c, 3));
         let rc = *rc;
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(t0, rc), (t1, rc)],
-                8,
-                5,
-                BLACK.stroke_width(1),
-            ))?
-            .label(format!("commanded range {rc} m"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+        reference_line(
+            &mut chart,
+            (t0, t1),
+            rc,
+            BLACK,
+            format!("commanded range {rc} m"),
+        )?;
     }
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     Ok(())
@@ -579,13 +609,7 @@ where
         .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))?;
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("bearing (deg, + to starboard)")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, "time (s)", "bearing (deg, + to starboard)", 14)?;
     for (i, s) in p.series.iter().enumerate() {
         let Some(Some((_, bc))) = p.commands.get(i) else {
             continue;
@@ -600,17 +624,15 @@ where
                 c.stroke_width(2),
             ))?
             .label(format!("{} bearing", s.name))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+            .legend(swatch(c, 3));
         let bc = rad_to_deg(*bc);
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(t0, bc), (t1, bc)],
-                8,
-                5,
-                BLACK.stroke_width(1),
-            ))?
-            .label(format!("commanded bearing {bc} deg"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+        reference_line(
+            &mut chart,
+            (t0, t1),
+            bc,
+            BLACK,
+            format!("commanded bearing {bc} deg"),
+        )?;
     }
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 15)?;
     Ok(())
@@ -658,13 +680,7 @@ where
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(t0..t1, 0.0..emax * 1.05)?;
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("slot error (m)")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, "time (s)", "slot error (m)", 14)?;
     let blue = RGBColor(30, 80, 200);
     let red = RGBColor(200, 30, 30);
     chart
@@ -673,14 +689,14 @@ where
             blue.stroke_width(2),
         ))?
         .label("mean over followers")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(3)));
+        .legend(swatch(blue, 3));
     chart
         .draw_series(LineSeries::new(
             p.fleet.iter().map(|f| (f.t_s, f.slot_error_max_m)),
             red.stroke_width(1),
         ))?
         .label("worst follower")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+        .legend(swatch(red, 2));
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     let finite: Vec<(f64, f64)> = p
         .fleet
@@ -698,13 +714,7 @@ where
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(t0..t1, 0.0..smax * 1.1)?;
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("separation (m)")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, "time (s)", "separation (m)", 14)?;
     let green = RGBColor(20, 140, 60);
     chart
         .draw_series(LineSeries::new(
@@ -712,23 +722,13 @@ where
             green.stroke_width(2),
         ))?
         .label("fleet minimum")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green.stroke_width(3)));
+        .legend(swatch(green, 3));
     if let Some(sep) = &p.summary.separation {
         for (v, label, c) in [
             (sep.near_miss_m, "near miss", RGBColor(220, 140, 0)),
             (sep.collision_m, "collision", red),
         ] {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(t0, v), (t1, v)],
-                    8,
-                    5,
-                    c.stroke_width(1),
-                ))?
-                .label(format!("{label} {v} m"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1))
-                });
+            reference_line(&mut chart, (t0, t1), v, c, format!("{label} {v} m"))?;
         }
     }
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
@@ -766,13 +766,12 @@ where
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(0.5..(n as f64 + 0.5), 0.0..ymax * 1.08)?;
-    chart
-        .configure_mesh()
-        .x_desc("follower (order in the fleet)")
-        .y_desc("slot error (m)")
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(
+        &mut chart,
+        "follower (order in the fleet)",
+        "slot error (m)",
+        14,
+    )?;
     let blue = RGBColor(30, 80, 200);
     let red = RGBColor(200, 30, 30);
     chart
@@ -781,7 +780,7 @@ where
             blue.stroke_width(2),
         ))?
         .label("RMS")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(3)));
+        .legend(swatch(blue, 3));
     if n <= 60 {
         chart.draw_series(
             errs.iter()
@@ -794,7 +793,7 @@ where
             red.stroke_width(1),
         ))?
         .label("maximum")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+        .legend(swatch(red, 2));
     legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
     Ok(())
 }

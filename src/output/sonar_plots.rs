@@ -11,6 +11,8 @@ use plotters::prelude::*;
 use crate::angle::{rad_to_deg, ssa};
 use crate::run::{DetectionRow, TraceRow};
 
+use super::plots::{mesh, swatch};
+
 type PlotResult = Result<(), Box<dyn Error>>;
 
 /// One FLS follower to plot.
@@ -131,13 +133,7 @@ where
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..t1, y0..y1)?;
-        chart
-            .configure_mesh()
-            .x_desc("time (s)")
-            .y_desc(label)
-            .label_style(("sans-serif", 14))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        mesh(&mut chart, "time (s)", label, 14)?;
         let pts = |k: usize| {
             rows.iter()
                 .map(move |r| {
@@ -173,7 +169,7 @@ where
         chart
             .draw_series(LineSeries::new(pts(0), TRUE.stroke_width(1)))?
             .label("true")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], TRUE.stroke_width(1)));
+            .legend(swatch(TRUE, 1));
         if i == 1 {
             for b in [-half, half] {
                 chart.draw_series(DashedLineSeries::new(
@@ -184,17 +180,19 @@ where
                 ))?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(if i == 0 {
-                SeriesLabelPosition::UpperRight
-            } else {
-                SeriesLabelPosition::LowerRight
-            })
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()?;
+        // The legend goes in the half the true values leave empty at the end.
+        let tail: Vec<f64> = rows[rows.len() * 3 / 4..]
+            .iter()
+            .map(|r| pick(r).0)
+            .filter(|v| v.is_finite())
+            .collect();
+        let late = tail.iter().sum::<f64>() / tail.len().max(1) as f64;
+        let pos = if late > 0.5 * (y0 + y1) {
+            SeriesLabelPosition::LowerRight
+        } else {
+            SeriesLabelPosition::UpperRight
+        };
+        super::plots::legend(&mut chart, pos, 14)?;
     }
     Ok(())
 }

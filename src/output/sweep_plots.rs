@@ -12,7 +12,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plots::{color, register_font};
+use super::plots::{color, mesh, register_font};
 use crate::sweep::{Cell, Column, Kind, Table};
 
 type PlotResult = Result<(), Box<dyn Error>>;
@@ -285,12 +285,7 @@ where
         .x_label_area_size(38)
         .y_label_area_size(62)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .x_desc(short(&x.name))
-        .label_style(("sans-serif", 12))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, &short(&x.name), "", 12)?;
     for (k, (tag, pts)) in groups.iter().enumerate() {
         let c = color(k);
         if random {
@@ -353,13 +348,7 @@ where
         .x_label_area_size(38)
         .y_label_area_size(62)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .x_desc(short(&x.name))
-        .y_desc(short(&y.name))
-        .label_style(("sans-serif", 11))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
+    mesh(&mut chart, &short(&x.name), &short(&y.name), 11)?;
     let c = color(2);
     chart.draw_series(pts.iter().map(|&p| Circle::new(p, 2, c.mix(0.6).filled())))?;
     Ok(())
