@@ -766,12 +766,22 @@ where
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(0.5..(n as f64 + 0.5), 0.0..ymax * 1.08)?;
-    mesh(
-        &mut chart,
-        "follower (order in the fleet)",
-        "slot error (m)",
-        14,
-    )?;
+    // Followers are counted: whole-number ticks only.
+    chart
+        .configure_mesh()
+        .x_desc("follower (order in the fleet)")
+        .y_desc("slot error (m)")
+        .x_labels(n.min(20) + 1)
+        .x_label_formatter(&|x| {
+            if (x - x.round()).abs() < 1e-9 {
+                format!("{}", x.round() as i64)
+            } else {
+                String::new()
+            }
+        })
+        .label_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
     let blue = RGBColor(30, 80, 200);
     let red = RGBColor(200, 30, 30);
     chart
