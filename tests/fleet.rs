@@ -188,3 +188,34 @@ fn fleet_output_does_not_depend_on_the_thread_count() {
     let csv = Csv::parse(&one);
     assert_eq!(csv.rows.len(), 300 * (960 / 4));
 }
+
+/// wedge-5 on its FLS, over several seeds: every follower, the rank-2 ones
+/// included, keeps its track on its own target the whole mission (no ping's
+/// associated echo comes from another vehicle or clutter, by the pings' ground
+/// truth), never loses it, keeps it inside the fan, and holds its slot on the
+/// straight legs.
+#[test]
+fn wedge_5_on_fls_every_follower_keeps_its_own_target_and_its_slot() {
+    for seed in [1, 2, 3, 4] {
+        let out = run(&preset("wedge-5", &[&format!("simulation.seed={seed}")]));
+        assert_eq!(out.summary.waypoints[0].reached_s.len(), 7, "seed {seed}");
+        for f in &out.summary.followers {
+            let s = f.sonar.as_ref().expect("fls follower");
+            assert_eq!(s.false_associations, 0, "seed {seed} {}: {s:?}", f.name);
+            assert!(s.track_losses.is_empty(), "seed {seed} {}: {s:?}", f.name);
+            assert!(
+                s.target_in_fov_percent > 99.9,
+                "seed {seed} {}: {s:?}",
+                f.name
+            );
+            assert!(
+                s.range_est_rms_error_m.unwrap() < 0.2,
+                "seed {seed} {}: {s:?}",
+                f.name
+            );
+        }
+        for (name, worst) in worst_on_legs(&out, 40.0) {
+            assert!(worst < 2.0, "seed {seed} {name}: {worst} m from its slot");
+        }
+    }
+}

@@ -69,6 +69,11 @@ pub struct SlotLawParams {
     /// of the line of sight to the target, degrees (0 = no limit). With a
     /// 120 degree sonar, 50 keeps the target 10 degrees inside the fan's edge.
     pub keep_in_view_deg: f64,
+    /// Look-ahead of the keep-in-view limit, s (0 = the line of sight now): the
+    /// heading is also kept within `keep_in_view_deg` of the line of sight this
+    /// far ahead, both vehicles moving on at their present velocities, so a
+    /// target that is about to sweep across the bow is turned toward in time.
+    pub keep_in_view_ahead_s: f64,
 }
 
 impl Default for SlotLawParams {
@@ -80,6 +85,7 @@ impl Default for SlotLawParams {
             integral_limit_mps: 0.5,
             integrate_within_m: 2.0,
             keep_in_view_deg: 0.0,
+            keep_in_view_ahead_s: 0.0,
         }
     }
 }
@@ -325,12 +331,20 @@ impl SlotFollower {
             self.last_heading_rad.unwrap_or(own.psi_rad)
         };
         if g.keep_in_view_deg > 0.0 {
-            // Clamp the heading to within the limit of the line of sight.
-            let los = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
             let limit = deg_to_rad(g.keep_in_view_deg);
-            let off = ssa(heading - los);
-            if off.abs() > limit {
-                heading = los + limit * off.signum();
+            let (dx, dy) = (t.x_m - own.x_m, t.y_m - own.y_m);
+            let los = dy.atan2(dx);
+            heading = clamp_about(heading, los, limit);
+            if g.keep_in_view_ahead_s > 0.0 {
+                // The line of sight `ahead` from now, own velocity the speed asked
+                // for along the present heading.
+                let tau = g.keep_in_view_ahead_s;
+                let u = speed.clamp(self.min_speed_mps, self.max_speed_mps);
+                let (s, c) = own.psi_rad.sin_cos();
+                let ax = dx + (t.vx_mps - u * c) * tau;
+                let ay = dy + (t.vy_mps - u * s) * tau;
+                let ahead = ay.atan2(ax);
+                heading = clamp_about(heading, ahead, limit);
             }
         }
         self.last_heading_rad = Some(heading);
@@ -343,6 +357,17 @@ impl SlotFollower {
             },
             Some(slot),
         )
+    }
+}
+
+/// `heading` moved to within `limit` of `centre` (angles in rad).
+#[inline]
+fn clamp_about(heading: f64, centre: f64, limit: f64) -> f64 {
+    let off = ssa(heading - centre);
+    if off.abs() > limit {
+        centre + limit * off.signum()
+    } else {
+        heading
     }
 }
 
