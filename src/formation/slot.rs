@@ -29,6 +29,29 @@
 //! The target's course is its velocity direction over ground, which a follower
 //! can estimate from its sonar track; an FLS cannot see a heading.
 //!
+//! Keeping the target in view (`keep_in_view_deg` = `beta`, optional): a
+//! follower that sees only through a forward-looking sonar of half-width
+//! `phi` must keep its target inside the fan. The commanded heading `psi_c` is
+//! clamped to within `beta < phi` of the line of sight `lambda(0)` to the
+//! target and, with `keep_in_view_ahead_s` = `tau`, also of the line of sight
+//! `tau` ahead, both vehicles going on at their present velocities:
+//!
+//! ```text
+//! lambda(tau) = atan2(d + (v_t - u [cos psi, sin psi]) tau),   d = p_t - p,  u = |v_cmd| clipped
+//! psi_c <- clamp(psi_c, lambda(0) +/- beta),  then  clamp(psi_c, lambda(tau) +/- beta)
+//! ```
+//!
+//! A target close abeam sweeps across the bow faster than the vehicle turns:
+//! a vehicle on the inside of a wedge's turn whose slot swings behind it (the
+//! slot of the second follower on an arm is 14 m inside the turn, beyond the
+//! leader's turning radius) asks for a heading away from its target, which at
+//! 5 m range leaves the 120 degree fan in 2 s, before the clamp on the present
+//! line of sight can turn the vehicle back. Looking `tau` ahead turns it toward
+//! where the target is going in time; `tau` of about the time the vehicle needs
+//! to turn through `phi - beta` plus the clamp's width (a REMUS turns at about
+//! 0.14 rad/s, 40 degrees in 5 s) keeps the target in the fan (the
+//! `wedge-5` preset uses 5 s; docs/fleets.md).
+//!
 //! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
 //! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for
 //! each neighbour at distance d < d0, `k_rep (1/d - 1/d0) / d^2` along the line

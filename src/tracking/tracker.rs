@@ -1,28 +1,45 @@
-//! One track on the follower's target.
+//! Tracks of every contact in the fan, one of them the follower's target.
 //!
-//! - Start: with no track, a tentative track starts at rest (velocity standard
-//!   deviation `init_speed_sigma_mps`) on one of the ping's strong detections:
-//!   among those within `init_window_db` of the strongest, the one nearest the
-//!   follower's commanded slot (its commanded range and bearing). Clutter is
-//!   weak beside a vehicle's echo, and of several vehicles in view the one where
-//!   the leader should be is chosen (in a column, the next vehicle ahead, not
-//!   the one behind it).
-//! - Gating and association: at each ping the detection with the smallest
-//!   Mahalanobis distance `d^2` inside the gate (`gate_chi2`, chi-square with 2
-//!   degrees of freedom; 13.8 keeps 99.9% of true detections) updates the track;
-//!   every other detection (clutter, other vehicles) is ignored.
-//! - Amplitude gate: the track keeps a running level of its echoes (an
-//!   exponential average, weight `level_weight` = 0.3 for the newest), and a
-//!   detection more than `level_gate_db` (20 dB) weaker than it is not
-//!   associated. Clutter sits just above the threshold while a vehicle at
+//! Every vehicle is a sonar target for every other, so a follower's fan holds
+//! its target, other vehicles and clutter. The tracker keeps one
+//! constant-velocity Kalman track per contact (up to `max_tracks`) and names one
+//! of them the target (Blackman and Popoli, *Design and Analysis of Modern
+//! Tracking Systems*, 1999, Ch. 6-7: gating, global nearest neighbour,
+//! M-of-N track initiation):
+//!
+//! - Gating: a detection may update a track when its squared Mahalanobis
+//!   distance `d^2 = nu' S^-1 nu` is within `gate_chi2` (chi-square with 2
+//!   degrees of freedom; 13.8 keeps 99.9% of true detections) and, for a
+//!   confirmed track, it is at most `level_gate_db` weaker than the track's
+//!   running echo level (an exponential average, weight `level_weight` = 0.3
+//!   for the newest): clutter sits just above the threshold while a vehicle at
 //!   formation range echoes tens of dB stronger, so a coasting track, whose
 //!   positional gate grows, is not captured by clutter.
-//! - Confirmation: `confirm_hits` associations (M) within `confirm_pings` (N)
-//!   pings make the track confirmed; a tentative track without M hits in its first
-//!   N pings is dropped.
-//! - Coasting: a confirmed track with no association at its last ping is flown
-//!   on its prediction; after `coast_s` without one it is dropped (lost), and its
-//!   last estimate is kept for the search.
+//! - Association: each detection updates at most one track and each track takes
+//!   at most one detection, the gated pairs taken in order of increasing `d^2`
+//!   (greedy global nearest neighbour; it is the optimal assignment whenever no
+//!   two tracks compete for a detection, the usual case for vehicles metres
+//!   apart with gates a few decimetres wide). Another vehicle that passes
+//!   through the target's gate, or through its prediction while the target is
+//!   unseen, updates its own track, not the target's.
+//! - Initiation: a detection inside no track's gate starts a tentative track at rest
+//!   (velocity standard deviation `init_speed_sigma_mps`) if it is within
+//!   `init_window_db` of the ping's strongest (vehicles, not clutter). A
+//!   tentative track with `confirm_hits` associations (M) within its first
+//!   `confirm_pings` (N) pings is confirmed; otherwise it is dropped.
+//! - Coasting and loss: a confirmed track with no association at its last ping
+//!   is flown on its prediction; after `coast_s` without one it is dropped.
+//! - The target: with none named, the track nearest the follower's commanded
+//!   slot (where the target would be seen if the follower held its slot: the
+//!   commanded range and bearing) is named, so of several vehicles in view the
+//!   one where the target should be is chosen (in a column, the next vehicle
+//!   ahead, not the one behind it). The name stays with that track through
+//!   crossings and coasting; when the target's track is dropped its last
+//!   estimate is kept for the search and a new one is named at the next ping.
+//!
+//! Tracks are in world coordinates: a detection is placed in the world with the
+//! follower's own navigation ([`WorldFix::from_polar`]), so the follower's own
+//! turns do not look like target motion.
 
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +75,19 @@ pub struct TrackerParams {
     pub level_gate_db: f64,
     /// Weight of the newest echo in the running level (0.3).
     pub level_weight: f64,
+    /// Most tracks kept at once (16); a detection that would start one more
+    /// starts none.
+    pub max_tracks: u32,
+    /// A confirmed track of another contact with no association for this long
+    /// is dropped, s (1): its growing gate would otherwise catch the target's
+    /// detections.
+    pub coast_other_s: f64,
+    /// A new track born within `continue_s` of the target's last update and
+    /// within `continue_chi2` of its prediction, with the target unseen since,
+    /// continues the target's track when it is confirmed, s (1).
+    pub continue_s: f64,
+    /// The squared Mahalanobis distance of that test (55.3 = 4 gate_chi2).
+    pub continue_chi2: f64,
 }
 
 impl Default for TrackerParams {
@@ -72,6 +102,10 @@ impl Default for TrackerParams {
             init_window_db: 20.0,
             level_gate_db: 20.0,
             level_weight: 0.3,
+            max_tracks: 16,
+            coast_other_s: 1.0,
+            continue_s: 1.0,
+            continue_chi2: 55.3,
         }
     }
 }
@@ -125,74 +159,126 @@ pub enum TrackStatus {
     Coasting,
 }
 
-/// The tracker.
+/// One contact's track.
+#[derive(Debug, Clone, Copy)]
+struct Track {
+    filter: CvKalman,
+    confirmed: bool,
+    /// Associations at the last pings, newest in bit 0.
+    hits: u32,
+    pings: u32,
+    last_update_s: f64,
+    missed_last: bool,
+    level_db: f64,
+    /// Updated at a ping that also updated the target's track: another contact.
+    other: bool,
+    /// Born close to the target's prediction just after the target's track
+    /// missed: may be the target seen off its prediction.
+    heir: bool,
+    born_s: f64,
+}
+
+impl Track {
+    fn estimate(&self) -> Estimate {
+        let f = &self.filter;
+        Estimate {
+            t_s: f.t_s,
+            x_m: f.x[0],
+            y_m: f.x[1],
+            vx_mps: f.x[2],
+            vy_mps: f.x[3],
+        }
+    }
+}
+
+/// No detection / no track.
+const NONE: u16 = u16::MAX;
+
+/// The tracker: every contact's track, one of them named the target.
 #[derive(Debug, Clone)]
 pub struct Tracker {
     p: TrackerParams,
     q: f64,
-    filter: Option<CvKalman>,
-    confirmed: bool,
-    hits: u32,
-    pings_in_track: u32,
-    last_update_s: f64,
-    missed_last: bool,
+    tracks: Vec<Track>,
+    target: Option<usize>,
     last_known: Option<Estimate>,
     slot: (f64, f64),
-    level_db: f64,
+    // Per-ping scratch, preallocated.
+    pairs: Vec<(u8, f64, u16, u16)>,
+    fixes: Vec<Option<WorldFix>>,
+    det_gated: Vec<bool>,
+    det_used: Vec<bool>,
+    track_det: Vec<u16>,
 }
 
 impl Tracker {
     /// A tracker with no track.
     pub fn new(p: &TrackerParams) -> Tracker {
+        let n = p.max_tracks.clamp(1, NONE as u32 - 1) as usize;
         Tracker {
             p: *p,
             q: p.accel_sigma_mps2 * p.accel_sigma_mps2,
-            filter: None,
-            confirmed: false,
-            hits: 0,
-            pings_in_track: 0,
-            last_update_s: f64::NEG_INFINITY,
-            missed_last: false,
+            tracks: Vec::with_capacity(n),
+            target: None,
             last_known: None,
             slot: (0.0, 0.0),
-            level_db: 0.0,
+            pairs: Vec::with_capacity(4 * n),
+            fixes: Vec::with_capacity(64),
+            det_gated: Vec::with_capacity(64),
+            det_used: Vec::with_capacity(64),
+            track_det: Vec::with_capacity(n),
         }
     }
 
     /// Sets the commanded slot (range m, bearing rad relative to own heading)
-    /// where a new track is looked for first.
+    /// where the target is looked for.
     pub fn with_slot(mut self, range_m: f64, bearing_rad: f64) -> Tracker {
         let (s, c) = bearing_rad.sin_cos();
         self.slot = (range_m * c, range_m * s);
         self
     }
 
-    /// Moves the prediction to `t_s`; drops a confirmed track that has coasted
-    /// longer than `coast_s` (returns true when it did).
+    /// Drops track `i`, keeping the target's name on the same track.
+    fn remove(&mut self, i: usize) {
+        let last = self.tracks.len() - 1;
+        self.tracks.swap_remove(i);
+        self.target = match self.target {
+            Some(t) if t == i => None,
+            Some(t) if t == last => Some(i),
+            t => t,
+        };
+    }
+
+    /// Moves every prediction to `t_s` and drops the confirmed tracks that have
+    /// coasted longer than `coast_s`; returns true when the target's was one.
     #[inline]
     pub fn predict(&mut self, t_s: f64) -> bool {
-        let Some(f) = &mut self.filter else {
-            return false;
-        };
-        f.predict_mean(t_s);
-        if self.confirmed && t_s - self.last_update_s > self.p.coast_s {
-            self.last_known = self.estimate();
-            self.drop_track();
-            return true;
+        let mut lost = false;
+        let mut i = self.tracks.len();
+        while i > 0 {
+            i -= 1;
+            let tr = &mut self.tracks[i];
+            tr.filter.predict_mean(t_s);
+            let coast = if self.target == Some(i) {
+                self.p.coast_s
+            } else {
+                self.p.coast_other_s
+            };
+            if tr.confirmed && t_s - tr.last_update_s > coast {
+                if self.target == Some(i) {
+                    self.last_known = Some(tr.estimate());
+                    lost = true;
+                }
+                self.remove(i);
+            }
         }
-        false
+        lost
     }
 
-    fn drop_track(&mut self) {
-        self.filter = None;
-        self.confirmed = false;
-        self.hits = 0;
-        self.pings_in_track = 0;
-    }
-
-    /// Processes a ping's detections seen from `own` at `t_s` (the prediction must
-    /// be at `t_s`), with the sensor's standard deviations (`sr` m, `sb` rad).
-    /// Returns the index of the detection used for the target, if any.
+    /// Processes a ping's detections seen from `own` at `t_s` (the predictions
+    /// must be at `t_s`), with the sensor's standard deviations (`sr` m, `sb`
+    /// rad). Returns the index of the detection that updated the target's
+    /// track (or started it), if any.
     pub fn on_ping(
         &mut self,
         t_s: f64,
@@ -212,111 +298,215 @@ impl Tracker {
                 sb,
             )
         };
-        let Some(f) = &mut self.filter else {
-            let strongest = detections
-                .iter()
-                .map(|d| d.intensity_db)
-                .fold(f64::NEG_INFINITY, f64::max);
-            let slot = self.slot;
-            let off = |d: &Detection| {
-                let (s, c) = d.bearing_rad.sin_cos();
-                (d.range_m * c - slot.0).powi(2) + (d.range_m * s - slot.1).powi(2)
+        let m = detections.len().min(NONE as usize);
+        let detections = &detections[..m];
+        self.fixes.clear();
+        self.fixes.resize(m, None);
+        self.det_gated.clear();
+        self.det_gated.resize(m, false);
+        self.pairs.clear();
+        // Gating. Pre-gate without trigonometry: the world distance of a
+        // detection from a prediction is at least the difference of their
+        // ranges, and d^2 >= distance^2 / trace(S), so a detection with
+        // (r - r_pred)^2 > gate trace(S) cannot pass the gate.
+        for (i, tr) in self.tracks.iter_mut().enumerate() {
+            let f = &mut tr.filter;
+            f.predict_covariance();
+            let (px, py) = (f.x[0] - own.x_m, f.x[1] - own.y_m);
+            let r_pred = (px * px + py * py).sqrt();
+            let p_tr = f.p[(0, 0)] + f.p[(1, 1)] + sr * sr;
+            let min_level = if tr.confirmed {
+                tr.level_db - self.p.level_gate_db
+            } else {
+                f64::NEG_INFINITY
             };
-            let (i, d) = detections
+            let rank = u8::from(!tr.confirmed);
+            for (j, d) in detections.iter().enumerate() {
+                let dr = d.range_m - r_pred;
+                if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
+                    continue;
+                }
+                let w = *self.fixes[j].get_or_insert_with(|| fix(d));
+                let (d2, si) = f.distance2(&w);
+                if d2 <= self.p.gate_chi2 {
+                    // Inside a gate: this detection starts no new track.
+                    self.det_gated[j] = true;
+                    if d.intensity_db >= min_level {
+                        // The generalised distance d^2 + ln|S| (the negative log
+                        // likelihood up to a constant): of two tracks that gate a
+                        // detection, the sharper one is preferred, so a track whose
+                        // uncertainty has grown does not seduce another's echo.
+                        let cost = d2 - si.determinant().ln();
+                        self.pairs.push((rank, cost, i as u16, j as u16));
+                    }
+                }
+            }
+        }
+        // Association: greedy global nearest neighbour, confirmed tracks first
+        // (a new track on a contact that already has one does not take its
+        // detections).
+        self.pairs.sort_unstable_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.cmp(&b.2))
+                .then(a.3.cmp(&b.3))
+        });
+        self.track_det.clear();
+        self.track_det.resize(self.tracks.len(), NONE);
+        self.det_used.clear();
+        self.det_used.resize(m, false);
+        for &(_, _, i, j) in &self.pairs {
+            if self.track_det[i as usize] == NONE && !self.det_used[j as usize] {
+                self.track_det[i as usize] = j;
+                self.det_used[j as usize] = true;
+            }
+        }
+        // Updates, confirmation, and the tentative tracks that failed M of N.
+        let window = self.p.confirm_pings.min(32);
+        let mask = if window >= 32 {
+            u32::MAX
+        } else {
+            (1u32 << window) - 1
+        };
+        let mut target_det = None;
+        let target_seen = self.target.is_some_and(|t| self.track_det[t] != NONE);
+        let mut i = self.tracks.len();
+        while i > 0 {
+            i -= 1;
+            let j = self.track_det[i];
+            let tr = &mut self.tracks[i];
+            tr.pings += 1;
+            tr.hits <<= 1;
+            tr.missed_last = j == NONE;
+            if j != NONE {
+                let w = self.fixes[j as usize].expect("gated detections have fixes");
+                let (_, si) = tr.filter.distance2(&w);
+                tr.filter.update_with(&w, &si);
+                let a = self.p.level_weight;
+                tr.level_db = (1.0 - a) * tr.level_db + a * detections[j as usize].intensity_db;
+                tr.hits |= 1;
+                tr.last_update_s = t_s;
+                if self.target == Some(i) {
+                    target_det = Some(j as usize);
+                } else if target_seen {
+                    tr.other = true;
+                }
+            }
+            if !tr.confirmed {
+                if (tr.hits & mask).count_ones() >= self.p.confirm_hits {
+                    tr.confirmed = true;
+                } else if tr.pings >= window {
+                    // M of the first N pings failed: not a persistent contact.
+                    self.remove(i);
+                    self.track_det.swap_remove(i);
+                }
+            }
+        }
+        // Continuation: a confirmed heir while the target's track has not been
+        // updated since the heir's birth is the target seen off its
+        // prediction; it takes the target's name and the old track is dropped.
+        if let Some(t) = self.target.filter(|&t| self.tracks[t].confirmed)
+            && let Some(k) = self.tracks.iter().position(|x| x.heir && x.confirmed)
+        {
+            if self.tracks[t].last_update_s < self.tracks[k].born_s {
+                self.tracks[k].heir = false;
+                if self.track_det[k] != NONE {
+                    target_det = Some(self.track_det[k] as usize);
+                }
+                let last = self.tracks.len() - 1;
+                self.tracks.swap_remove(t);
+                self.track_det.swap_remove(t);
+                self.target = Some(if k == last { t } else { k });
+            } else {
+                self.tracks[k].heir = false;
+            }
+        }
+        // Initiation on the strong detections inside no gate.
+        let strongest = detections
+            .iter()
+            .map(|d| d.intensity_db)
+            .fold(f64::NEG_INFINITY, f64::max);
+        for (j, d) in detections.iter().enumerate() {
+            if self.det_gated[j]
+                || d.intensity_db < strongest - self.p.init_window_db
+                || self.tracks.len() >= self.tracks.capacity()
+            {
+                continue;
+            }
+            let w = *self.fixes[j].get_or_insert_with(|| fix(d));
+            let heir = self.target.is_some_and(|t| {
+                let tt = &self.tracks[t];
+                tt.confirmed
+                    && t_s - tt.last_update_s <= self.p.continue_s
+                    && tt.filter.distance2(&w).0 <= self.p.continue_chi2
+            });
+            self.tracks.push(Track {
+                filter: CvKalman::start(t_s, &w, self.p.init_speed_sigma_mps, self.q),
+                confirmed: self.p.confirm_hits <= 1,
+                hits: 1,
+                pings: 1,
+                last_update_s: t_s,
+                missed_last: false,
+                level_db: d.intensity_db,
+                other: false,
+                heir,
+                born_s: t_s,
+            });
+            self.det_gated[j] = true;
+            self.track_det.push(j as u16);
+        }
+        if self.target.is_none() {
+            // Name the track nearest where the target would be seen from the slot.
+            let (s, c) = own.psi_rad.sin_cos();
+            let (ax, ay) = (
+                own.x_m + self.slot.0 * c - self.slot.1 * s,
+                own.y_m + self.slot.0 * s + self.slot.1 * c,
+            );
+            let off = |t: &Track| (t.filter.x[0] - ax).powi(2) + (t.filter.x[1] - ay).powi(2);
+            // A track seen at the same ping as the target's is another contact.
+            self.target = self
+                .tracks
                 .iter()
                 .enumerate()
-                .filter(|(_, d)| d.intensity_db >= strongest - self.p.init_window_db)
-                .min_by(|a, b| off(a.1).total_cmp(&off(b.1)))?;
-            self.filter = Some(CvKalman::start(
-                t_s,
-                &fix(d),
-                self.p.init_speed_sigma_mps,
-                self.q,
-            ));
-            self.hits = 1;
-            self.pings_in_track = 1;
-            self.last_update_s = t_s;
-            self.missed_last = false;
-            self.confirmed = self.p.confirm_hits <= 1;
-            return Some(i);
-        };
-        f.predict_covariance();
-        // Pre-gate without trigonometry: the world distance of a detection from
-        // the prediction is at least the difference of their ranges, and
-        // d^2 >= distance^2 / trace(S), so a detection with
-        // (r - r_pred)^2 > gate trace(S) cannot pass the gate.
-        let (px, py) = (f.x[0] - own.x_m, f.x[1] - own.y_m);
-        let r_pred = (px * px + py * py).sqrt();
-        let p_tr = f.p[(0, 0)] + f.p[(1, 1)] + sr * sr;
-        let mut best: Option<(usize, f64, WorldFix, nalgebra::Matrix2<f64>)> = None;
-        let min_level = self.level_db - self.p.level_gate_db;
-        for (i, d) in detections.iter().enumerate() {
-            if d.intensity_db < min_level {
-                continue;
-            }
-            let dr = d.range_m - r_pred;
-            if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
-                continue;
-            }
-            let w = fix(d);
-            let (d2, si) = f.distance2(&w);
-            if d2 <= self.p.gate_chi2 && best.is_none_or(|b| d2 < b.1) {
-                best = Some((i, d2, w, si));
-            }
+                .filter(|(_, t)| !t.other)
+                .min_by(|a, b| off(a.1).total_cmp(&off(b.1)))
+                .map(|(i, _)| i);
+            target_det = self.target.and_then(|i| {
+                let j = self.track_det[i];
+                (j != NONE && !self.tracks[i].missed_last).then_some(j as usize)
+            });
         }
-        self.pings_in_track += 1;
-        self.hits <<= 1;
-        let used = best.map(|(i, _, w, si)| {
-            f.update_with(&w, &si);
-            let a = self.p.level_weight;
-            self.level_db = (1.0 - a) * self.level_db + a * detections[i].intensity_db;
-            self.hits |= 1;
-            self.last_update_s = t_s;
-            i
-        });
-        self.missed_last = used.is_none();
-        if !self.confirmed {
-            let window = self.p.confirm_pings.min(32);
-            let mask = if window >= 32 {
-                u32::MAX
-            } else {
-                (1u32 << window) - 1
-            };
-            let got = (self.hits & mask).count_ones();
-            if got >= self.p.confirm_hits {
-                self.confirmed = true;
-            } else if self.pings_in_track >= window {
-                // M of the first N pings failed: the track was not the target.
-                self.drop_track();
-            }
-        }
-        used
+        target_det
     }
 
-    /// The track's status.
+    /// The target's track status.
     pub fn status(&self) -> TrackStatus {
-        match (&self.filter, self.confirmed, self.missed_last) {
-            (None, _, _) => TrackStatus::None,
-            (Some(_), false, _) => TrackStatus::Tentative,
-            (Some(_), true, false) => TrackStatus::Tracking,
-            (Some(_), true, true) => TrackStatus::Coasting,
+        match self.target.map(|i| &self.tracks[i]) {
+            None => TrackStatus::None,
+            Some(t) if !t.confirmed => TrackStatus::Tentative,
+            Some(t) if t.missed_last => TrackStatus::Coasting,
+            Some(_) => TrackStatus::Tracking,
         }
     }
 
-    /// The current estimate, if there is a track.
+    /// The target's current estimate, if it has a track.
     pub fn estimate(&self) -> Option<Estimate> {
-        self.filter.as_ref().map(|f| Estimate {
-            t_s: f.t_s,
-            x_m: f.x[0],
-            y_m: f.x[1],
-            vx_mps: f.x[2],
-            vy_mps: f.x[3],
-        })
+        self.target.map(|i| self.tracks[i].estimate())
     }
 
-    /// The estimate when the last confirmed track was lost.
+    /// The target's estimate when its last confirmed track was lost.
     pub fn last_known(&self) -> Option<&Estimate> {
         self.last_known.as_ref()
+    }
+
+    /// Tracks held now (the target's and every other contact's).
+    pub fn track_count(&self) -> usize {
+        self.tracks.len()
+    }
+
+    /// Every track's estimate and whether it is confirmed, in no particular order.
+    pub fn tracks(&self) -> impl Iterator<Item = (Estimate, bool)> + '_ {
+        self.tracks.iter().map(|t| (t.estimate(), t.confirmed))
     }
 }
 
@@ -388,8 +578,12 @@ mod tests {
 
     #[test]
     fn tentative_track_on_clutter_dies() {
+        // Clutter wanders: every ping's echo starts a tentative track (the
+        // strongest of its ping), none is confirmed, and each is dropped after N
+        // pings without M hits.
         let own = VehicleState::default();
-        let mut t = Tracker::new(&TrackerParams::default());
+        let p = TrackerParams::default();
+        let mut t = Tracker::new(&p);
         t.on_ping(0.0, &own, &[det(30.0, 0.5, 13.0)], 0.1, 0.01);
         assert_eq!(t.status(), TrackStatus::Tentative);
         for k in 1..8 {
@@ -402,7 +596,81 @@ mod tests {
                 0.1,
                 0.01,
             );
+            assert_eq!(t.status(), TrackStatus::Tentative);
+            assert!(t.tracks().all(|(_, confirmed)| !confirmed));
+            assert!(t.track_count() <= p.confirm_pings as usize);
         }
-        assert_eq!(t.status(), TrackStatus::None);
+        // The first one, 30 m out, is gone.
+        assert!(t.tracks().all(|(e, _)| e.x_m.hypot(e.y_m) > 50.0));
+    }
+
+    /// A detection of a point at (x, y) seen from the origin heading north.
+    fn at(x: f64, y: f64, level: f64) -> Detection {
+        det(x.hypot(y), y.atan2(x), level)
+    }
+
+    #[test]
+    fn another_vehicle_crossing_the_unseen_targets_prediction_keeps_its_own_track() {
+        // The target T moves east at 1 m/s, 30 m ahead; another vehicle O moves
+        // west on the same line, and they meet at t = 5 s. T is unseen (say,
+        // occluded) from 3.5 to 6.5 s, so its track coasts through the meeting
+        // point with a grown gate, just as O's echo passes through it.
+        let own = VehicleState::default();
+        let mut t = Tracker::new(&TrackerParams::default()).with_slot(30.0, -0.2);
+        let (mut k, dt) = (0, 0.15);
+        loop {
+            let time = k as f64 * dt;
+            if time > 12.0 {
+                break;
+            }
+            let ty = -5.0 + time;
+            let oy = 5.0 - time;
+            let mut dets = vec![at(30.0, oy, 70.0)];
+            if !(3.5..6.5).contains(&time) {
+                dets.push(at(30.0, ty, 72.0));
+            }
+            dets.sort_by(|a, b| a.bearing_rad.total_cmp(&b.bearing_rad));
+            t.predict(time);
+            t.on_ping(time, &own, &dets, 0.1, 0.01);
+            if time > 1.0 {
+                let e = t.estimate().expect("a track on T");
+                assert!(
+                    (e.x_m - 30.0).abs() < 1.0 && (e.y_m - ty).abs() < 1.0,
+                    "t = {time}: {e:?}, T at y = {ty}, O at y = {oy}"
+                );
+            }
+            k += 1;
+        }
+        assert_eq!(t.status(), TrackStatus::Tracking);
+        assert_eq!(t.track_count(), 2);
+    }
+
+    #[test]
+    fn a_contact_seen_beside_the_target_is_not_taken_for_it_after_a_loss() {
+        // T 20 m ahead at rest, O 25 m ahead to starboard; T disappears for
+        // longer than coast_s: the target is lost, and O (seen together with T
+        // before) is not named the target, though it is nearest the slot.
+        let own = VehicleState::default();
+        let p = TrackerParams::default();
+        let mut t = Tracker::new(&p).with_slot(20.0, 0.0);
+        let mut lost = false;
+        for k in 0..100 {
+            let time = k as f64 * 0.15;
+            let mut dets = vec![at(25.0, 10.0, 70.0)];
+            if time < 3.0 || time > 12.0 {
+                dets.push(at(20.0, 0.0, 72.0));
+            }
+            lost |= t.predict(time);
+            t.on_ping(time, &own, &dets, 0.1, 0.01);
+            let e = t.estimate();
+            if (3.0 + p.coast_s + 0.2..12.0).contains(&time) {
+                assert!(e.is_none(), "t = {time}: {e:?}");
+            } else if time > 0.5 && time < 3.0 || time > 13.0 {
+                let e = e.expect("a track on T");
+                assert!((e.x_m - 20.0).abs() < 0.5 && e.y_m.abs() < 0.5, "{e:?}");
+            }
+        }
+        assert!(lost);
+        assert_eq!(t.status(), TrackStatus::Tracking);
     }
 }
