@@ -16,26 +16,40 @@
 //!   formation range echoes tens of dB stronger, so a coasting track, whose
 //!   positional gate grows, is not captured by clutter.
 //! - Association: each detection updates at most one track and each track takes
-//!   at most one detection, the gated pairs taken in order of increasing `d^2`
-//!   (greedy global nearest neighbour; it is the optimal assignment whenever no
-//!   two tracks compete for a detection, the usual case for vehicles metres
-//!   apart with gates a few decimetres wide). Another vehicle that passes
-//!   through the target's gate, or through its prediction while the target is
-//!   unseen, updates its own track, not the target's.
-//! - Initiation: a detection inside no track's gate starts a tentative track at rest
-//!   (velocity standard deviation `init_speed_sigma_mps`) if it is within
+//!   at most one detection, the gated pairs taken confirmed tracks first, then
+//!   in order of the generalised distance `d^2 + ln|S|` (greedy global nearest
+//!   neighbour; it is the optimal assignment whenever no two tracks compete for
+//!   a detection, the usual case for vehicles metres apart with gates a few
+//!   decimetres wide; `ln|S|` prefers the sharper of two competing tracks).
+//!   Another vehicle that passes through the target's gate, or through its
+//!   prediction while the target is unseen, updates its own track, not the
+//!   target's.
+//! - Initiation: a detection inside no track's gate starts a tentative track
+//!   at rest (velocity standard deviation `init_speed_sigma_mps`) if it is within
 //!   `init_window_db` of the ping's strongest (vehicles, not clutter). A
 //!   tentative track with `confirm_hits` associations (M) within its first
 //!   `confirm_pings` (N) pings is confirmed; otherwise it is dropped.
+//! - Neighbourhood: once the target's track is confirmed, only contacts within
+//!   `watch_radius_m` of its prediction are tracked; a farther one cannot be
+//!   taken for the target before it comes nearer (and has a track), and in a
+//!   crowd each would cost a track.
+//! - Continuation: a new track born within `continue_s` of the target's last
+//!   update and within `continue_chi2` of its prediction (the target's echo
+//!   just outside its gate after a manoeuvre) takes over the target's name when
+//!   it is confirmed, if the target's track has not been updated since.
 //! - Coasting and loss: a confirmed track with no association at its last ping
-//!   is flown on its prediction; after `coast_s` without one it is dropped.
+//!   is flown on its prediction; the target's is dropped after `coast_s`
+//!   without one, another contact's after `coast_other_s` (its growing gate
+//!   would otherwise catch echoes that are not its own).
 //! - The target: with none named, the track nearest the follower's commanded
 //!   slot (where the target would be seen if the follower held its slot: the
 //!   commanded range and bearing) is named, so of several vehicles in view the
 //!   one where the target should be is chosen (in a column, the next vehicle
 //!   ahead, not the one behind it). The name stays with that track through
 //!   crossings and coasting; when the target's track is dropped its last
-//!   estimate is kept for the search and a new one is named at the next ping.
+//!   estimate is kept for the search and a new one is named at the next ping,
+//!   never a track updated at a ping that also updated the target's (that is
+//!   another contact).
 //!
 //! Tracks are in world coordinates: a detection is placed in the world with the
 //! follower's own navigation ([`WorldFix::from_polar`]), so the follower's own
@@ -88,6 +102,10 @@ pub struct TrackerParams {
     pub continue_s: f64,
     /// The squared Mahalanobis distance of that test (55.3 = 4 gate_chi2).
     pub continue_chi2: f64,
+    /// Once the target's track is confirmed, only contacts within this distance
+    /// of its prediction are tracked, m (12): farther ones cannot be taken for
+    /// it, and in a crowd they would cost a track each.
+    pub watch_radius_m: f64,
 }
 
 impl Default for TrackerParams {
@@ -106,6 +124,7 @@ impl Default for TrackerParams {
             coast_other_s: 1.0,
             continue_s: 1.0,
             continue_chi2: 55.3,
+            watch_radius_m: 12.0,
         }
     }
 }
@@ -204,9 +223,11 @@ pub struct Tracker {
     last_known: Option<Estimate>,
     slot: (f64, f64),
     // Per-ping scratch, preallocated.
-    pairs: Vec<(u8, f64, u16, u16)>,
+    /// (confirmed first, cost, |S^-1|, track, detection).
+    pairs: Vec<(u8, f64, f64, u16, u16)>,
     fixes: Vec<Option<WorldFix>>,
     det_gated: Vec<bool>,
+    det_far: Vec<bool>,
     det_used: Vec<bool>,
     track_det: Vec<u16>,
 }
@@ -225,6 +246,7 @@ impl Tracker {
             pairs: Vec::with_capacity(4 * n),
             fixes: Vec::with_capacity(64),
             det_gated: Vec::with_capacity(64),
+            det_far: Vec::with_capacity(64),
             det_used: Vec::with_capacity(64),
             track_det: Vec::with_capacity(n),
         }
@@ -304,7 +326,44 @@ impl Tracker {
         self.fixes.resize(m, None);
         self.det_gated.clear();
         self.det_gated.resize(m, false);
+        self.det_far.clear();
+        self.det_far.resize(m, false);
         self.pairs.clear();
+        // With a confirmed target, watch its neighbourhood only: the other
+        // tracks farther than watch_radius_m from its prediction are dropped,
+        // and the detections farther than that update no other track and start
+        // none (the target's own track still gates them all).
+        if let Some(t) = self.target.filter(|&t| self.tracks[t].confirmed) {
+            let (tx, ty) = (self.tracks[t].filter.x[0], self.tracks[t].filter.x[1]);
+            let r = self.p.watch_radius_m;
+            let far = |x: f64, y: f64| (x - tx).powi(2) + (y - ty).powi(2) > r * r;
+            let mut i = self.tracks.len();
+            while i > 0 {
+                i -= 1;
+                let x = &self.tracks[i].filter.x;
+                if self.target != Some(i) && far(x[0], x[1]) {
+                    self.remove(i);
+                }
+            }
+            let (dx, dy) = (tx - own.x_m, ty - own.y_m);
+            let r_t = dx.hypot(dy);
+            let b_t = dy.atan2(dx) - own.psi_rad;
+            for (j, d) in detections.iter().enumerate() {
+                // Cheap tests first: the distance is at least the range
+                // difference, and at least r sin(db) >= r 2 db / pi (db <= pi / 2)
+                // or r (db > pi / 2) from the ray toward the target.
+                let db = crate::angle::ssa(d.bearing_rad - b_t).abs();
+                let off_ray = if db <= std::f64::consts::FRAC_PI_2 {
+                    d.range_m * db * std::f64::consts::FRAC_2_PI
+                } else {
+                    d.range_m
+                };
+                self.det_far[j] = (d.range_m - r_t).abs() > r || off_ray > r || {
+                    let w = *self.fixes[j].get_or_insert_with(|| fix(d));
+                    far(w.z[0], w.z[1])
+                };
+            }
+        }
         // Gating. Pre-gate without trigonometry: the world distance of a
         // detection from a prediction is at least the difference of their
         // ranges, and d^2 >= distance^2 / trace(S), so a detection with
@@ -321,7 +380,11 @@ impl Tracker {
                 f64::NEG_INFINITY
             };
             let rank = u8::from(!tr.confirmed);
+            let is_target = self.target == Some(i);
             for (j, d) in detections.iter().enumerate() {
+                if self.det_far[j] && !is_target {
+                    continue;
+                }
                 let dr = d.range_m - r_pred;
                 if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
                     continue;
@@ -332,30 +395,38 @@ impl Tracker {
                     // Inside a gate: this detection starts no new track.
                     self.det_gated[j] = true;
                     if d.intensity_db >= min_level {
-                        // The generalised distance d^2 + ln|S| (the negative log
-                        // likelihood up to a constant): of two tracks that gate a
-                        // detection, the sharper one is preferred, so a track whose
-                        // uncertainty has grown does not seduce another's echo.
-                        let cost = d2 - si.determinant().ln();
-                        self.pairs.push((rank, cost, i as u16, j as u16));
+                        self.pairs
+                            .push((rank, d2, si.determinant(), i as u16, j as u16));
                     }
                 }
             }
         }
         // Association: greedy global nearest neighbour, confirmed tracks first
         // (a new track on a contact that already has one does not take its
-        // detections).
+        // detections), then by the generalised distance d^2 + ln|S| (the
+        // negative log-likelihood up to a constant): of two tracks that gate a
+        // detection the sharper is preferred, so a track whose uncertainty has
+        // grown does not take another's echo. Only pairs that share a track or
+        // a detection with another need the logarithm; the order of the rest
+        // does not change the assignment.
+        let np = self.pairs.len();
+        for a in 0..np {
+            let (_, _, _, i, j) = self.pairs[a];
+            if (0..np).any(|b| b != a && (self.pairs[b].3 == i || self.pairs[b].4 == j)) {
+                self.pairs[a].1 -= self.pairs[a].2.ln();
+            }
+        }
         self.pairs.sort_unstable_by(|a, b| {
             a.0.cmp(&b.0)
                 .then(a.1.total_cmp(&b.1))
-                .then(a.2.cmp(&b.2))
                 .then(a.3.cmp(&b.3))
+                .then(a.4.cmp(&b.4))
         });
         self.track_det.clear();
         self.track_det.resize(self.tracks.len(), NONE);
         self.det_used.clear();
         self.det_used.resize(m, false);
-        for &(_, _, i, j) in &self.pairs {
+        for &(_, _, _, i, j) in &self.pairs {
             if self.track_det[i as usize] == NONE && !self.det_used[j as usize] {
                 self.track_det[i as usize] = j;
                 self.det_used[j as usize] = true;
@@ -424,10 +495,13 @@ impl Tracker {
         // Initiation on the strong detections inside no gate.
         let strongest = detections
             .iter()
-            .map(|d| d.intensity_db)
+            .zip(&self.det_far)
+            .filter(|(_, far)| !**far)
+            .map(|(d, _)| d.intensity_db)
             .fold(f64::NEG_INFINITY, f64::max);
         for (j, d) in detections.iter().enumerate() {
             if self.det_gated[j]
+                || self.det_far[j]
                 || d.intensity_db < strongest - self.p.init_window_db
                 || self.tracks.len() >= self.tracks.capacity()
             {
@@ -620,7 +694,7 @@ mod tests {
         let (mut k, dt) = (0, 0.15);
         loop {
             let time = k as f64 * dt;
-            if time > 12.0 {
+            if time > 10.0 {
                 break;
             }
             let ty = -5.0 + time;
@@ -641,6 +715,7 @@ mod tests {
             }
             k += 1;
         }
+        // T's track and O's (10 m apart now, inside the watch radius).
         assert_eq!(t.status(), TrackStatus::Tracking);
         assert_eq!(t.track_count(), 2);
     }
