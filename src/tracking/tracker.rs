@@ -732,7 +732,7 @@ mod tests {
         for k in 0..100 {
             let time = k as f64 * 0.15;
             let mut dets = vec![at(25.0, 10.0, 70.0)];
-            if time < 3.0 || time > 12.0 {
+            if !(3.0..=12.0).contains(&time) {
                 dets.push(at(20.0, 0.0, 72.0));
             }
             lost |= t.predict(time);

@@ -1,0 +1,68 @@
+//! The step loop allocates nothing once running: a counting allocator around
+//! `wedge-5` on its FLS (five trackers, each holding tracks of several
+//! contacts, pinging and associating every few steps). Only allocations on
+//! the stepping thread are counted (the test harness's own threads allocate
+//! when they please).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    if ARMED.with(Cell::get) {
+        COUNT.with(|c| c.set(c.get() + 1));
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn wedge_5_on_fls_steps_without_allocating() {
+    let p = shoal::scenario::preset("wedge-5").unwrap();
+    let sc = shoal::scenario::load(p.toml, "preset wedge-5", "wedge-5", &[])
+        .unwrap()
+        .scenario;
+    let mut built = shoal::scenario::build(&sc).unwrap();
+    let mut obs = shoal::sim::NoObserver;
+    // The first pings size the trackers' buffers.
+    for _ in 0..100 {
+        built.world.step(&mut obs).unwrap();
+    }
+    // Through the first two turns (waypoints at about 60 and 125 s).
+    ARMED.with(|a| a.set(true));
+    for _ in 0..2400 {
+        built.world.step(&mut obs).unwrap();
+    }
+    ARMED.with(|a| a.set(false));
+    // A sanity check that the counter counts.
+    ARMED.with(|a| a.set(true));
+    let v: Vec<u64> = Vec::with_capacity(std::hint::black_box(3));
+    ARMED.with(|a| a.set(false));
+    drop(v);
+    assert_eq!(
+        COUNT.with(Cell::get),
+        1,
+        "allocations in 2400 steps, plus one"
+    );
+}
