@@ -530,6 +530,16 @@ fn validate_fls(
     positive(&k("tracker.coast_s"), t.coast_s)?;
     non_negative(&k("tracker.init_window_db"), t.init_window_db)?;
     non_negative(&k("tracker.level_gate_db"), t.level_gate_db)?;
+    positive(&k("tracker.coast_other_s"), t.coast_other_s)?;
+    non_negative(&k("tracker.continue_s"), t.continue_s)?;
+    non_negative(&k("tracker.continue_chi2"), t.continue_chi2)?;
+    non_negative(&k("tracker.watch_radius_m"), t.watch_radius_m)?;
+    if t.max_tracks == 0 {
+        return Err(Invalid::new(
+            k("tracker.max_tracks"),
+            "must be at least 1".to_string(),
+        ));
+    }
     if !(t.level_weight > 0.0 && t.level_weight <= 1.0) {
         return Err(Invalid::new(
             k("tracker.level_weight"),
