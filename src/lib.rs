@@ -22,7 +22,8 @@
 //! - [`formation`]: the follower's range/bearing law (Ch. IV.E);
 //! - [`sonar`]: what a follower's forward-looking sonar reports (Ch. III, V.C): the
 //!   thesis's gate, and a real FLS with pings, noise, clutter and occlusion;
-//! - [`tracking`]: the follower's Kalman track of its target, and its search;
+//! - [`tracking`]: the follower's Kalman tracks of the contacts in its fan, one
+//!   named its target, and its search;
 //! - [`ocean`]: currents, uniform now;
 //! - [`spatial`]: neighbour queries over the fleet (a hashed grid);
 //! - [`sim`]: the [`World`](sim::World) arena, integration schemes, the fixed-step loop;

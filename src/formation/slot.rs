@@ -47,10 +47,11 @@
 //! leader's turning radius) asks for a heading away from its target, which at
 //! 5 m range leaves the 120 degree fan in 2 s, before the clamp on the present
 //! line of sight can turn the vehicle back. Looking `tau` ahead turns it toward
-//! where the target is going in time; `tau` of about the time the vehicle needs
-//! to turn through `phi - beta` plus the clamp's width (a REMUS turns at about
-//! 0.14 rad/s, 40 degrees in 5 s) keeps the target in the fan (the
-//! `wedge-5` preset uses 5 s; docs/fleets.md).
+//! where the target is going in time. `tau` should be about the time the
+//! vehicle takes to turn through the angle the line of sight sweeps meanwhile
+//! (a REMUS turns at about 0.14 rad/s, 40 degrees in 5 s): the `wedge-5`
+//! preset uses 5 s, which keeps every target in the fan; 3 s is not always
+//! enough (docs/fleets.md).
 //!
 //! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
 //! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for

@@ -3,7 +3,8 @@
 //! - [`kalman`]: a constant-velocity Kalman filter on the target's world position
 //!   and velocity; detections are placed in the world with the follower's own
 //!   navigation (its position and heading, known exactly here);
-//! - [`tracker`]: one track, with gating, nearest-neighbour association, M-of-N
+//! - [`tracker`]: a track on every contact near the target, one named the
+//!   target, with gating, global nearest-neighbour association, M-of-N
 //!   confirmation, coasting and loss;
 //! - [`search`]: what the follower does with no track: head for the target's last
 //!   known (dead-reckoned) position, weaving, then turn circles to sweep the fan
