@@ -29,6 +29,30 @@
 //! The target's course is its velocity direction over ground, which a follower
 //! can estimate from its sonar track; an FLS cannot see a heading.
 //!
+//! Keeping the target in view (`keep_in_view_deg` = `beta`, optional): a
+//! follower that sees only through a forward-looking sonar of half-width
+//! `phi` must keep its target inside the fan. The commanded heading `psi_c` is
+//! clamped to within `beta < phi` of the line of sight `lambda(0)` to the
+//! target and, with `keep_in_view_ahead_s` = `tau`, also of the line of sight
+//! `tau` ahead, both vehicles going on at their present velocities:
+//!
+//! ```text
+//! lambda(tau) = atan2(d + (v_t - u [cos psi, sin psi]) tau),   d = p_t - p,  u = |v_cmd| clipped
+//! psi_c <- clamp(psi_c, lambda(0) +/- beta),  then  clamp(psi_c, lambda(tau) +/- beta)
+//! ```
+//!
+//! A target close abeam sweeps across the bow faster than the vehicle turns:
+//! a vehicle on the inside of a wedge's turn whose slot swings behind it (the
+//! slot of the second follower on an arm is 14 m inside the turn, beyond the
+//! leader's turning radius) asks for a heading away from its target, which at
+//! 5 m range leaves the 120 degree fan in 2 s, before the clamp on the present
+//! line of sight can turn the vehicle back. Looking `tau` ahead turns it toward
+//! where the target is going in time. `tau` should be about the time the
+//! vehicle takes to turn through the angle the line of sight sweeps meanwhile
+//! (a REMUS turns at about 0.14 rad/s, 40 degrees in 5 s): the `wedge-5`
+//! preset uses 5 s, which keeps every target in the fan; 3 s is not always
+//! enough (docs/fleets.md).
+//!
 //! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
 //! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for
 //! each neighbour at distance d < d0, `k_rep (1/d - 1/d0) / d^2` along the line
@@ -69,6 +93,11 @@ pub struct SlotLawParams {
     /// of the line of sight to the target, degrees (0 = no limit). With a
     /// 120 degree sonar, 50 keeps the target 10 degrees inside the fan's edge.
     pub keep_in_view_deg: f64,
+    /// Look-ahead of the keep-in-view limit, s (0 = the line of sight now): the
+    /// heading is also kept within `keep_in_view_deg` of the line of sight this
+    /// far ahead, both vehicles moving on at their present velocities, so a
+    /// target that is about to sweep across the bow is turned toward in time.
+    pub keep_in_view_ahead_s: f64,
 }
 
 impl Default for SlotLawParams {
@@ -80,6 +109,7 @@ impl Default for SlotLawParams {
             integral_limit_mps: 0.5,
             integrate_within_m: 2.0,
             keep_in_view_deg: 0.0,
+            keep_in_view_ahead_s: 0.0,
         }
     }
 }
@@ -325,12 +355,20 @@ impl SlotFollower {
             self.last_heading_rad.unwrap_or(own.psi_rad)
         };
         if g.keep_in_view_deg > 0.0 {
-            // Clamp the heading to within the limit of the line of sight.
-            let los = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
             let limit = deg_to_rad(g.keep_in_view_deg);
-            let off = ssa(heading - los);
-            if off.abs() > limit {
-                heading = los + limit * off.signum();
+            let (dx, dy) = (t.x_m - own.x_m, t.y_m - own.y_m);
+            let los = dy.atan2(dx);
+            heading = clamp_about(heading, los, limit);
+            if g.keep_in_view_ahead_s > 0.0 {
+                // The line of sight `ahead` from now, own velocity the speed asked
+                // for along the present heading.
+                let tau = g.keep_in_view_ahead_s;
+                let u = speed.clamp(self.min_speed_mps, self.max_speed_mps);
+                let (s, c) = own.psi_rad.sin_cos();
+                let ax = dx + (t.vx_mps - u * c) * tau;
+                let ay = dy + (t.vy_mps - u * s) * tau;
+                let ahead = ay.atan2(ax);
+                heading = clamp_about(heading, ahead, limit);
             }
         }
         self.last_heading_rad = Some(heading);
@@ -343,6 +381,17 @@ impl SlotFollower {
             },
             Some(slot),
         )
+    }
+}
+
+/// `heading` moved to within `limit` of `centre` (angles in rad).
+#[inline]
+fn clamp_about(heading: f64, centre: f64, limit: f64) -> f64 {
+    let off = ssa(heading - centre);
+    if off.abs() > limit {
+        centre + limit * off.signum()
+    } else {
+        heading
     }
 }
 
