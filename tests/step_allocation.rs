@@ -66,3 +66,25 @@ fn wedge_5_on_fls_steps_without_allocating() {
         "allocations in 2400 steps, plus one"
     );
 }
+
+#[test]
+fn the_thesis_mission_steps_without_allocating_from_the_first_step() {
+    let p = shoal::scenario::preset("thesis").unwrap();
+    let sc = shoal::scenario::load(p.toml, "preset thesis", "thesis", &[])
+        .unwrap()
+        .scenario;
+    let mut built = shoal::scenario::build(&sc).unwrap();
+    let mut obs = shoal::sim::NoObserver;
+    ARMED.with(|a| a.set(true));
+    let mut steps = 0;
+    while built.world.step(&mut obs).unwrap().is_none() {
+        steps += 1;
+    }
+    ARMED.with(|a| a.set(false));
+    assert_eq!(steps + 1, 8690, "the whole mission");
+    assert_eq!(
+        COUNT.with(Cell::get),
+        0,
+        "allocations in the thesis mission"
+    );
+}
