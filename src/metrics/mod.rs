@@ -136,6 +136,8 @@ pub struct WaypointLog {
 pub struct Metrics {
     tol_m: f64,
     followers: Vec<FollowerAcc>,
+    /// Arena index -> the follower's accumulator (for its pings).
+    follower_slot: Vec<Option<u32>>,
     /// Arena index -> waypoint log slot.
     waypoint_slot: Vec<Option<usize>>,
     waypoints: Vec<WaypointLog>,
@@ -187,8 +189,16 @@ impl Metrics {
                 }
             })
             .collect();
+        let mut follower_slot = vec![None; n_vehicles];
+        for (k, f) in followers.iter().enumerate() {
+            if let Some(slot) = follower_slot.get_mut(f.vehicle) {
+                // The first follower spec of a vehicle takes its pings.
+                slot.get_or_insert(k as u32);
+            }
+        }
         Metrics {
             tol_m: converge_tol_m,
+            follower_slot,
             followers: followers
                 .into_iter()
                 .map(|spec| FollowerAcc {
@@ -344,12 +354,10 @@ impl Observer for Metrics {
     }
 
     fn on_ping(&mut self, ping: &PingView<'_>) {
-        for f in &mut self.followers {
-            if f.spec.vehicle == ping.vehicle
-                && let Some(a) = &mut f.sonar
-            {
-                a.on_ping(ping);
-            }
+        if let Some(k) = self.follower_slot.get(ping.vehicle).copied().flatten()
+            && let Some(a) = &mut self.followers[k as usize].sonar
+        {
+            a.on_ping(ping);
         }
     }
 

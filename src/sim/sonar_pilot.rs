@@ -83,16 +83,7 @@ impl SonarFollower {
         let mut meas = (f64::NAN, f64::NAN);
         if ping {
             self.sonar.begin();
-            let sonar = &mut self.sonar;
-            let reach = sonar.fan.max_range_m;
-            // The sonar sorts what it is offered, so the order of the neighbours
-            // does not matter.
-            snap.near(own.x_m, own.y_m, reach, |j, _| {
-                if j != me {
-                    let s = &states[j];
-                    sonar.offer(j, s.x_m - own.x_m, s.y_m - own.y_m, trig);
-                }
-            });
+            snap.offer_all(me, &mut self.sonar);
             self.sonar.fire();
             let (sr, sb) = self.sonar.measurement_sigmas();
             let dets = &self.sonar.ping.detections;

@@ -17,7 +17,7 @@ use crate::formation::{AlphaBeta, RangeBearingFollower, SlotFollower};
 use crate::guidance::{LosGuidance, Progress};
 use crate::model::{Command, SteeringDerivative, SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
-use crate::sonar::{Contact, Sonar};
+use crate::sonar::{Contact, Fls, Sonar};
 use crate::spatial::Grid;
 use crate::tracking::ContactState;
 
@@ -507,6 +507,34 @@ impl Snapshot<'_> {
                     let d2 = dx * dx + dy * dy;
                     if d2 <= r_m * r_m {
                         f(j, d2.sqrt());
+                    }
+                }
+            }
+        }
+    }
+
+    /// Offers every other vehicle that may be in vehicle `me`'s fan to its sonar:
+    /// those in the cells the fan's bounding box touches (or all, in a small
+    /// world). The sonar keeps those inside the fan and sorts them, so the order
+    /// does not matter.
+    #[inline]
+    pub(super) fn offer_all(&self, me: usize, sonar: &mut Fls) {
+        let own = &self.states[me];
+        let trig = self.trig[me];
+        match self.grid {
+            Some(grid) => {
+                let (lo, hi) = sonar.fan.bounding_box(trig);
+                let (x, y) = (own.x_m, own.y_m);
+                grid.for_each_in_box((x + lo.0, y + lo.1), (x + hi.0, y + hi.1), |j, px, py| {
+                    if j != me {
+                        sonar.offer(j, px - x, py - y, trig);
+                    }
+                });
+            }
+            None => {
+                for (j, s) in self.states.iter().enumerate() {
+                    if j != me {
+                        sonar.offer(j, s.x_m - own.x_m, s.y_m - own.y_m, trig);
                     }
                 }
             }

@@ -17,6 +17,8 @@ pub struct Fan {
     pub half_fov_rad: f64,
     /// Cosine of half the field of view.
     pub cos_half_fov: f64,
+    /// Sine of half the field of view.
+    pub sin_half_fov: f64,
     /// Minimum range, m.
     pub min_range_m: f64,
     /// Maximum range, m.
@@ -39,6 +41,7 @@ impl Fan {
         Fan {
             half_fov_rad: fov / 2.0,
             cos_half_fov: (fov / 2.0).cos(),
+            sin_half_fov: (fov / 2.0).sin(),
             min_range_m: p.min_range_m,
             max_range_m: p.max_range_m,
             beams: p.beams,
@@ -62,6 +65,39 @@ impl Fan {
         (ahead >= self.cos_half_fov * r).then_some(r)
     }
 
+    /// A box (north, east offsets from the sonar, m, low corner then high) that
+    /// holds the whole fan of a sonar with heading (cos, sin) `trig`: the
+    /// bounding box of the circular sector, which spans the apex, the two edge
+    /// ends, and the extreme point of each axis direction inside the sector. It
+    /// is widened by a millionth of the range so that rounding cannot leave a
+    /// point that [`Fan::contains`] accepts outside it.
+    #[inline]
+    pub fn bounding_box(&self, trig: (f64, f64)) -> ((f64, f64), (f64, f64)) {
+        let (c, s) = trig;
+        let r = self.max_range_m;
+        let (ch, sh) = (self.cos_half_fov, self.sin_half_fov);
+        // The edge directions psi -/+ half the field of view.
+        let (ax, ay) = (c * ch + s * sh, s * ch - c * sh);
+        let (bx, by) = (c * ch - s * sh, s * ch + c * sh);
+        let mut lo = (r * ax.min(bx).min(0.0), r * ay.min(by).min(0.0));
+        let mut hi = (r * ax.max(bx).max(0.0), r * ay.max(by).max(0.0));
+        // An axis direction u is inside the sector when u . heading >= cos(fov/2).
+        if c >= ch {
+            hi.0 = r;
+        }
+        if -c >= ch {
+            lo.0 = -r;
+        }
+        if s >= ch {
+            hi.1 = r;
+        }
+        if -s >= ch {
+            lo.1 = -r;
+        }
+        let m = 1e-6 * r + 1e-9;
+        ((lo.0 - m, lo.1 - m), (hi.0 + m, hi.1 + m))
+    }
+
     /// Beam index of a relative bearing, if inside the fan.
     #[inline]
     pub fn beam_of(&self, bearing_rad: f64) -> Option<u32> {
@@ -69,6 +105,26 @@ impl Fan {
         // x >= 0 the integer cast is the floor (no libm call).
         let x = (bearing_rad + self.half_fov_rad) / self.beam_width_rad + 1e-9;
         (x >= 0.0 && x < self.beams as f64).then_some(x as u32)
+    }
+
+    /// Beam index of the direction (`ahead`, `right`) (along and across the
+    /// sonar axis), exactly as `beam_of(right.atan2(ahead))` computes it, mostly
+    /// without the arctangent: an approximation within 2e-8 rad
+    /// ([`atan2_approx`]) gives the beam whenever the bearing is more than 1e-6
+    /// rad from every beam edge; nearer an edge (or for a zero offset) the exact
+    /// `atan2` decides.
+    #[inline]
+    pub fn beam_of_offset(&self, ahead: f64, right: f64) -> Option<u32> {
+        const MARGIN_RAD: f64 = 1e-6;
+        let b = atan2_approx(right, ahead);
+        let x = (b + self.half_fov_rad) / self.beam_width_rad + 1e-9;
+        let m = MARGIN_RAD / self.beam_width_rad;
+        let (lo, hi) = (x - m, x + m);
+        // Both ends inside the fan and in the same beam (false for NaN).
+        if lo >= 0.0 && hi < self.beams as f64 && lo as u32 == hi as u32 {
+            return Some(lo as u32);
+        }
+        self.beam_of(right.atan2(ahead))
     }
 
     /// Centre bearing of a beam, rad.
@@ -94,6 +150,46 @@ impl Fan {
     pub fn area_m2(&self) -> f64 {
         self.half_fov_rad * (self.max_range_m.powi(2) - self.min_range_m.powi(2))
     }
+}
+
+/// `atan2(y, x)` within 2e-8 rad, without libm: the octant reduction to
+/// `z = min(|x|, |y|) / max(|x|, |y|)` in [0, 1] and Hastings' polynomial for
+/// `atan z` (Abramowitz and Stegun, *Handbook of Mathematical Functions*, 4.4.49:
+/// `atan z = z (1 + a2 z^2 + ... + a16 z^16)`, error at most 2e-8 on [0, 1]).
+/// NaN for a zero vector, whose angle depends on the signs of the zeros.
+#[inline]
+pub fn atan2_approx(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    const A: [f64; 8] = [
+        -0.333_331_452_8,
+        0.199_935_508_5,
+        -0.142_088_994_4,
+        0.106_562_639_3,
+        -0.075_289_640_0,
+        0.042_909_613_8,
+        -0.016_165_736_7,
+        0.002_866_225_7,
+    ];
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay > ax;
+    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    if den == 0.0 {
+        return f64::NAN;
+    }
+    let z = num / den;
+    let t = z * z;
+    let mut p = A[7];
+    for a in A[..7].iter().rev() {
+        p = p * t + a;
+    }
+    let mut a = z + z * t * p;
+    if steep {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
 }
 
 #[cfg(test)]
@@ -125,6 +221,110 @@ mod tests {
         });
         assert!((big.beam_width_rad.to_degrees() - 130.0 / 512.0).abs() < 1e-12);
         assert_eq!(big.beam_of(deg_to_rad(64.99)), Some(511));
+    }
+
+    #[test]
+    fn the_approximate_arctangent_is_within_its_bound() {
+        // Dense sampling of every octant (the error's derivative is bounded, so
+        // a 1e-6 step leaves no room for a larger error between samples).
+        let mut worst = 0.0f64;
+        for k in 0..=2_000_000 {
+            let a = -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 1_000_000.0;
+            for r in [1e-3, 1.0, 37.0] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max((atan2_approx(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 2.5e-8, "{worst}");
+        assert!(atan2_approx(0.0, 0.0).is_nan());
+        assert_eq!(atan2_approx(0.0, -2.0), std::f64::consts::PI);
+        assert_eq!(atan2_approx(-3.0, -0.0), -std::f64::consts::FRAC_PI_2);
+    }
+
+    proptest::proptest! {
+        /// The beam of an offset is the beam of its exact bearing, on random
+        /// directions and on directions exactly at (or a few ulps from) beam edges.
+        #[test]
+        fn beam_of_offset_is_exact(
+            fov in 10.0f64..360.0,
+            beams in 1u32..600,
+            psi in -4.0f64..4.0,
+            r in 0.0f64..200.0,
+            edge in 0u32..601,
+            ulps in -3i64..4,
+        ) {
+            let f = Fan::new(&SonarParams { fov_deg: fov, beams, ..SonarParams::default() });
+            let check = |ahead: f64, right: f64| {
+                assert_eq!(
+                    f.beam_of_offset(ahead, right),
+                    f.beam_of(right.atan2(ahead)),
+                    "{ahead} {right}"
+                );
+            };
+            check(r * psi.cos(), r * psi.sin());
+            let e = -f.half_fov_rad + (edge.min(beams)) as f64 * f.beam_width_rad;
+            let e = f64::from_bits((e.to_bits() as i64 + ulps) as u64);
+            check(r * e.cos(), r * e.sin());
+            check(e.cos(), e.sin());
+        }
+    }
+
+    #[test]
+    fn beam_of_offset_handles_zeros() {
+        let f = Fan::new(&SonarParams::default());
+        for (a, r) in [
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (-0.0, -0.0),
+            (0.0, -0.0),
+            (-1.0, 0.0),
+            (-1.0, -0.0),
+        ] {
+            assert_eq!(f.beam_of_offset(a, r), f.beam_of(f64::atan2(r, a)));
+        }
+    }
+
+    #[test]
+    fn the_bounding_box_holds_the_fan() {
+        // Sample the fan densely for many headings and fields of view (up to
+        // 360 degrees): every point the fan contains lies in the box, and the
+        // box is tight (its corners are reached within 1% of the range).
+        for fov in [30.0, 90.0, 120.0, 179.0, 200.0, 360.0] {
+            let f = Fan::new(&SonarParams {
+                fov_deg: fov,
+                max_range_m: 40.0,
+                ..SonarParams::default()
+            });
+            for k in 0..72 {
+                let psi = (k as f64 * 5.0 + 0.3).to_radians();
+                let trig = (psi.cos(), psi.sin());
+                let (lo, hi) = f.bounding_box(trig);
+                let mut reach = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
+                for a in 0..=720 {
+                    let b = (a as f64 / 720.0 - 0.5) * fov.to_radians();
+                    for r in [0.0, 20.0, 39.999] {
+                        let (dx, dy) = (r * (psi + b).cos(), r * (psi + b).sin());
+                        if r > 0.0 && f.contains(dx, dy, trig).is_none() {
+                            continue;
+                        }
+                        assert!(dx >= lo.0 && dx <= hi.0 && dy >= lo.1 && dy <= hi.1);
+                        reach.0 = (reach.0.0.min(dx), reach.0.1.min(dy));
+                        reach.1 = (reach.1.0.max(dx), reach.1.1.max(dy));
+                    }
+                }
+                for (got, want) in [
+                    (reach.0.0, lo.0),
+                    (reach.0.1, lo.1),
+                    (reach.1.0, hi.0),
+                    (reach.1.1, hi.1),
+                ] {
+                    assert!(
+                        (got - want).abs() < 0.4,
+                        "fov {fov} psi {psi}: {got} vs {want}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -57,11 +57,14 @@ pub struct Ping {
     pub origins: Vec<Origin>,
 }
 
+/// A target inside the fan: its offset along (`ahead`) and across (`right`) the
+/// sonar axis, m; the bearing is `right.atan2(ahead)`.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     id: u32,
     range_m: f64,
-    bearing_rad: f64,
+    ahead: f64,
+    right: f64,
 }
 
 /// A forward-looking sonar with its own random generator and buffers.
@@ -80,6 +83,8 @@ pub struct Fls {
     rng: ChaCha8Rng,
     normals: &'static Normals,
     candidates: Vec<Candidate>,
+    /// Sort keys of the candidates: range bits, arena index, position.
+    order: Vec<u128>,
     beam_stamp: Vec<u32>,
     stamp: u32,
     scratch: Vec<(Detection, Origin)>,
@@ -108,6 +113,7 @@ impl Fls {
             rng: sensor_rng(seed, vehicle),
             normals: Normals::shared(),
             candidates: Vec::with_capacity(64),
+            order: Vec::with_capacity(64),
             beam_stamp: vec![0; fan.beams as usize],
             stamp: 0,
             scratch: Vec::with_capacity(cap),
@@ -161,7 +167,8 @@ impl Fls {
             self.candidates.push(Candidate {
                 id: id as u32,
                 range_m: r,
-                bearing_rad: right.atan2(ahead),
+                ahead,
+                right,
             });
         }
     }
@@ -174,18 +181,22 @@ impl Fls {
             self.beam_stamp.fill(0);
             self.stamp = 1;
         }
-        if self.candidates.len() > 1 {
-            self.candidates.sort_unstable_by(|a, b| {
-                a.range_m
-                    .total_cmp(&b.range_m)
-                    .then_with(|| a.id.cmp(&b.id))
-            });
-        }
+        // By range, ties by arena index: a non-negative range's bits order like
+        // the range itself, so one integer key per candidate sorts them.
+        self.order.clear();
+        self.order
+            .extend(self.candidates.iter().enumerate().map(|(k, c)| {
+                ((c.range_m.to_bits() as u128) << 64) | ((c.id as u128) << 32) | k as u128
+            }));
+        self.order.sort_unstable();
         self.scratch.clear();
         let fan = self.fan;
-        for c in &self.candidates {
+        for &key in &self.order {
+            let c = self.candidates[key as u32 as usize];
             // A bearing exactly on the starboard edge belongs to the last beam.
-            let beam = fan.beam_of(c.bearing_rad).unwrap_or(fan.beams - 1);
+            let beam = fan
+                .beam_of_offset(c.ahead, c.right)
+                .unwrap_or(fan.beams - 1);
             let slot = &mut self.beam_stamp[beam as usize];
             if *slot == self.stamp {
                 continue; // occluded by a nearer target in this beam
@@ -197,7 +208,8 @@ impl Fls {
                 continue;
             }
             let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
-            let b = c.bearing_rad + self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
+            let b =
+                c.right.atan2(c.ahead) + self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
             let (Some(cell), Some(beam)) = (fan.cell_of(r), fan.beam_of(b)) else {
                 continue;
             };

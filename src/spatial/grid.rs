@@ -26,8 +26,21 @@ pub struct Grid {
     order: Vec<u32>,
     /// Cell coordinates of each point.
     cell_of: Vec<(i64, i64)>,
-    /// Positions as last built.
+    /// Positions, in arena order (kept only to know whether the grid is empty
+    /// and to rebuild; queries read the bucket-ordered copies below).
     pos: Vec<(f64, f64)>,
+    /// Cell and position of `order[k]` at `k`: a query scans each bucket's
+    /// points contiguously, without going back to the arena order.
+    sorted: Vec<Binned>,
+}
+
+/// A point as stored in its bucket.
+#[derive(Debug, Clone, Copy, Default)]
+struct Binned {
+    cx: i64,
+    cy: i64,
+    x: f64,
+    y: f64,
 }
 
 impl Grid {
@@ -46,6 +59,7 @@ impl Grid {
             order: Vec::new(),
             cell_of: Vec::new(),
             pos: Vec::new(),
+            sorted: Vec::new(),
         }
     }
 
@@ -91,37 +105,65 @@ impl Grid {
         // Fill from the back of each bucket so the order within one is by index.
         self.next.clear();
         self.next.extend_from_slice(&self.start);
+        self.sorted.clear();
+        self.sorted.resize(n, Binned::default());
         for i in (0..n).rev() {
-            let b = self.bucket(self.cell_of[i]);
+            let c = self.cell_of[i];
+            let b = self.bucket(c);
             self.next[b + 1] -= 1;
-            self.order[self.next[b + 1] as usize] = i as u32;
+            let k = self.next[b + 1] as usize;
+            self.order[k] = i as u32;
+            let (x, y) = self.pos[i];
+            self.sorted[k] = Binned {
+                cx: c.0,
+                cy: c.1,
+                x,
+                y,
+            };
         }
     }
 
     /// Calls `f(index, distance_m)` for every point within `radius_m` of (x, y),
-    /// in no particular order.
+    /// in no particular order (by cell, then by index within a cell).
     #[inline]
     pub fn for_each_within(&self, x: f64, y: f64, radius_m: f64, mut f: impl FnMut(usize, f64)) {
+        let r2 = radius_m * radius_m;
+        self.for_each_in_box(
+            (x - radius_m, y - radius_m),
+            (x + radius_m, y + radius_m),
+            |i, px, py| {
+                let (dx, dy) = (px - x, py - y);
+                let d2 = dx * dx + dy * dy;
+                if d2 <= r2 {
+                    f(i, d2.sqrt());
+                }
+            },
+        );
+    }
+
+    /// Calls `f(index, x, y)` for every point in the cells that the box from
+    /// `lo` to `hi` (north, east, m) touches: every point inside the box, and
+    /// some outside it, which the caller filters. The order is by cell (north,
+    /// then east), then by index within a cell.
+    #[inline]
+    pub fn for_each_in_box(
+        &self,
+        lo: (f64, f64),
+        hi: (f64, f64),
+        mut f: impl FnMut(usize, f64, f64),
+    ) {
         if self.pos.is_empty() {
             return;
         }
-        let lo = self.cell(x - radius_m, y - radius_m);
-        let hi = self.cell(x + radius_m, y + radius_m);
-        let r2 = radius_m * radius_m;
+        let lo = self.cell(lo.0, lo.1);
+        let hi = self.cell(hi.0, hi.1);
         for cx in lo.0..=hi.0 {
             for cy in lo.1..=hi.1 {
                 let b = self.bucket((cx, cy));
                 let (s, e) = (self.start[b] as usize, self.start[b + 1] as usize);
-                for &i in &self.order[s..e] {
-                    let i = i as usize;
-                    if self.cell_of[i] != (cx, cy) {
-                        continue;
-                    }
-                    let (px, py) = self.pos[i];
-                    let (dx, dy) = (px - x, py - y);
-                    let d2 = dx * dx + dy * dy;
-                    if d2 <= r2 {
-                        f(i, d2.sqrt());
+                for (p, &i) in self.sorted[s..e].iter().zip(&self.order[s..e]) {
+                    if p.cx == cx && p.cy == cy {
+                        f(i as usize, p.x, p.y);
                     }
                 }
             }
@@ -155,6 +197,33 @@ mod tests {
             for (i, d) in found {
                 let p = pts[i];
                 prop_assert!((d - ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt()).abs() < 1e-9);
+            }
+        }
+
+        /// A box query reports every point inside the box, each once, with its
+        /// position.
+        #[test]
+        fn box_covers_every_point_inside(
+            pts in proptest::collection::vec((-500.0f64..500.0, -500.0f64..500.0), 0..200),
+            lo in (-600.0f64..600.0, -600.0f64..600.0),
+            size in (0.0f64..300.0, 0.0f64..300.0),
+            cell in 1.0f64..80.0,
+        ) {
+            let hi = (lo.0 + size.0, lo.1 + size.1);
+            let mut g = Grid::new(cell);
+            g.rebuild(pts.iter().copied());
+            let mut found = Vec::new();
+            g.for_each_in_box(lo, hi, |i, x, y| {
+                assert_eq!((x, y), pts[i]);
+                found.push(i);
+            });
+            let n = found.len();
+            found.sort_unstable();
+            found.dedup();
+            prop_assert_eq!(found.len(), n);
+            for (i, p) in pts.iter().enumerate() {
+                let inside = p.0 >= lo.0 && p.0 <= hi.0 && p.1 >= lo.1 && p.1 <= hi.1;
+                prop_assert!(!inside || found.binary_search(&i).is_ok(), "{} missed", i);
             }
         }
     }
