@@ -6,6 +6,7 @@ mod separation;
 
 pub use separation::{Encounter, Separation, SeparationSummary, Thresholds};
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::angle::rad_to_deg;
@@ -136,6 +137,8 @@ pub struct WaypointLog {
 pub struct Metrics {
     tol_m: f64,
     followers: Vec<FollowerAcc>,
+    /// Each follower's distance from its slot this step.
+    slot_err: Vec<f64>,
     /// Arena index -> the follower's accumulator (for its pings).
     follower_slot: Vec<Option<u32>>,
     /// Arena index -> waypoint log slot.
@@ -199,6 +202,7 @@ impl Metrics {
         Metrics {
             tol_m: converge_tol_m,
             follower_slot,
+            slot_err: Vec::with_capacity(followers.len()),
             followers: followers
                 .into_iter()
                 .map(|spec| FollowerAcc {
@@ -295,45 +299,73 @@ impl Metrics {
     }
 }
 
+impl FollowerAcc {
+    /// One step of this follower; returns its distance from its slot (NaN for none).
+    #[inline]
+    fn on_step(&mut self, view: &StepView<'_>, tol_m: f64) -> f64 {
+        let f = self;
+        let slot_err = view.telemetry[f.spec.vehicle].slot_error_m(&view.states[f.spec.vehicle]);
+        let tel = &view.telemetry[f.spec.vehicle];
+        let range = tel.range_m;
+        let b_err = crate::angle::ssa(tel.bearing_rad - f.spec.bearing_cmd_rad);
+        if f.steps == 0 {
+            f.initial_range_m = range;
+            f.initial_bearing_rad = crate::angle::ssa(tel.bearing_rad);
+        }
+        f.steps += 1;
+        f.steps_in_contact += tel.contact.has_target() as u64;
+        if let Some(a) = &mut f.sonar {
+            a.on_step(view.t_s, tel);
+        }
+        let err = range - f.spec.range_cmd_m;
+        if f.converged_at_s.is_none() && err.abs() <= tol_m {
+            f.converged_at_s = Some(view.t_s);
+        }
+        if f.converged_at_s.is_some() {
+            f.n += 1;
+            f.sum_range += range;
+            f.sum_range_err2 += err * err;
+            f.min_range = f.min_range.min(range);
+            f.max_range = f.max_range.max(range);
+            f.sum_bearing_err += b_err;
+            f.sum_bearing_err2 += b_err * b_err;
+            f.max_abs_bearing_err = f.max_abs_bearing_err.max(b_err.abs());
+            if slot_err.is_finite() {
+                f.sum_slot_err2 += slot_err * slot_err;
+                f.max_slot_err = f.max_slot_err.max(slot_err);
+            }
+        }
+        slot_err
+    }
+}
+
+/// Fleets with at least this many followers update their statistics on all cores.
+const PARALLEL_FROM: usize = 256;
+
 impl Observer for Metrics {
     fn on_step(&mut self, view: &StepView<'_>) {
+        // Each follower's accumulator on its own (on all cores for large fleets),
+        // then the fleet's sum in follower order, so the bits do not depend on
+        // the thread count.
+        let tol = self.tol_m;
+        self.slot_err.resize(self.followers.len(), f64::NAN);
+        if self.followers.len() >= PARALLEL_FROM {
+            let min = (self.followers.len() / (2 * rayon::current_num_threads())).max(64);
+            self.followers
+                .par_iter_mut()
+                .zip(self.slot_err.par_iter_mut())
+                .with_min_len(min)
+                .for_each(|(f, e)| *e = f.on_step(view, tol));
+        } else {
+            for (f, e) in self.followers.iter_mut().zip(self.slot_err.iter_mut()) {
+                *e = f.on_step(view, tol);
+            }
+        }
         let (mut slot_sum, mut slot_max) = (0.0, 0.0f64);
-        for f in &mut self.followers {
-            let slot_err =
-                view.telemetry[f.spec.vehicle].slot_error_m(&view.states[f.spec.vehicle]);
+        for &slot_err in &self.slot_err {
             if slot_err.is_finite() {
                 slot_sum += slot_err;
                 slot_max = slot_max.max(slot_err);
-            }
-            let tel = &view.telemetry[f.spec.vehicle];
-            let range = tel.range_m;
-            let b_err = crate::angle::ssa(tel.bearing_rad - f.spec.bearing_cmd_rad);
-            if f.steps == 0 {
-                f.initial_range_m = range;
-                f.initial_bearing_rad = crate::angle::ssa(tel.bearing_rad);
-            }
-            f.steps += 1;
-            f.steps_in_contact += tel.contact.has_target() as u64;
-            if let Some(a) = &mut f.sonar {
-                a.on_step(view.t_s, tel);
-            }
-            let err = range - f.spec.range_cmd_m;
-            if f.converged_at_s.is_none() && err.abs() <= self.tol_m {
-                f.converged_at_s = Some(view.t_s);
-            }
-            if f.converged_at_s.is_some() {
-                f.n += 1;
-                f.sum_range += range;
-                f.sum_range_err2 += err * err;
-                f.min_range = f.min_range.min(range);
-                f.max_range = f.max_range.max(range);
-                f.sum_bearing_err += b_err;
-                f.sum_bearing_err2 += b_err * b_err;
-                f.max_abs_bearing_err = f.max_abs_bearing_err.max(b_err.abs());
-                if slot_err.is_finite() {
-                    f.sum_slot_err2 += slot_err * slot_err;
-                    f.max_slot_err = f.max_slot_err.max(slot_err);
-                }
             }
         }
         if let Some(sep) = &mut self.separation {

@@ -144,6 +144,9 @@ pub struct World {
 
 /// Fleets at least this large compute their commands on all cores.
 const PARALLEL_FROM: usize = 128;
+/// The grid's cell is the widest neighbourhood over this: a ping's fan box
+/// then touches about a dozen cells of a few vehicles each in a dense fleet.
+const GRID_CELLS_PER_REACH: f64 = 2.0;
 /// Up to this many vehicles, neighbour queries scan them all instead of a grid.
 pub const SMALL_WORLD: usize = 16;
 
@@ -190,7 +193,7 @@ impl World {
             .iter()
             .filter(|v| matches!(v.pilot, Pilot::Mission { .. }))
             .count();
-        World {
+        let mut world = World {
             vehicles,
             states: initial,
             lag: vec![SteeringDerivative::default(); n],
@@ -204,11 +207,17 @@ impl World {
             max_steps,
             step: 0,
             missions_left,
-            grid: Grid::new(neighbour_radius_m.max(1.0)),
+            grid: Grid::new((neighbour_radius_m / GRID_CELLS_PER_REACH).max(1.0)),
             neighbour_radius_m,
             target_frame,
             has_sonar,
+        };
+        let (current, commands, target_frame) = (world.current, &world.commands, target_frame);
+        for (i, s) in world.states.iter().enumerate() {
+            (world.trig[i], world.ground_vel[i]) =
+                derived(&current, target_frame, s, commands[i], 0.0);
         }
+        world
     }
 
     /// The vehicles, in arena order.
@@ -266,18 +275,8 @@ impl World {
             return Ok(Some(StopReason::TimeLimit));
         }
         let t_s = self.time_s();
-        for i in 0..self.states.len() {
-            let s = &self.states[i];
-            let (sin, cos) = s.psi_rad.sin_cos();
-            self.trig[i] = (cos, sin);
-            // Velocity over ground with last step's speed: what the true slot of a
-            // target-frame follower is measured against.
-            if self.target_frame {
-                let c = self.current.at(s.x_m, s.y_m, t_s);
-                self.ground_vel[i] =
-                    crate::model::kinematics(c, self.commands[i].speed_mps, s.v_mps, cos, sin);
-            }
-        }
+        // (Each heading's cosine and sine, and each velocity over ground, were
+        // computed with the states, by `World::new` or the last step.)
         if self.neighbour_radius_m > 0.0 && self.states.len() > SMALL_WORLD {
             self.grid
                 .rebuild(self.states.iter().map(|s| (s.x_m, s.y_m)));
@@ -311,19 +310,7 @@ impl World {
             states: &self.states,
             telemetry: &self.telemetry,
         });
-        for i in 0..self.vehicles.len() {
-            advance(
-                self.integrator,
-                &self.vehicles[i].model,
-                &self.current,
-                t_s,
-                self.dt_s,
-                &mut self.states[i],
-                self.trig[i],
-                self.commands[i],
-                &mut self.lag[i],
-            );
-        }
+        self.advance_all(t_s);
         for (i, v) in self.vehicles.iter_mut().enumerate() {
             if let Pilot::Mission { guidance, .. } = &mut v.pilot {
                 if guidance.is_finished() {
@@ -366,6 +353,47 @@ impl World {
         Ok(None)
     }
 
+    /// Step 3 of the loop: every state advances, and its heading's (cos, sin)
+    /// and velocity over ground for the next step follow; on all cores for
+    /// large fleets (each vehicle touches only its own entries).
+    fn advance_all(&mut self, t_s: f64) {
+        let (scheme, current, dt, target_frame) =
+            (self.integrator, self.current, self.dt_s, self.target_frame);
+        let t_next = (self.step + 1) as f64 * dt;
+        let (vehicles, commands) = (&self.vehicles, &self.commands);
+        let one = |i: usize,
+                   s: &mut VehicleState,
+                   lag: &mut SteeringDerivative,
+                   trig: &mut (f64, f64),
+                   gv: &mut (f64, f64)| {
+            let model = &vehicles[i].model;
+            advance(scheme, model, &current, t_s, dt, s, *trig, commands[i], lag);
+            (*trig, *gv) = derived(&current, target_frame, s, commands[i], t_next);
+        };
+        let n = self.states.len();
+        if n >= PARALLEL_FROM {
+            self.states
+                .par_iter_mut()
+                .zip(self.lag.par_iter_mut())
+                .zip(self.trig.par_iter_mut())
+                .zip(self.ground_vel.par_iter_mut())
+                .enumerate()
+                .with_min_len(min_len(n))
+                .for_each(|(i, (((s, lag), trig), gv))| one(i, s, lag, trig, gv));
+        } else {
+            for (i, (((s, lag), trig), gv)) in self
+                .states
+                .iter_mut()
+                .zip(self.lag.iter_mut())
+                .zip(self.trig.iter_mut())
+                .zip(self.ground_vel.iter_mut())
+                .enumerate()
+            {
+                one(i, s, lag, trig, gv);
+            }
+        }
+    }
+
     /// Step 1 of the loop: every vehicle's command from the start-of-step states,
     /// on all cores for large fleets (each vehicle reads only the shared snapshot
     /// and writes only its own pilot, command and telemetry, so the result does not
@@ -391,7 +419,7 @@ impl World {
                 .zip(self.commands.par_iter_mut())
                 .zip(self.telemetry.par_iter_mut())
                 .enumerate()
-                .with_min_len((self.states.len() / (2 * rayon::current_num_threads())).max(64))
+                .with_min_len(min_len(self.states.len()))
                 .for_each(|(i, ((v, c), t))| ctx.command(i, &mut v.pilot, c, t));
         } else {
             for (i, ((v, c), t)) in work.enumerate() {
@@ -399,6 +427,33 @@ impl World {
             }
         }
     }
+}
+
+/// Parallel loops over `n` vehicles hand out pieces of at least this many (two
+/// per thread).
+fn min_len(n: usize) -> usize {
+    (n / (2 * rayon::current_num_threads())).max(64)
+}
+
+/// The heading's (cos, sin) of state `s`, and its velocity over ground at `t_s`
+/// with the speed of `cmd` (what the true slot of a target-frame follower is
+/// measured against; zero unless some follower needs it).
+#[inline]
+fn derived(
+    current: &CurrentField,
+    target_frame: bool,
+    s: &VehicleState,
+    cmd: Command,
+    t_s: f64,
+) -> ((f64, f64), (f64, f64)) {
+    let (sin, cos) = s.psi_rad.sin_cos();
+    let gv = if target_frame {
+        let c = current.at(s.x_m, s.y_m, t_s);
+        crate::model::kinematics(c, cmd.speed_mps, s.v_mps, cos, sin)
+    } else {
+        (0.0, 0.0)
+    };
+    ((cos, sin), gv)
 }
 
 /// The start-of-step view every vehicle computes its command from.
@@ -541,7 +596,9 @@ impl Snapshot<'_> {
         }
     }
 
-    /// Feeds the slot law's avoidance term with vehicle `i`'s neighbours.
+    /// Feeds the slot law's avoidance term with vehicle `i`'s neighbours, in
+    /// arena order (as the scan of a small world finds them), so that the sum
+    /// does not depend on how the grid bins the fleet.
     #[inline]
     pub(super) fn avoid(&self, law: &mut SlotFollower, i: usize) {
         if !law.avoids() {
@@ -549,12 +606,43 @@ impl Snapshot<'_> {
         }
         law.begin_avoidance();
         let own = &self.states[i];
-        self.near(own.x_m, own.y_m, law.avoidance_radius_m(), |j, d| {
+        let r = law.avoidance_radius_m();
+        const KEEP: usize = 32;
+        let mut near = [(0u32, 0.0f64); KEEP];
+        let mut n = 0;
+        self.near(own.x_m, own.y_m, r, |j, d| {
             if j != i {
-                let o = &self.states[j];
-                law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
+                if n < KEEP {
+                    near[n] = (j as u32, d);
+                }
+                n += 1;
             }
         });
+        let mut add = |j: usize, d: f64| {
+            let o = &self.states[j];
+            law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
+        };
+        if n <= KEEP {
+            let near = &mut near[..n];
+            near.sort_unstable_by_key(|p| p.0);
+            for &(j, d) in near.iter() {
+                add(j as usize, d);
+            }
+        } else {
+            // A pile-up: take the neighbours in arena order one query at a time.
+            let mut last = None;
+            loop {
+                let mut next: Option<(usize, f64)> = None;
+                self.near(own.x_m, own.y_m, r, |j, d| {
+                    if j != i && last.is_none_or(|l| j > l) && next.is_none_or(|(k, _)| j < k) {
+                        next = Some((j, d));
+                    }
+                });
+                let Some((j, d)) = next else { break };
+                add(j, d);
+                last = Some(j);
+            }
+        }
     }
 
     /// Where follower `i` should be, from the true positions: the thesis's slot

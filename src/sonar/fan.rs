@@ -27,6 +27,8 @@ pub struct Fan {
     pub beams: u32,
     /// Beam width, rad.
     pub beam_width_rad: f64,
+    /// Its reciprocal, 1/rad.
+    pub beams_per_rad: f64,
     /// Range cell, m.
     pub cell_m: f64,
     /// Number of whole range cells.
@@ -46,6 +48,7 @@ impl Fan {
             max_range_m: p.max_range_m,
             beams: p.beams,
             beam_width_rad: fov / p.beams as f64,
+            beams_per_rad: p.beams as f64 / fov,
             cell_m: p.range_resolution_m,
             cells: cells.max(1.0) as u32,
         }
@@ -108,23 +111,28 @@ impl Fan {
     }
 
     /// Beam index of the direction (`ahead`, `right`) (along and across the
-    /// sonar axis), exactly as `beam_of(right.atan2(ahead))` computes it, mostly
-    /// without the arctangent: an approximation within 2e-8 rad
-    /// ([`atan2_approx`]) gives the beam whenever the bearing is more than 1e-6
-    /// rad from every beam edge; nearer an edge (or for a zero offset) the exact
-    /// `atan2` decides.
+    /// sonar axis) turned by `turn_rad`, exactly as
+    /// `beam_of(right.atan2(ahead) + turn_rad)` computes it, mostly without the
+    /// arctangent: an approximation within 2.5e-8 rad ([`atan2_approx`]) decides
+    /// whenever the bearing is more than 1e-6 rad from every beam edge and from
+    /// the fan's edges; nearer (or for a zero offset) the exact `atan2` does.
     #[inline]
-    pub fn beam_of_offset(&self, ahead: f64, right: f64) -> Option<u32> {
+    pub fn beam_of_turned(&self, ahead: f64, right: f64, turn_rad: f64) -> Option<u32> {
         const MARGIN_RAD: f64 = 1e-6;
-        let b = atan2_approx(right, ahead);
-        let x = (b + self.half_fov_rad) / self.beam_width_rad + 1e-9;
-        let m = MARGIN_RAD / self.beam_width_rad;
+        let b = atan2_approx(right, ahead) + turn_rad;
+        // Within about 1e-13 beams of `beam_of`'s own quotient, far inside the margin.
+        let x = (b + self.half_fov_rad) * self.beams_per_rad + 1e-9;
+        let m = MARGIN_RAD * self.beams_per_rad;
         let (lo, hi) = (x - m, x + m);
-        // Both ends inside the fan and in the same beam (false for NaN).
-        if lo >= 0.0 && hi < self.beams as f64 && lo as u32 == hi as u32 {
+        let n = self.beams as f64;
+        // (Every comparison is false for NaN, which takes the exact path.)
+        if lo >= 0.0 && hi < n && lo as u32 == hi as u32 {
             return Some(lo as u32);
         }
-        self.beam_of(right.atan2(ahead))
+        if hi < 0.0 || lo >= n {
+            return None;
+        }
+        self.beam_of(right.atan2(ahead) + turn_rad)
     }
 
     /// Centre bearing of a beam, rad.
@@ -242,10 +250,10 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// The beam of an offset is the beam of its exact bearing, on random
+        /// The beam of an offset is the beam of its exact bearing (turned), on random
         /// directions and on directions exactly at (or a few ulps from) beam edges.
         #[test]
-        fn beam_of_offset_is_exact(
+        fn beam_of_turned_is_exact(
             fov in 10.0f64..360.0,
             beams in 1u32..600,
             psi in -4.0f64..4.0,
@@ -255,11 +263,13 @@ mod tests {
         ) {
             let f = Fan::new(&SonarParams { fov_deg: fov, beams, ..SonarParams::default() });
             let check = |ahead: f64, right: f64| {
-                assert_eq!(
-                    f.beam_of_offset(ahead, right),
-                    f.beam_of(right.atan2(ahead)),
-                    "{ahead} {right}"
-                );
+                for turn in [0.0, 1e-3, -0.05, 0.7, -2.0] {
+                    assert_eq!(
+                        f.beam_of_turned(ahead, right, turn),
+                        f.beam_of(right.atan2(ahead) + turn),
+                        "{ahead} {right} {turn}"
+                    );
+                }
             };
             check(r * psi.cos(), r * psi.sin());
             let e = -f.half_fov_rad + (edge.min(beams)) as f64 * f.beam_width_rad;
@@ -270,7 +280,7 @@ mod tests {
     }
 
     #[test]
-    fn beam_of_offset_handles_zeros() {
+    fn beam_of_turned_handles_zeros() {
         let f = Fan::new(&SonarParams::default());
         for (a, r) in [
             (0.0, 0.0),
@@ -280,7 +290,7 @@ mod tests {
             (-1.0, 0.0),
             (-1.0, -0.0),
         ] {
-            assert_eq!(f.beam_of_offset(a, r), f.beam_of(f64::atan2(r, a)));
+            assert_eq!(f.beam_of_turned(a, r, 0.0), f.beam_of(f64::atan2(r, a)));
         }
     }
 

@@ -62,9 +62,18 @@ pub struct Ping {
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     id: u32,
+    /// Beam (the last one for a bearing exactly on the starboard edge).
+    beam: u32,
     range_m: f64,
     ahead: f64,
     right: f64,
+}
+
+/// The position of a detection in the sonar image, as one sort key: beam, then
+/// range cell.
+#[inline]
+fn image_key(beam: u32, cell: u32) -> u64 {
+    ((beam as u64) << 32) | cell as u64
 }
 
 /// A forward-looking sonar with its own random generator and buffers.
@@ -87,7 +96,7 @@ pub struct Fls {
     order: Vec<u128>,
     beam_stamp: Vec<u32>,
     stamp: u32,
-    scratch: Vec<(Detection, Origin)>,
+    scratch: Vec<(u64, Detection, Origin)>,
     /// The last ping.
     pub ping: Ping,
     /// Pings sent so far.
@@ -166,6 +175,7 @@ impl Fls {
             let right = -dx * trig.1 + dy * trig.0;
             self.candidates.push(Candidate {
                 id: id as u32,
+                beam: 0,
                 range_m: r,
                 ahead,
                 right,
@@ -181,6 +191,14 @@ impl Fls {
             self.beam_stamp.fill(0);
             self.stamp = 1;
         }
+        // Each candidate's beam first: independent of each other, these pipeline.
+        let fan = self.fan;
+        for c in &mut self.candidates {
+            // A bearing exactly on the starboard edge belongs to the last beam.
+            c.beam = fan
+                .beam_of_turned(c.ahead, c.right, 0.0)
+                .unwrap_or(fan.beams - 1);
+        }
         // By range, ties by arena index: a non-negative range's bits order like
         // the range itself, so one integer key per candidate sorts them.
         self.order.clear();
@@ -190,14 +208,9 @@ impl Fls {
             }));
         self.order.sort_unstable();
         self.scratch.clear();
-        let fan = self.fan;
         for &key in &self.order {
             let c = self.candidates[key as u32 as usize];
-            // A bearing exactly on the starboard edge belongs to the last beam.
-            let beam = fan
-                .beam_of_offset(c.ahead, c.right)
-                .unwrap_or(fan.beams - 1);
-            let slot = &mut self.beam_stamp[beam as usize];
+            let slot = &mut self.beam_stamp[c.beam as usize];
             if *slot == self.stamp {
                 continue; // occluded by a nearer target in this beam
             }
@@ -208,12 +221,14 @@ impl Fls {
                 continue;
             }
             let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
-            let b =
-                c.right.atan2(c.ahead) + self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
-            let (Some(cell), Some(beam)) = (fan.cell_of(r), fan.beam_of(b)) else {
+            // The bearing `atan2(right, ahead) + noise` is needed only as its beam.
+            let turn = self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
+            let beam = fan.beam_of_turned(c.ahead, c.right, turn);
+            let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };
             self.scratch.push((
+                image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
                     bearing_rad: fan.beam_centre(beam),
@@ -232,6 +247,7 @@ impl Fls {
             let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);
             let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
             self.scratch.push((
+                image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
                     bearing_rad: fan.beam_centre(beam),
@@ -240,15 +256,15 @@ impl Fls {
                 Origin::Clutter,
             ));
         }
+        // By bearing then range: the beam and cell centres grow with their
+        // indices, so the indices order them.
         self.scratch.sort_unstable_by(|a, b| {
-            a.0.bearing_rad
-                .total_cmp(&b.0.bearing_rad)
-                .then_with(|| a.0.range_m.total_cmp(&b.0.range_m))
-                .then_with(|| a.0.intensity_db.total_cmp(&b.0.intensity_db))
+            a.0.cmp(&b.0)
+                .then_with(|| a.1.intensity_db.total_cmp(&b.1.intensity_db))
         });
         self.ping.detections.clear();
         self.ping.origins.clear();
-        for (d, o) in &self.scratch {
+        for (_, d, o) in &self.scratch {
             self.ping.detections.push(*d);
             self.ping.origins.push(*o);
         }
