@@ -2,6 +2,8 @@
 
 use std::fmt::Write as _;
 
+use rayon::prelude::*;
+
 use crate::run::{DetectionRow, TraceRow};
 
 /// Columns of `trace.csv`, in order. Units are in the names; angles in radians.
@@ -27,6 +29,39 @@ pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
     let mut out = String::with_capacity(rows.len() * 160 + 128);
     out.push_str(TRACE_COLUMNS);
     out.push('\n');
+    in_pieces(&mut out, rows, 160, |out, rows| {
+        trace_rows(out, rows, names)
+    });
+    out
+}
+
+/// Renders `rows` after the header in `out`: in pieces on all cores for long
+/// tables, joined in order, so the text is the same as from one piece.
+fn in_pieces<R: Sync>(
+    out: &mut String,
+    rows: &[R],
+    row_bytes: usize,
+    render: impl Fn(&mut String, &[R]) + Sync,
+) {
+    const PIECE: usize = 20_000;
+    if rows.len() <= PIECE {
+        render(out, rows);
+        return;
+    }
+    let pieces: Vec<String> = rows
+        .par_chunks(PIECE)
+        .map(|rows| {
+            let mut s = String::with_capacity(rows.len() * row_bytes);
+            render(&mut s, rows);
+            s
+        })
+        .collect();
+    for p in pieces {
+        out.push_str(&p);
+    }
+}
+
+fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String]) {
     for r in rows {
         let s = &r.state;
         let t = &r.telemetry;
@@ -59,15 +94,14 @@ pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
             );
         }
         let _ = write!(out, ",{}", r.step);
-        cell(&mut out, t.range_meas_m);
-        cell(&mut out, t.bearing_meas_rad);
-        cell(&mut out, t.range_est_m);
-        cell(&mut out, t.bearing_est_rad);
-        cell(&mut out, t.slot_x_m);
-        cell(&mut out, t.slot_y_m);
+        cell(out, t.range_meas_m);
+        cell(out, t.bearing_meas_rad);
+        cell(out, t.range_est_m);
+        cell(out, t.bearing_est_rad);
+        cell(out, t.slot_x_m);
+        cell(out, t.slot_y_m);
         out.push('\n');
     }
-    out
 }
 
 /// Renders `detections.csv`: one row per detection per ping, `associated` 1 when
@@ -76,6 +110,13 @@ pub fn write_detections_csv(rows: &[DetectionRow], names: &[String]) -> String {
     let mut out = String::with_capacity(rows.len() * 64 + 64);
     out.push_str(DETECTION_COLUMNS);
     out.push('\n');
+    in_pieces(&mut out, rows, 64, |out, rows| {
+        detection_rows(out, rows, names)
+    });
+    out
+}
+
+fn detection_rows(out: &mut String, rows: &[DetectionRow], names: &[String]) {
     for r in rows {
         let d = &r.detection;
         let _ = writeln!(
@@ -89,5 +130,24 @@ pub fn write_detections_csv(rows: &[DetectionRow], names: &[String]) -> String {
             r.associated as u8
         );
     }
-    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_tables_render_the_same_in_pieces() {
+        let rows: Vec<u32> = (0..65_432).collect();
+        let render = |out: &mut String, rows: &[u32]| {
+            for r in rows {
+                let _ = writeln!(out, "{r},{}", r % 7);
+            }
+        };
+        let mut whole = String::new();
+        render(&mut whole, &rows);
+        let mut pieces = String::new();
+        in_pieces(&mut pieces, &rows, 8, render);
+        assert_eq!(whole, pieces);
+    }
 }

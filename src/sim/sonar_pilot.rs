@@ -82,9 +82,7 @@ impl SonarFollower {
         }
         let mut meas = (f64::NAN, f64::NAN);
         if ping {
-            self.sonar.begin();
-            snap.offer_all(me, &mut self.sonar);
-            self.sonar.fire();
+            snap.ping(me, &mut self.sonar);
             let (sr, sb) = self.sonar.measurement_sigmas();
             let dets = &self.sonar.ping.detections;
             let used = self.tracker.on_ping(t_s, &own, dets, sr, sb);

@@ -568,32 +568,32 @@ impl Snapshot<'_> {
         }
     }
 
-    /// Offers every other vehicle that may be in vehicle `me`'s fan to its sonar:
+    /// Pings vehicle `me`'s sonar at every other vehicle that may be in its fan:
     /// those in the cells the fan's bounding box touches (or all, in a small
     /// world). The sonar keeps those inside the fan and sorts them, so the order
     /// does not matter.
     #[inline]
-    pub(super) fn offer_all(&self, me: usize, sonar: &mut Fls) {
+    pub(super) fn ping(&self, me: usize, sonar: &mut Fls) {
         let own = &self.states[me];
         let trig = self.trig[me];
-        match self.grid {
+        let (lo, hi) = sonar.fan.bounding_box(trig);
+        sonar.ping_targets(|offers| match self.grid {
             Some(grid) => {
-                let (lo, hi) = sonar.fan.bounding_box(trig);
                 let (x, y) = (own.x_m, own.y_m);
                 grid.for_each_in_box((x + lo.0, y + lo.1), (x + hi.0, y + hi.1), |j, px, py| {
                     if j != me {
-                        sonar.offer(j, px - x, py - y, trig);
+                        offers.offer(j, px - x, py - y, trig);
                     }
                 });
             }
             None => {
                 for (j, s) in self.states.iter().enumerate() {
                     if j != me {
-                        sonar.offer(j, s.x_m - own.x_m, s.y_m - own.y_m, trig);
+                        offers.offer(j, s.x_m - own.x_m, s.y_m - own.y_m, trig);
                     }
                 }
             }
-        }
+        });
     }
 
     /// Feeds the slot law's avoidance term with vehicle `i`'s neighbours, in

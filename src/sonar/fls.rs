@@ -76,6 +76,56 @@ fn image_key(beam: u32, cell: u32) -> u64 {
     ((beam as u64) << 32) | cell as u64
 }
 
+/// A ping's working buffers, one set per thread, shared by its sonars.
+struct Scratch {
+    /// The targets inside the fan.
+    candidates: Vec<Candidate>,
+    /// Their sort keys: range bits, arena index, position.
+    order: Vec<u128>,
+    /// Per beam, the last ping (stamp) that put a target in it.
+    beam_stamp: Vec<u32>,
+    stamp: u32,
+    /// Detections with their image keys, before sorting.
+    image: Vec<(u64, Detection, Origin)>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = const {
+        std::cell::RefCell::new(Scratch {
+            candidates: Vec::new(),
+            order: Vec::new(),
+            beam_stamp: Vec::new(),
+            stamp: 0,
+            image: Vec::new(),
+        })
+    };
+}
+
+/// The targets offered to a ping (see [`Fls::ping_targets`]).
+pub struct Offers<'a> {
+    fan: &'a Fan,
+    candidates: &'a mut Vec<Candidate>,
+}
+
+impl Offers<'_> {
+    /// Offers target `id` at offset (`dx`, `dy`) (north, east, m) from a sonar
+    /// with heading (cos, sin) `trig`; kept if inside the fan.
+    #[inline]
+    pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
+        if let Some(r) = self.fan.contains(dx, dy, trig) {
+            let ahead = dx * trig.0 + dy * trig.1;
+            let right = -dx * trig.1 + dy * trig.0;
+            self.candidates.push(Candidate {
+                id: id as u32,
+                beam: 0,
+                range_m: r,
+                ahead,
+                right,
+            });
+        }
+    }
+}
+
 /// A forward-looking sonar with its own random generator and buffers.
 #[derive(Debug, Clone)]
 pub struct Fls {
@@ -91,12 +141,9 @@ pub struct Fls {
     clock: PingClock,
     rng: ChaCha8Rng,
     normals: &'static Normals,
-    candidates: Vec<Candidate>,
-    /// Sort keys of the candidates: range bits, arena index, position.
-    order: Vec<u128>,
-    beam_stamp: Vec<u32>,
-    stamp: u32,
-    scratch: Vec<(u64, Detection, Origin)>,
+    /// Targets offered by [`Fls::offer`] for the next [`Fls::fire`] (empty
+    /// unless that interface is used).
+    pending: Vec<Candidate>,
     /// The last ping.
     pub ping: Ping,
     /// Pings sent so far.
@@ -121,11 +168,7 @@ impl Fls {
             clock: PingClock::new(rate_hz),
             rng: sensor_rng(seed, vehicle),
             normals: Normals::shared(),
-            candidates: Vec::with_capacity(64),
-            order: Vec::with_capacity(64),
-            beam_stamp: vec![0; fan.beams as usize],
-            stamp: 0,
-            scratch: Vec::with_capacity(cap),
+            pending: Vec::new(),
             ping: Ping {
                 detections: Vec::with_capacity(cap),
                 origins: Vec::with_capacity(cap),
@@ -163,37 +206,59 @@ impl Fls {
     /// Starts a ping: forgets the previous targets.
     #[inline]
     pub fn begin(&mut self) {
-        self.candidates.clear();
+        self.pending.clear();
     }
 
     /// Offers target `id` at offset (`dx`, `dy`) (north, east, m) from a sonar with
     /// heading (cos, sin) `trig`; kept if inside the fan.
     #[inline]
     pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
-        if let Some(r) = self.fan.contains(dx, dy, trig) {
-            let ahead = dx * trig.0 + dy * trig.1;
-            let right = -dx * trig.1 + dy * trig.0;
-            self.candidates.push(Candidate {
-                id: id as u32,
-                beam: 0,
-                range_m: r,
-                ahead,
-                right,
-            });
+        Offers {
+            fan: &self.fan,
+            candidates: &mut self.pending,
         }
+        .offer(id, dx, dy, trig);
     }
 
-    /// Sends the ping over the offered targets; the result is in [`Fls::ping`].
+    /// Sends the ping over the targets offered since [`Fls::begin`]; the result
+    /// is in [`Fls::ping`].
     pub fn fire(&mut self) {
+        let mut pending = std::mem::take(&mut self.pending);
+        self.ping_targets(|o| o.candidates.extend_from_slice(&pending));
+        pending.clear();
+        self.pending = pending;
+    }
+
+    /// Sends a ping over the targets that `targets` offers (each target once,
+    /// in any order); the result is in [`Fls::ping`]. The same as
+    /// [`Fls::begin`], [`Fls::offer`]s and [`Fls::fire`], with the working
+    /// buffers shared by every sonar on the thread instead of kept by each (a
+    /// fleet's sonars then do not crowd the cache).
+    pub fn ping_targets(&mut self, targets: impl FnOnce(&mut Offers<'_>)) {
+        SCRATCH.with_borrow_mut(|s| {
+            s.candidates.clear();
+            targets(&mut Offers {
+                fan: &self.fan,
+                candidates: &mut s.candidates,
+            });
+            self.fire_at(s);
+        });
+    }
+
+    fn fire_at(&mut self, s: &mut Scratch) {
         self.pings += 1;
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.beam_stamp.fill(0);
-            self.stamp = 1;
+        let beams = self.fan.beams as usize;
+        if s.beam_stamp.len() < beams {
+            s.beam_stamp.resize(beams, 0);
+        }
+        s.stamp = s.stamp.wrapping_add(1);
+        if s.stamp == 0 {
+            s.beam_stamp.fill(0);
+            s.stamp = 1;
         }
         // Each candidate's beam first: independent of each other, these pipeline.
         let fan = self.fan;
-        for c in &mut self.candidates {
+        for c in &mut s.candidates {
             // A bearing exactly on the starboard edge belongs to the last beam.
             c.beam = fan
                 .beam_of_turned(c.ahead, c.right, 0.0)
@@ -201,20 +266,20 @@ impl Fls {
         }
         // By range, ties by arena index: a non-negative range's bits order like
         // the range itself, so one integer key per candidate sorts them.
-        self.order.clear();
-        self.order
-            .extend(self.candidates.iter().enumerate().map(|(k, c)| {
+        s.order.clear();
+        s.order
+            .extend(s.candidates.iter().enumerate().map(|(k, c)| {
                 ((c.range_m.to_bits() as u128) << 64) | ((c.id as u128) << 32) | k as u128
             }));
-        self.order.sort_unstable();
-        self.scratch.clear();
-        for &key in &self.order {
-            let c = self.candidates[key as u32 as usize];
-            let slot = &mut self.beam_stamp[c.beam as usize];
-            if *slot == self.stamp {
+        s.order.sort_unstable();
+        s.image.clear();
+        for &key in &s.order {
+            let c = s.candidates[key as u32 as usize];
+            let slot = &mut s.beam_stamp[c.beam as usize];
+            if *slot == s.stamp {
                 continue; // occluded by a nearer target in this beam
             }
-            *slot = self.stamp;
+            *slot = s.stamp;
             let snr = self.equation.snr_db(c.range_m)
                 + self.equation.fluctuation_db * self.normals.draw(&mut self.rng);
             if snr < self.equation.threshold_db {
@@ -227,7 +292,7 @@ impl Fls {
             let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };
-            self.scratch.push((
+            s.image.push((
                 image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
@@ -246,7 +311,7 @@ impl Fls {
             let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
             let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);
             let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
-            self.scratch.push((
+            s.image.push((
                 image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
@@ -258,13 +323,13 @@ impl Fls {
         }
         // By bearing then range: the beam and cell centres grow with their
         // indices, so the indices order them.
-        self.scratch.sort_unstable_by(|a, b| {
+        s.image.sort_unstable_by(|a, b| {
             a.0.cmp(&b.0)
                 .then_with(|| a.1.intensity_db.total_cmp(&b.1.intensity_db))
         });
         self.ping.detections.clear();
         self.ping.origins.clear();
-        for (_, d, o) in &self.scratch {
+        for (_, d, o) in &s.image {
             self.ping.detections.push(*d);
             self.ping.origins.push(*o);
         }
