@@ -196,7 +196,7 @@ pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunErr
     let mut trace = TraceRecorder::new(every, world.max_steps(), world.vehicles().len());
     trace.reserve_detections(&world);
     let mut obs = (trace, metrics);
-    let stop = world.run(&mut obs)?;
+    let stop = on_pool(|| world.run(&mut obs))?;
     let (trace, metrics) = obs;
     Ok(RunOutput {
         summary: summarize(sc, &world, stop, &metrics),
@@ -209,8 +209,16 @@ pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunErr
 pub fn run_metrics_only(sc: &Scenario) -> Result<Summary, RunError> {
     let built = scenario::build(sc).map_err(RunError::Build)?;
     let (mut world, mut metrics) = (built.world, built.metrics);
-    let stop = world.run(&mut metrics)?;
+    let stop = on_pool(|| world.run(&mut metrics))?;
     Ok(summarize(sc, &world, stop, &metrics))
+}
+
+/// Runs `f` on a thread of rayon's pool (inline when already on one), so that
+/// a large fleet's parallel loops start from a pool thread: every step's loops
+/// then hand work to the other threads without waking the caller's thread in
+/// between.
+fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
 }
 
 fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) -> Summary {
