@@ -44,7 +44,8 @@ fn fleet(c: &mut Criterion) {
                     built
                 },
                 |mut built| {
-                    let stop = built.world.run(&mut built.metrics).unwrap();
+                    // On a pool thread, as `shoal run` does (run::run).
+                    let stop = rayon::scope(|_| built.world.run(&mut built.metrics)).unwrap();
                     assert_eq!(stop, StopReason::TimeLimit);
                     assert_eq!(built.world.steps(), WARM_STEPS + STEPS);
                     built

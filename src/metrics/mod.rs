@@ -301,7 +301,7 @@ impl Metrics {
 
 impl FollowerAcc {
     /// One step of this follower; returns its distance from its slot (NaN for none).
-    #[inline]
+    #[inline(always)]
     fn on_step(&mut self, view: &StepView<'_>, tol_m: f64) -> f64 {
         let f = self;
         let slot_err = view.telemetry[f.spec.vehicle].slot_error_m(&view.states[f.spec.vehicle]);
@@ -348,24 +348,25 @@ impl Observer for Metrics {
         // then the fleet's sum in follower order, so the bits do not depend on
         // the thread count.
         let tol = self.tol_m;
-        self.slot_err.resize(self.followers.len(), f64::NAN);
+        let (mut slot_sum, mut slot_max) = (0.0, 0.0f64);
+        let mut add = |slot_err: f64| {
+            if slot_err.is_finite() {
+                slot_sum += slot_err;
+                slot_max = slot_max.max(slot_err);
+            }
+        };
         if self.followers.len() >= PARALLEL_FROM {
+            self.slot_err.resize(self.followers.len(), f64::NAN);
             let min = (self.followers.len() / (2 * rayon::current_num_threads())).max(64);
             self.followers
                 .par_iter_mut()
                 .zip(self.slot_err.par_iter_mut())
                 .with_min_len(min)
                 .for_each(|(f, e)| *e = f.on_step(view, tol));
+            self.slot_err.iter().for_each(|&e| add(e));
         } else {
-            for (f, e) in self.followers.iter_mut().zip(self.slot_err.iter_mut()) {
-                *e = f.on_step(view, tol);
-            }
-        }
-        let (mut slot_sum, mut slot_max) = (0.0, 0.0f64);
-        for &slot_err in &self.slot_err {
-            if slot_err.is_finite() {
-                slot_sum += slot_err;
-                slot_max = slot_max.max(slot_err);
+            for f in &mut self.followers {
+                add(f.on_step(view, tol));
             }
         }
         if let Some(sep) = &mut self.separation {

@@ -438,7 +438,7 @@ fn min_len(n: usize) -> usize {
 /// The heading's (cos, sin) of state `s`, and its velocity over ground at `t_s`
 /// with the speed of `cmd` (what the true slot of a target-frame follower is
 /// measured against; zero unless some follower needs it).
-#[inline]
+#[inline(always)]
 fn derived(
     current: &CurrentField,
     target_frame: bool,
@@ -543,11 +543,16 @@ impl Snapshot<'_> {
                 *cmd_out = cmd;
                 *tel_out = tel;
             }
-            Pilot::SonarFollow(f) => {
-                let ping = f.sonar.due(self.t_s);
-                (*cmd_out, *tel_out) = f.step(i, ping, self);
-            }
+            Pilot::SonarFollow(f) => (*cmd_out, *tel_out) = self.sonar_follow(f, i),
         }
+    }
+
+    /// An FLS follower's step, kept out of line so that the other pilots'
+    /// code stays small.
+    #[inline(never)]
+    fn sonar_follow(&self, f: &mut SonarFollower, i: usize) -> (Command, Telemetry) {
+        let ping = f.sonar.due(self.t_s);
+        f.step(i, ping, self)
     }
 
     /// Every vehicle within `r_m` of (x, y) with its distance: through the grid,
@@ -599,7 +604,7 @@ impl Snapshot<'_> {
     /// Feeds the slot law's avoidance term with vehicle `i`'s neighbours, in
     /// arena order (as the scan of a small world finds them), so that the sum
     /// does not depend on how the grid bins the fleet.
-    #[inline]
+    #[inline(never)]
     pub(super) fn avoid(&self, law: &mut SlotFollower, i: usize) {
         if !law.avoids() {
             return;
@@ -629,19 +634,29 @@ impl Snapshot<'_> {
                 add(j as usize, d);
             }
         } else {
-            // A pile-up: take the neighbours in arena order one query at a time.
-            let mut last = None;
-            loop {
-                let mut next: Option<(usize, f64)> = None;
-                self.near(own.x_m, own.y_m, r, |j, d| {
-                    if j != i && last.is_none_or(|l| j > l) && next.is_none_or(|(k, _)| j < k) {
-                        next = Some((j, d));
-                    }
-                });
-                let Some((j, d)) = next else { break };
-                add(j, d);
-                last = Some(j);
-            }
+            self.avoid_pile_up(law, i);
+        }
+    }
+
+    /// [`avoid`](Self::avoid) with more neighbours than it keeps: takes them
+    /// in arena order one query at a time.
+    #[cold]
+    #[inline(never)]
+    fn avoid_pile_up(&self, law: &mut SlotFollower, i: usize) {
+        let own = &self.states[i];
+        let r = law.avoidance_radius_m();
+        let mut last = None;
+        loop {
+            let mut next: Option<(usize, f64)> = None;
+            self.near(own.x_m, own.y_m, r, |j, d| {
+                if j != i && last.is_none_or(|l| j > l) && next.is_none_or(|(k, _)| j < k) {
+                    next = Some((j, d));
+                }
+            });
+            let Some((j, d)) = next else { break };
+            let o = &self.states[j];
+            law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
+            last = Some(j);
         }
     }
 
