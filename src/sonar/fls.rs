@@ -126,7 +126,8 @@ impl Offers<'_> {
     }
 }
 
-/// A forward-looking sonar with its own random generator and buffers.
+/// A forward-looking sonar with its own random generator and output buffers
+/// (its working buffers are shared per thread, see [`Fls::ping_targets`]).
 #[derive(Debug, Clone)]
 pub struct Fls {
     /// Beams and cells.
