@@ -57,14 +57,77 @@ pub struct Ping {
     pub origins: Vec<Origin>,
 }
 
+/// A target inside the fan: its offset along (`ahead`) and across (`right`) the
+/// sonar axis, m; the bearing is `right.atan2(ahead)`.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     id: u32,
+    /// Beam (the last one for a bearing exactly on the starboard edge).
+    beam: u32,
     range_m: f64,
-    bearing_rad: f64,
+    ahead: f64,
+    right: f64,
 }
 
-/// A forward-looking sonar with its own random generator and buffers.
+/// The position of a detection in the sonar image, as one sort key: beam, then
+/// range cell.
+#[inline]
+fn image_key(beam: u32, cell: u32) -> u64 {
+    ((beam as u64) << 32) | cell as u64
+}
+
+/// A ping's working buffers, one set per thread, shared by its sonars.
+struct Scratch {
+    /// The targets inside the fan.
+    candidates: Vec<Candidate>,
+    /// Their sort keys: range bits, arena index, position.
+    order: Vec<u128>,
+    /// Per beam, the last ping (stamp) that put a target in it.
+    beam_stamp: Vec<u32>,
+    stamp: u32,
+    /// Detections with their image keys, before sorting.
+    image: Vec<(u64, Detection, Origin)>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = const {
+        std::cell::RefCell::new(Scratch {
+            candidates: Vec::new(),
+            order: Vec::new(),
+            beam_stamp: Vec::new(),
+            stamp: 0,
+            image: Vec::new(),
+        })
+    };
+}
+
+/// The targets offered to a ping (see [`Fls::ping_targets`]).
+pub struct Offers<'a> {
+    fan: &'a Fan,
+    candidates: &'a mut Vec<Candidate>,
+}
+
+impl Offers<'_> {
+    /// Offers target `id` at offset (`dx`, `dy`) (north, east, m) from a sonar
+    /// with heading (cos, sin) `trig`; kept if inside the fan.
+    #[inline]
+    pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
+        if let Some(r) = self.fan.contains(dx, dy, trig) {
+            let ahead = dx * trig.0 + dy * trig.1;
+            let right = -dx * trig.1 + dy * trig.0;
+            self.candidates.push(Candidate {
+                id: id as u32,
+                beam: 0,
+                range_m: r,
+                ahead,
+                right,
+            });
+        }
+    }
+}
+
+/// A forward-looking sonar with its own random generator and output buffers
+/// (its working buffers are shared per thread, see [`Fls::ping_targets`]).
 #[derive(Debug, Clone)]
 pub struct Fls {
     /// Beams and cells.
@@ -79,10 +142,9 @@ pub struct Fls {
     clock: PingClock,
     rng: ChaCha8Rng,
     normals: &'static Normals,
-    candidates: Vec<Candidate>,
-    beam_stamp: Vec<u32>,
-    stamp: u32,
-    scratch: Vec<(Detection, Origin)>,
+    /// Targets offered by [`Fls::offer`] for the next [`Fls::fire`] (empty
+    /// unless that interface is used).
+    pending: Vec<Candidate>,
     /// The last ping.
     pub ping: Ping,
     /// Pings sent so far.
@@ -107,10 +169,7 @@ impl Fls {
             clock: PingClock::new(rate_hz),
             rng: sensor_rng(seed, vehicle),
             normals: Normals::shared(),
-            candidates: Vec::with_capacity(64),
-            beam_stamp: vec![0; fan.beams as usize],
-            stamp: 0,
-            scratch: Vec::with_capacity(cap),
+            pending: Vec::new(),
             ping: Ping {
                 detections: Vec::with_capacity(cap),
                 origins: Vec::with_capacity(cap),
@@ -148,60 +207,94 @@ impl Fls {
     /// Starts a ping: forgets the previous targets.
     #[inline]
     pub fn begin(&mut self) {
-        self.candidates.clear();
+        self.pending.clear();
     }
 
     /// Offers target `id` at offset (`dx`, `dy`) (north, east, m) from a sonar with
     /// heading (cos, sin) `trig`; kept if inside the fan.
     #[inline]
     pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
-        if let Some(r) = self.fan.contains(dx, dy, trig) {
-            let ahead = dx * trig.0 + dy * trig.1;
-            let right = -dx * trig.1 + dy * trig.0;
-            self.candidates.push(Candidate {
-                id: id as u32,
-                range_m: r,
-                bearing_rad: right.atan2(ahead),
-            });
+        Offers {
+            fan: &self.fan,
+            candidates: &mut self.pending,
         }
+        .offer(id, dx, dy, trig);
     }
 
-    /// Sends the ping over the offered targets; the result is in [`Fls::ping`].
+    /// Sends the ping over the targets offered since [`Fls::begin`]; the result
+    /// is in [`Fls::ping`].
     pub fn fire(&mut self) {
-        self.pings += 1;
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.beam_stamp.fill(0);
-            self.stamp = 1;
-        }
-        if self.candidates.len() > 1 {
-            self.candidates.sort_unstable_by(|a, b| {
-                a.range_m
-                    .total_cmp(&b.range_m)
-                    .then_with(|| a.id.cmp(&b.id))
+        let mut pending = std::mem::take(&mut self.pending);
+        self.ping_targets(|o| o.candidates.extend_from_slice(&pending));
+        pending.clear();
+        self.pending = pending;
+    }
+
+    /// Sends a ping over the targets that `targets` offers (each target once,
+    /// in any order); the result is in [`Fls::ping`]. The same as
+    /// [`Fls::begin`], [`Fls::offer`]s and [`Fls::fire`], with the working
+    /// buffers shared by every sonar on the thread instead of kept by each (a
+    /// fleet's sonars then do not crowd the cache).
+    pub fn ping_targets(&mut self, targets: impl FnOnce(&mut Offers<'_>)) {
+        SCRATCH.with_borrow_mut(|s| {
+            s.candidates.clear();
+            targets(&mut Offers {
+                fan: &self.fan,
+                candidates: &mut s.candidates,
             });
+            self.fire_at(s);
+        });
+    }
+
+    fn fire_at(&mut self, s: &mut Scratch) {
+        self.pings += 1;
+        let beams = self.fan.beams as usize;
+        if s.beam_stamp.len() < beams {
+            s.beam_stamp.resize(beams, 0);
         }
-        self.scratch.clear();
+        s.stamp = s.stamp.wrapping_add(1);
+        if s.stamp == 0 {
+            s.beam_stamp.fill(0);
+            s.stamp = 1;
+        }
+        // Each candidate's beam first: independent of each other, these pipeline.
         let fan = self.fan;
-        for c in &self.candidates {
+        for c in &mut s.candidates {
             // A bearing exactly on the starboard edge belongs to the last beam.
-            let beam = fan.beam_of(c.bearing_rad).unwrap_or(fan.beams - 1);
-            let slot = &mut self.beam_stamp[beam as usize];
-            if *slot == self.stamp {
+            c.beam = fan
+                .beam_of_turned(c.ahead, c.right, 0.0)
+                .unwrap_or(fan.beams - 1);
+        }
+        // By range, ties by arena index: a non-negative range's bits order like
+        // the range itself, so one integer key per candidate sorts them.
+        s.order.clear();
+        s.order
+            .extend(s.candidates.iter().enumerate().map(|(k, c)| {
+                ((c.range_m.to_bits() as u128) << 64) | ((c.id as u128) << 32) | k as u128
+            }));
+        s.order.sort_unstable();
+        s.image.clear();
+        for &key in &s.order {
+            let c = s.candidates[key as u32 as usize];
+            let slot = &mut s.beam_stamp[c.beam as usize];
+            if *slot == s.stamp {
                 continue; // occluded by a nearer target in this beam
             }
-            *slot = self.stamp;
+            *slot = s.stamp;
             let snr = self.equation.snr_db(c.range_m)
                 + self.equation.fluctuation_db * self.normals.draw(&mut self.rng);
             if snr < self.equation.threshold_db {
                 continue;
             }
             let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
-            let b = c.bearing_rad + self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
-            let (Some(cell), Some(beam)) = (fan.cell_of(r), fan.beam_of(b)) else {
+            // The bearing `atan2(right, ahead) + noise` is needed only as its beam.
+            let turn = self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
+            let beam = fan.beam_of_turned(c.ahead, c.right, turn);
+            let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };
-            self.scratch.push((
+            s.image.push((
+                image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
                     bearing_rad: fan.beam_centre(beam),
@@ -219,7 +312,8 @@ impl Fls {
             let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
             let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);
             let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
-            self.scratch.push((
+            s.image.push((
+                image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
                     bearing_rad: fan.beam_centre(beam),
@@ -228,15 +322,15 @@ impl Fls {
                 Origin::Clutter,
             ));
         }
-        self.scratch.sort_unstable_by(|a, b| {
-            a.0.bearing_rad
-                .total_cmp(&b.0.bearing_rad)
-                .then_with(|| a.0.range_m.total_cmp(&b.0.range_m))
-                .then_with(|| a.0.intensity_db.total_cmp(&b.0.intensity_db))
+        // By bearing then range: the beam and cell centres grow with their
+        // indices, so the indices order them.
+        s.image.sort_unstable_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then_with(|| a.1.intensity_db.total_cmp(&b.1.intensity_db))
         });
         self.ping.detections.clear();
         self.ping.origins.clear();
-        for (d, o) in &self.scratch {
+        for (_, d, o) in &s.image {
             self.ping.detections.push(*d);
             self.ping.origins.push(*o);
         }
