@@ -192,8 +192,13 @@ fn sonar_plot_inputs<'a>(
                 fan_time_s,
             })
         })
+        .take(SONAR_PLOTS_MAX)
         .collect()
 }
+
+/// Followers whose sonar gets its own plots (the first ones in the fleet): a
+/// thousand-vehicle fleet would otherwise write two thousand figures.
+const SONAR_PLOTS_MAX: usize = 6;
 
 fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
     println!(

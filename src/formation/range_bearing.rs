@@ -190,7 +190,7 @@ impl RangeBearingFollower {
     /// computed once per step by the caller. With no contact the
     /// follower holds its last speed and steers with the yaw-rate term alone
     /// (bearing error taken as zero): it keeps its heading until it sees again.
-    #[inline]
+    #[inline(always)]
     pub fn command(
         &mut self,
         own: &VehicleState,

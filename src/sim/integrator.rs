@@ -33,7 +33,7 @@ pub enum Integrator {
 /// Advances `s` by `dt`; `lag` is the lagged-Euler memory (ignored otherwise);
 /// `trig` is (cos, sin) of `s.psi_rad`.
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 pub(crate) fn advance(
     scheme: Integrator,
     model: &SteeringModel,

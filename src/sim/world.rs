@@ -381,15 +381,24 @@ impl World {
                 .with_min_len(min_len(n))
                 .for_each(|(i, (((s, lag), trig), gv))| one(i, s, lag, trig, gv));
         } else {
-            for (i, (((s, lag), trig), gv)) in self
-                .states
-                .iter_mut()
-                .zip(self.lag.iter_mut())
-                .zip(self.trig.iter_mut())
-                .zip(self.ground_vel.iter_mut())
-                .enumerate()
-            {
-                one(i, s, lag, trig, gv);
+            // The same, as a plain loop: small worlds (the thesis's two vehicles)
+            // are latency-bound, and this is the form the compiler inlines fully.
+            for i in 0..n {
+                let s = &mut self.states[i];
+                let cmd = commands[i];
+                advance(
+                    scheme,
+                    &vehicles[i].model,
+                    &current,
+                    t_s,
+                    dt,
+                    s,
+                    self.trig[i],
+                    cmd,
+                    &mut self.lag[i],
+                );
+                (self.trig[i], self.ground_vel[i]) =
+                    derived(&current, target_frame, s, cmd, t_next);
             }
         }
     }
@@ -663,7 +672,7 @@ impl Snapshot<'_> {
     /// Where follower `i` should be, from the true positions: the thesis's slot
     /// (target at the commanded range and bearing from the follower's heading), or
     /// the target-frame slot off the target's true course over ground.
-    #[inline]
+    #[inline(always)]
     pub(super) fn slot_truth(&self, law: &FollowLaw, i: usize, target: usize) -> (f64, f64) {
         let t = &self.states[target];
         match law {
