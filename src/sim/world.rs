@@ -168,6 +168,12 @@ impl World {
             "one initial state per vehicle"
         );
         let n = vehicles.len();
+        let mut vehicles = vehicles;
+        for v in &mut vehicles {
+            if let Pilot::SonarFollow(f) = &mut v.pilot {
+                f.sonar.expect_targets(n.saturating_sub(1));
+            }
+        }
         // The widest neighbourhood any pilot asks about: collision avoidance, and
         // the sonar's reach (a ping looks only at the vehicles within it).
         let neighbour_radius_m = vehicles

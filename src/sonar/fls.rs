@@ -149,6 +149,10 @@ pub struct Fls {
     pub ping: Ping,
     /// Pings sent so far.
     pub pings: u64,
+    /// The most targets a ping can be offered (the other vehicles of the
+    /// world): the thread's buffers are sized for it at the first ping, so
+    /// later pings never grow them.
+    max_targets: usize,
 }
 
 impl Fls {
@@ -175,6 +179,7 @@ impl Fls {
                 origins: Vec::with_capacity(cap),
             },
             pings: 0,
+            max_targets: 64,
         }
     }
 
@@ -230,6 +235,11 @@ impl Fls {
         self.pending = pending;
     }
 
+    /// Sizes the ping buffers for up to `n` targets (the world's other vehicles).
+    pub fn expect_targets(&mut self, n: usize) {
+        self.max_targets = self.max_targets.max(n);
+    }
+
     /// Sends a ping over the targets that `targets` offers (each target once,
     /// in any order); the result is in [`Fls::ping`]. The same as
     /// [`Fls::begin`], [`Fls::offer`]s and [`Fls::fire`], with the working
@@ -238,6 +248,12 @@ impl Fls {
     pub fn ping_targets(&mut self, targets: impl FnOnce(&mut Offers<'_>)) {
         SCRATCH.with_borrow_mut(|s| {
             s.candidates.clear();
+            s.order.clear();
+            s.image.clear();
+            // Sized once per thread (the first ping), never grown afterwards.
+            s.candidates.reserve(self.max_targets);
+            s.order.reserve(self.max_targets);
+            s.image.reserve(self.ping.detections.capacity());
             targets(&mut Offers {
                 fan: &self.fan,
                 candidates: &mut s.candidates,
