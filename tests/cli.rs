@@ -279,3 +279,35 @@ fn a_diverging_run_stops_with_the_time_and_the_vehicle() {
     assert_eq!(err.trim_end().lines().count(), 1);
     assert!(!tmp.path().join("never").exists());
 }
+
+/// The slot law's keep-in-view keys are checked like every other number.
+#[test]
+fn bad_keep_in_view_values_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (set, key) in [
+        (
+            "keep_in_view_ahead_s=nan",
+            "follow.slot_law.keep_in_view_ahead_s",
+        ),
+        (
+            "keep_in_view_ahead_s=-1",
+            "follow.slot_law.keep_in_view_ahead_s",
+        ),
+        ("keep_in_view_deg=200", "follow.slot_law.keep_in_view_deg"),
+        (
+            "integrate_within_m=inf",
+            "follow.slot_law.integrate_within_m",
+        ),
+    ] {
+        let set = format!("formation.follow.slot_law.{set}");
+        let o = shoal(
+            &["run", "wedge-5", "--set", &set, "--out", "never"],
+            tmp.path(),
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+        assert!(err.contains(key), "{key} in {err}");
+        assert!(!tmp.path().join("never").exists());
+    }
+}

@@ -416,6 +416,22 @@ impl VehicleSpec {
                         &k("follow.slot_law.integral_limit_mps"),
                         f.slot_law.integral_limit_mps,
                     )?;
+                    non_negative(
+                        &k("follow.slot_law.integrate_within_m"),
+                        f.slot_law.integrate_within_m,
+                    )?;
+                    let kiv = f.slot_law.keep_in_view_deg;
+                    non_negative(&k("follow.slot_law.keep_in_view_deg"), kiv)?;
+                    if kiv > 180.0 {
+                        return Err(Invalid::new(
+                            k("follow.slot_law.keep_in_view_deg"),
+                            format!("must be at most 180, got {kiv}"),
+                        ));
+                    }
+                    non_negative(
+                        &k("follow.slot_law.keep_in_view_ahead_s"),
+                        f.slot_law.keep_in_view_ahead_s,
+                    )?;
                     positive(&k("follow.avoidance.radius_m"), f.avoidance.radius_m)?;
                     non_negative(&k("follow.avoidance.gain"), f.avoidance.gain)?;
                     non_negative(&k("follow.avoidance.max_mps"), f.avoidance.max_mps)?;
