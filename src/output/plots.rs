@@ -295,6 +295,25 @@ where
 /// A chart of f64 against f64, as every plot here draws.
 pub(crate) type XyChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// A panel of the house style: an 18-point caption, a 12-pixel margin and room
+/// for the axis labels, over these x and y ranges.
+pub(crate) fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: impl AsRef<str>,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<XyChart<'a, DB>, Box<dyn Error>>
+where
+    DB::ErrorType: 'static,
+{
+    Ok(ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)?)
+}
+
 /// The house mesh: axis names (an empty one is left out), tick labels at
 /// `font_px` and light grid lines.
 pub(crate) fn mesh<DB: DrawingBackend>(
@@ -329,21 +348,32 @@ pub(crate) fn reference_line<DB: DrawingBackend>(
     (t0, t1): (f64, f64),
     value: f64,
     c: RGBColor,
-    label: String,
+    label: Option<String>,
 ) -> PlotResult
 where
     DB::ErrorType: 'static,
 {
-    chart
-        .draw_series(DashedLineSeries::new(
-            vec![(t0, value), (t1, value)],
-            8,
-            5,
-            c.stroke_width(1),
-        ))?
-        .label(label)
-        .legend(swatch(c, 1));
+    let line = chart.draw_series(DashedLineSeries::new(
+        vec![(t0, value), (t1, value)],
+        8,
+        5,
+        c.stroke_width(1),
+    ))?;
+    if let Some(label) = label {
+        line.label(label).legend(swatch(c, 1));
+    }
     Ok(())
+}
+
+/// The label for a commanded value's reference line, once per distinct value
+/// (followers with the same command share one legend entry).
+fn first_time(seen: &mut Vec<f64>, value: f64, label: impl FnOnce() -> String) -> Option<String> {
+    if seen.contains(&value) {
+        None
+    } else {
+        seen.push(value);
+        Some(label())
+    }
 }
 
 pub(crate) fn color(i: usize) -> RGBColor {
@@ -547,13 +577,9 @@ where
     DB::ErrorType: 'static,
 {
     let (t0, t1) = time_axis(p);
-    let mut chart = ChartBuilder::on(&area)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(t0..t1, ylim.0..ylim.1)?;
+    let mut chart = panel(&area, title, t0..t1, ylim.0..ylim.1)?;
     mesh(&mut chart, "time (s)", "range (m)", 14)?;
+    let mut labelled = Vec::new();
     for (i, s) in p.series.iter().enumerate() {
         let Some(Some((rc, _))) = p.commands.get(i) else {
             continue;
@@ -577,7 +603,7 @@ where
             (t0, t1),
             rc,
             BLACK,
-            format!("commanded range {rc} m"),
+            first_time(&mut labelled, rc, || format!("commanded range {rc} m")),
         )?;
     }
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
@@ -610,6 +636,7 @@ where
         .y_label_area_size(60)
         .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))?;
     mesh(&mut chart, "time (s)", "bearing (deg, + to starboard)", 14)?;
+    let mut labelled = Vec::new();
     for (i, s) in p.series.iter().enumerate() {
         let Some(Some((_, bc))) = p.commands.get(i) else {
             continue;
@@ -631,7 +658,7 @@ where
             (t0, t1),
             bc,
             BLACK,
-            format!("commanded bearing {bc} deg"),
+            first_time(&mut labelled, bc, || format!("commanded bearing {bc} deg")),
         )?;
     }
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 15)?;
@@ -668,18 +695,15 @@ where
         .filter(|e| e.is_finite())
         .fold(1.0f64, f64::max);
     let n_followers = p.commands.iter().filter(|c| c.is_some()).count();
-    let mut chart = ChartBuilder::on(&top)
-        .caption(
-            format!(
-                "{}: distance of the {n_followers} followers from their slots",
-                p.title
-            ),
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(t0..t1, 0.0..emax * 1.05)?;
+    let mut chart = panel(
+        &top,
+        format!(
+            "{}: distance of the {n_followers} followers from their slots",
+            p.title
+        ),
+        t0..t1,
+        0.0..emax * 1.05,
+    )?;
     mesh(&mut chart, "time (s)", "slot error (m)", 14)?;
     let blue = RGBColor(30, 80, 200);
     let red = RGBColor(200, 30, 30);
@@ -705,15 +729,12 @@ where
         .map(|f| (f.t_s, f.min_separation_m))
         .collect();
     let smax = finite.iter().map(|f| f.1).fold(1.0f64, f64::max);
-    let mut chart = ChartBuilder::on(&bottom)
-        .caption(
-            "minimum separation between any two vehicles",
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(t0..t1, 0.0..smax * 1.1)?;
+    let mut chart = panel(
+        &bottom,
+        "minimum separation between any two vehicles",
+        t0..t1,
+        0.0..smax * 1.1,
+    )?;
     mesh(&mut chart, "time (s)", "separation (m)", 14)?;
     let green = RGBColor(20, 140, 60);
     chart
@@ -728,7 +749,7 @@ where
             (sep.near_miss_m, "near miss", RGBColor(220, 140, 0)),
             (sep.collision_m, "collision", red),
         ] {
-            reference_line(&mut chart, (t0, t1), v, c, format!("{label} {v} m"))?;
+            reference_line(&mut chart, (t0, t1), v, c, Some(format!("{label} {v} m")))?;
         }
     }
     legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
@@ -754,18 +775,15 @@ where
         .collect();
     let n = p.summary.followers.len().max(1);
     let ymax = errs.iter().map(|e| e.2).fold(0.5f64, f64::max);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "{}: distance from the slot by follower (after convergence)",
-                p.title
-            ),
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.5..(n as f64 + 0.5), 0.0..ymax * 1.08)?;
+    let mut chart = panel(
+        &root,
+        format!(
+            "{}: distance from the slot by follower (after convergence)",
+            p.title
+        ),
+        0.5..(n as f64 + 0.5),
+        0.0..ymax * 1.08,
+    )?;
     // Followers are counted: whole-number ticks only.
     chart
         .configure_mesh()
