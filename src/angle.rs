@@ -30,11 +30,29 @@ pub fn cos_sin(psi_rad: f64) -> (f64, f64) {
     (c, s)
 }
 
-/// `atan2(y, x)`, rad, from the `libm` crate (musl's, error under 1 ulp), for
-/// the same reason as [`cos_sin`].
+/// `atan2(y, x)`, rad: the `libm` crate's (musl's, error under 1 ulp), bit for
+/// bit, for the same reason as [`cos_sin`].
+///
+/// musl's `atan2` is `z = atan(|y / x|)` placed in its quadrant, `z`, `-z`,
+/// `pi - (z - pi_lo)` or `(z - pi_lo) - pi`, after a ladder of special cases
+/// (zeros, infinities, NaN, ratios beyond 2^+-64) picked by a jump table. For
+/// two normal numbers whose exponents differ by at most 62, none of those cases
+/// can apply, so this computes the same `z` and the same quadrant arithmetic
+/// (the last two as one value and its sign: `a - pi = -(pi - a)` exactly)
+/// without the ladder; anything else goes to `libm::atan2`.
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
+    const PI_LO: f64 = 1.224_646_799_147_353_177_2e-16;
+    let ex = (x.to_bits() >> 52) & 0x7ff;
+    let ey = (y.to_bits() >> 52) & 0x7ff;
+    // Normal (exponent field 1..=2046) and within 2^62 of each other.
+    let normal = ex.wrapping_sub(1) < 0x7fe && ey.wrapping_sub(1) < 0x7fe;
+    if !(normal && ex.abs_diff(ey) <= 62) {
+        return libm::atan2(y, x);
+    }
+    let z = libm::atan((y / x).abs());
+    let a = if x < 0.0 { PI - (z - PI_LO) } else { z };
+    a.copysign(y)
 }
 
 /// Smallest signed angle (Fossen's `ssa`): maps any finite angle into [-pi, pi).
@@ -125,6 +143,61 @@ mod tests {
         assert!((wrap_once(-1.5 * PI) - 0.5 * PI).abs() < 1e-15);
         // Only one wrap: 3.5 pi comes out at 1.5 pi, as in the MATLAB.
         assert!((wrap_once(3.5 * PI) - 1.5 * PI).abs() < 1e-12);
+    }
+
+    /// Values where `atan2`'s special cases and its fast path's bounds lie.
+    fn atan2_edges() -> Vec<f64> {
+        let mut v = vec![
+            0.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 3.0,
+            5e-324,
+            1.0,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+            PI,
+        ];
+        // Exponent gaps around the fast path's 62 and musl's 64 against 1.0.
+        for e in 58..=70 {
+            let p = 2f64.powi(e);
+            v.extend([p, p * 1.5, p * (1.0 - f64::EPSILON), 1.0 / p, 1.5 / p]);
+        }
+        let neg: Vec<f64> = v.iter().map(|x| -x).collect();
+        v.extend(neg);
+        v
+    }
+
+    #[test]
+    fn atan2_is_libm_bit_for_bit_on_the_edges() {
+        let e = atan2_edges();
+        for &y in &e {
+            for &x in &e {
+                let (a, b) = (atan2(y, x), libm::atan2(y, x));
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "atan2({y:e}, {x:e}) = {a:e}, libm {b:e}"
+                );
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+        #[test]
+        fn atan2_is_libm_bit_for_bit(yb in any::<u64>(), xb in any::<u64>()) {
+            // Any bit patterns: every sign, exponent, NaN and subnormal.
+            let (y, x) = (f64::from_bits(yb), f64::from_bits(xb));
+            let (a, b) = (atan2(y, x), libm::atan2(y, x));
+            prop_assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+        }
+
+        #[test]
+        fn atan2_is_libm_bit_for_bit_on_ordinary_values(y in -1e3f64..1e3, x in -1e3f64..1e3) {
+            let (a, b) = (atan2(y, x), libm::atan2(y, x));
+            prop_assert_eq!(a.to_bits(), b.to_bits());
+        }
     }
 
     proptest! {

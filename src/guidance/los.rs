@@ -164,6 +164,12 @@ impl LosGuidance {
         self.finished
     }
 
+    /// What the last [`guide`](Self::guide) call computed.
+    #[inline]
+    pub fn last(&self) -> &LosOutput {
+        &self.last
+    }
+
     /// LOS guidance for the vehicle at (x, y) with heading psi (rad).
     #[inline]
     pub fn guide(&mut self, x_m: f64, y_m: f64, psi_rad: f64) -> LosOutput {

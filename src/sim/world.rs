@@ -2,7 +2,12 @@
 //!
 //! One step (thesis Appendix A's loop body), for every vehicle from the states at
 //! the start of the step:
-//! 1. guidance and control compute the command (rudder, speed);
+//! 1. guidance and control compute the command (rudder, speed): first every
+//!    vehicle senses and guides (line of sight, its target's range and bearing),
+//!    then every controller turns that into a command. The two halves hold the
+//!    long arithmetic chains (arctangents, then tanh), so taking every vehicle's
+//!    first half before any second half lets them overlap in the processor;
+//!    the values are the same in either order;
 //! 2. observers see the start-of-step states and what was computed;
 //! 3. every state advances by the integration scheme;
 //! 4. missions test their waypoint with the values of step 1;
@@ -127,6 +132,7 @@ pub struct World {
     trig: Vec<(f64, f64)>,
     ground_vel: Vec<(f64, f64)>,
     commands: Vec<Command>,
+    sensed: Vec<Sensed>,
     telemetry: Vec<Telemetry>,
     current: CurrentField,
     integrator: Integrator,
@@ -206,6 +212,7 @@ impl World {
             trig: vec![(1.0, 0.0); n],
             ground_vel: vec![(0.0, 0.0); n],
             commands: vec![Command::default(); n],
+            sensed: vec![Sensed::default(); n],
             telemetry: vec![Telemetry::default(); n],
             current,
             integrator,
@@ -288,27 +295,8 @@ impl World {
                 .rebuild(self.states.iter().map(|s| (s.x_m, s.y_m)));
         }
         self.command_all(t_s);
-        // Pings are shown to the observers after the commands, in arena order.
-        for (i, v) in self
-            .vehicles
-            .iter_mut()
-            .enumerate()
-            .filter(|_| self.has_sonar)
-        {
-            if let Pilot::SonarFollow(f) = &mut v.pilot
-                && let Some(p) = f.pinged.take()
-            {
-                obs.on_ping(&PingView {
-                    vehicle: i,
-                    target: f.target,
-                    t_s,
-                    step: self.step,
-                    detections: &f.sonar.ping.detections,
-                    origins: &f.sonar.ping.origins,
-                    associated: p.associated,
-                    target_in_fov: p.target_in_fov,
-                });
-            }
+        if self.has_sonar {
+            self.show_pings(obs, t_s);
         }
         obs.on_step(&StepView {
             step: self.step,
@@ -357,6 +345,28 @@ impl World {
             return Ok(Some(StopReason::TimeLimit));
         }
         Ok(None)
+    }
+
+    /// Step 2 of the loop, for sonar followers: this step's pings go to the
+    /// observers, after the commands, in arena order.
+    #[inline(never)]
+    fn show_pings(&mut self, obs: &mut dyn Observer, t_s: f64) {
+        for (i, v) in self.vehicles.iter_mut().enumerate() {
+            if let Pilot::SonarFollow(f) = &mut v.pilot
+                && let Some(p) = f.pinged.take()
+            {
+                obs.on_ping(&PingView {
+                    vehicle: i,
+                    target: f.target,
+                    t_s,
+                    step: self.step,
+                    detections: &f.sonar.ping.detections,
+                    origins: &f.sonar.ping.origins,
+                    associated: p.associated,
+                    target_in_fov: p.target_in_fov,
+                });
+            }
+        }
     }
 
     /// Step 3 of the loop: every state advances, and its heading's (cos, sin)
@@ -423,22 +433,30 @@ impl World {
             dt_s: self.dt_s,
             t_s,
         };
-        let work = self
-            .vehicles
-            .iter_mut()
-            .zip(self.commands.iter_mut())
-            .zip(self.telemetry.iter_mut());
         if self.states.len() >= PARALLEL_FROM {
             self.vehicles
                 .par_iter_mut()
+                .zip(self.sensed.par_iter_mut())
                 .zip(self.commands.par_iter_mut())
                 .zip(self.telemetry.par_iter_mut())
                 .enumerate()
                 .with_min_len(min_len(self.states.len()))
-                .for_each(|(i, ((v, c), t))| ctx.command(i, &mut v.pilot, c, t));
+                .for_each(|(i, (((v, s), c), t))| {
+                    ctx.sense(i, &mut v.pilot, s);
+                    ctx.control(i, &mut v.pilot, s, c, t);
+                });
         } else {
-            for (i, ((v, c), t)) in work.enumerate() {
-                ctx.command(i, &mut v.pilot, c, t);
+            for (i, (v, s)) in self.vehicles.iter_mut().zip(&mut self.sensed).enumerate() {
+                ctx.sense(i, &mut v.pilot, s);
+            }
+            let work = self
+                .vehicles
+                .iter_mut()
+                .zip(&self.sensed)
+                .zip(self.commands.iter_mut())
+                .zip(self.telemetry.iter_mut());
+            for (i, (((v, s), c), t)) in work.enumerate() {
+                ctx.control(i, &mut v.pilot, s, c, t);
             }
         }
     }
@@ -471,6 +489,15 @@ fn derived(
     ((cos, sin), gv)
 }
 
+/// What a gate-sensor follower sensed at the start of a step, for its law.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sensed {
+    /// The true geometry to its target.
+    truth: Contact,
+    /// Whether its sonar sees the target.
+    seen: bool,
+}
+
 /// The start-of-step view every vehicle computes its command from.
 pub(super) struct Snapshot<'a> {
     pub(super) states: &'a [VehicleState],
@@ -482,11 +509,34 @@ pub(super) struct Snapshot<'a> {
 }
 
 impl Snapshot<'_> {
+    /// Step 1a: a mission's line of sight (kept by its guidance), or a
+    /// follower's true contact and whether its sonar sees it. FLS followers do
+    /// all their work in [`Snapshot::control`].
     #[inline]
-    pub(super) fn command(
+    fn sense(&self, i: usize, pilot: &mut Pilot, out: &mut Sensed) {
+        let own = &self.states[i];
+        match pilot {
+            Pilot::Mission { guidance, .. } => {
+                if !guidance.is_finished() {
+                    guidance.guide(own.x_m, own.y_m, own.psi_rad);
+                }
+            }
+            Pilot::Follow { target, sonar, .. } => {
+                let truth = Contact::between(own, &self.states[*target]);
+                let seen = sonar.sense(&truth, self.trig[i]).is_some();
+                *out = Sensed { truth, seen };
+            }
+            Pilot::SonarFollow(_) => {}
+        }
+    }
+
+    /// Step 1b: the command from what [`Snapshot::sense`] found.
+    #[inline]
+    fn control(
         &self,
         i: usize,
         pilot: &mut Pilot,
+        sensed: &Sensed,
         cmd_out: &mut Command,
         tel_out: &mut Telemetry,
     ) {
@@ -501,26 +551,20 @@ impl Snapshot<'_> {
                     // After its last waypoint a vehicle damps its turn and holds course.
                     autopilot.rudder(own.r_radps, 0.0)
                 } else {
-                    let o = guidance.guide(own.x_m, own.y_m, own.psi_rad);
-                    autopilot.rudder(own.r_radps, o.psi_err_rad)
+                    autopilot.rudder(own.r_radps, guidance.last().psi_err_rad)
                 };
-                let cmd = Command {
+                *cmd_out = Command {
                     rudder_rad: rudder,
                     speed_mps: *speed_mps,
                 };
-                let tel = Telemetry {
-                    rudder_rad: rudder,
-                    speed_mps: *speed_mps,
-                    waypoint: guidance.active_waypoint() as u32,
-                    ..Telemetry::default()
-                };
-                *cmd_out = cmd;
-                *tel_out = tel;
+                // The other fields keep the defaults `World::new` gave them.
+                tel_out.rudder_rad = rudder;
+                tel_out.speed_mps = *speed_mps;
+                tel_out.waypoint = guidance.active_waypoint() as u32;
             }
-            Pilot::Follow { target, sonar, law } => {
-                let target_state = self.states[*target];
-                let truth = Contact::between(&own, &target_state);
-                let seen = sonar.sense(&truth, self.trig[i]);
+            Pilot::Follow { target, law, .. } => {
+                let truth = sensed.truth;
+                let seen = sensed.seen.then_some(truth);
                 let cmd = match law {
                     FollowLaw::RangeBearing(law) => {
                         law.command(&own, self.trig[i], self.trig[*target], seen.as_ref())
@@ -539,24 +583,20 @@ impl Snapshot<'_> {
                     }
                 };
                 let slot = self.slot_truth(law, i, *target);
-                let tel = Telemetry {
-                    rudder_rad: cmd.rudder_rad,
-                    speed_mps: cmd.speed_mps,
-                    waypoint: 0,
-                    range_m: truth.range_m,
-                    bearing_rad: truth.bearing_rad,
-                    contact: if seen.is_some() {
-                        ContactState::Direct
-                    } else {
-                        ContactState::Unseen
-                    },
-                    target_in_fov: seen.is_some(),
-                    slot_x_m: slot.0,
-                    slot_y_m: slot.1,
-                    ..Telemetry::default()
-                };
                 *cmd_out = cmd;
-                *tel_out = tel;
+                // The measured and estimated fields keep the defaults (NaN)
+                // `World::new` gave them: this sensor reports the truth.
+                tel_out.rudder_rad = cmd.rudder_rad;
+                tel_out.speed_mps = cmd.speed_mps;
+                tel_out.range_m = truth.range_m;
+                tel_out.bearing_rad = truth.bearing_rad;
+                tel_out.contact = if seen.is_some() {
+                    ContactState::Direct
+                } else {
+                    ContactState::Unseen
+                };
+                tel_out.target_in_fov = seen.is_some();
+                (tel_out.slot_x_m, tel_out.slot_y_m) = slot;
             }
             Pilot::SonarFollow(f) => (*cmd_out, *tel_out) = self.sonar_follow(f, i),
         }
