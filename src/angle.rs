@@ -42,7 +42,8 @@ pub fn cos_sin(psi_rad: f64) -> (f64, f64) {
 /// without the ladder; anything else goes to `libm::atan2`.
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    const PI_LO: f64 = 1.224_646_799_147_353_177_2e-16;
+    // musl's pi_lo (0x3CA1A626, 0x33145C07): pi less its nearest f64.
+    const PI_LO: f64 = f64::from_bits(0x3ca1_a626_3314_5c07);
     let ex = (x.to_bits() >> 52) & 0x7ff;
     let ey = (y.to_bits() >> 52) & 0x7ff;
     // Normal (exponent field 1..=2046) and within 2^62 of each other.

@@ -512,7 +512,7 @@ impl Snapshot<'_> {
     /// Step 1a: a mission's line of sight (kept by its guidance), or a
     /// follower's true contact and whether its sonar sees it. FLS followers do
     /// all their work in [`Snapshot::control`].
-    #[inline]
+    #[inline(always)]
     fn sense(&self, i: usize, pilot: &mut Pilot, out: &mut Sensed) {
         let own = &self.states[i];
         match pilot {
@@ -531,7 +531,7 @@ impl Snapshot<'_> {
     }
 
     /// Step 1b: the command from what [`Snapshot::sense`] found.
-    #[inline]
+    #[inline(always)]
     fn control(
         &self,
         i: usize,
@@ -540,7 +540,7 @@ impl Snapshot<'_> {
         cmd_out: &mut Command,
         tel_out: &mut Telemetry,
     ) {
-        let own = self.states[i];
+        let own = &self.states[i];
         match pilot {
             Pilot::Mission {
                 guidance,
@@ -567,7 +567,7 @@ impl Snapshot<'_> {
                 let seen = sensed.seen.then_some(truth);
                 let cmd = match law {
                     FollowLaw::RangeBearing(law) => {
-                        law.command(&own, self.trig[i], self.trig[*target], seen.as_ref())
+                        law.command(own, self.trig[i], self.trig[*target], seen.as_ref())
                     }
                     FollowLaw::Slot {
                         law,
@@ -578,7 +578,7 @@ impl Snapshot<'_> {
                         let est = estimator.update(self.dt_s, measured);
                         self.avoid(law, i);
                         let lost = estimator.is_lost();
-                        law.command(&own, est.as_ref(), lost, autopilot, self.dt_s)
+                        law.command(own, est.as_ref(), lost, autopilot, self.dt_s)
                             .0
                     }
                 };
