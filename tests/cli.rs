@@ -311,3 +311,56 @@ fn bad_keep_in_view_values_are_refused() {
         assert!(!tmp.path().join("never").exists());
     }
 }
+
+/// An FLS fleet's summary on the terminal says, per follower and for the
+/// fleet, what the tracker got wrong: the counts agree with summary.json.
+#[test]
+fn a_sonar_fleet_prints_its_false_associations_and_track_losses() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = shoal(
+        &[
+            "run",
+            "chain-10",
+            "--set",
+            "formation.sonar.kind=fls",
+            "--set",
+            "simulation.duration_s=60",
+            "--no-plots",
+            "--out",
+            "c",
+        ],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("c/summary.json")).unwrap())
+            .unwrap();
+    let followers = summary["followers"].as_array().unwrap();
+    let count = |key: &str| -> u64 {
+        followers
+            .iter()
+            .map(|f| match &f["sonar"][key] {
+                serde_json::Value::Array(a) => a.len() as u64,
+                v => v.as_u64().unwrap(),
+            })
+            .sum()
+    };
+    // Each listed follower's track line names its false associations.
+    let first = followers[0]["sonar"]["false_associations"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        text.contains(&format!("losses; {first} false associations")),
+        "{text}"
+    );
+    let fleet = format!("on sonar: {} track losses", count("track_losses"));
+    assert!(text.contains(&fleet), "{fleet} in {text}");
+    assert!(
+        text.contains(&format!(
+            "{} false associations; target in view",
+            count("false_associations")
+        )),
+        "{text}"
+    );
+}

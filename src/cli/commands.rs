@@ -235,11 +235,12 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
         if let Some(so) = &f.sonar {
             let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
             println!(
-                "    sonar: {} pings at {:.2} Hz, {} detections ({} of the target, {} false), {} missed; target in view {:.1}% of the time",
+                "    sonar: {} pings at {:.2} Hz, {} detections ({} of the target, {} of other vehicles, {} clutter), {} missed; target in view {:.1}% of the time",
                 so.pings,
                 so.ping_rate_hz,
                 so.detections,
                 so.target_detections,
+                so.other_vehicle_detections,
                 so.false_detections,
                 so.missed_detections,
                 so.target_in_fov_percent
@@ -253,7 +254,7 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
                 })
                 .collect();
             println!(
-                "    track: first at t = {} s; {} losses{}; estimate RMS error {} m, {} deg (measurements {} m, {} deg)",
+                "    track: first at t = {} s; {} losses{}; {} false associations; estimate RMS error {} m, {} deg (measurements {} m, {} deg)",
                 opt(so.first_track_at_s, 2),
                 so.track_losses.len(),
                 if losses.is_empty() {
@@ -261,6 +262,7 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
                 } else {
                     format!(" ({})", losses.join("; "))
                 },
+                so.false_associations,
                 opt(so.range_est_rms_error_m, 3),
                 opt(so.bearing_est_rms_error_deg, 2),
                 opt(so.range_meas_rms_error_m, 3),
@@ -290,6 +292,28 @@ fn print_summary(s: &run::Summary, out: &Path, plotted: &[String]) {
             worst.1,
             s.followers.len() - rms.len()
         );
+        let sonars: Vec<_> = s
+            .followers
+            .iter()
+            .filter_map(|f| f.sonar.as_ref())
+            .collect();
+        if !sonars.is_empty() {
+            let losses: usize = sonars.iter().map(|so| so.track_losses.len()).sum();
+            let never_back = sonars
+                .iter()
+                .flat_map(|so| &so.track_losses)
+                .filter(|l| l.reacquired_at_s.is_none())
+                .count();
+            let false_assoc: u64 = sonars.iter().map(|so| so.false_associations).sum();
+            let in_view = sonars
+                .iter()
+                .map(|so| so.target_in_fov_percent)
+                .sum::<f64>()
+                / sonars.len() as f64;
+            println!(
+                "      on sonar: {losses} track losses ({never_back} never back), {false_assoc} false associations; target in view {in_view:.1}% of the time on average"
+            );
+        }
     }
     if let Some(sep) = &s.separation {
         match (&sep.min_separation_m, &sep.min_pair, &sep.min_at_s) {
