@@ -169,16 +169,35 @@ impl Separation {
         let near_miss = self.th.near_miss_m;
         let nearest = |(i, slot): (usize, &mut (f64, u32, bool))| {
             let s = &states[i];
+            let (x, y) = (s.x_m, s.y_m);
             let mut best = (f64::INFINITY, u32::MAX, false);
-            within(grid, small, states, s.x_m, s.y_m, r, |j, d| {
-                if j != i {
-                    if d < best.0 || (d == best.0 && (j as u32) < best.1) {
-                        best.0 = d;
-                        best.1 = j as u32;
+            if small {
+                within(grid, small, states, x, y, r, |j, d| {
+                    if j != i {
+                        if d < best.0 || (d == best.0 && (j as u32) < best.1) {
+                            best.0 = d;
+                            best.1 = j as u32;
+                        }
+                        best.2 |= d < near_miss;
                     }
-                    best.2 |= d < near_miss;
-                }
-            });
+                });
+            } else {
+                // `Grid::for_each_within`'s test and the same rule, without
+                // branches: whether a neighbour in the cells is within the
+                // radius is a coin toss the branch predictor loses.
+                let (r2, me) = (r * r, i as u32);
+                grid.for_each_in_box((x - r, y - r), (x + r, y + r), |j, px, py| {
+                    let (dx, dy) = (px - x, py - y);
+                    let d2 = dx * dx + dy * dy;
+                    let d = d2.sqrt();
+                    let j = j as u32;
+                    let ok = (d2 <= r2) & (j != me);
+                    let better = ok & ((d < best.0) | ((d == best.0) & (j < best.1)));
+                    best.0 = if better { d } else { best.0 };
+                    best.1 = if better { j } else { best.1 };
+                    best.2 |= ok & (d < near_miss);
+                });
+            }
             *slot = best;
         };
         self.nearest

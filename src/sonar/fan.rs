@@ -126,8 +126,12 @@ impl Fan {
         let (lo, hi) = (x - m, x + m);
         let n = self.beams as f64;
         // (Every comparison is false for NaN, which takes the exact path.)
-        if lo >= 0.0 && hi < n && lo as u32 == hi as u32 {
-            return Some(lo as u32);
+        if lo >= 0.0 && hi < n {
+            // SAFETY: both are finite, non-negative and below `beams`, a u32.
+            let (a, b) = unsafe { (lo.to_int_unchecked::<u32>(), hi.to_int_unchecked::<u32>()) };
+            if a == b {
+                return Some(a);
+            }
         }
         if hi < 0.0 || lo >= n {
             return None;

@@ -85,8 +85,37 @@ struct Scratch {
     /// Per beam, the last ping (stamp) that put a target in it.
     beam_stamp: Vec<u32>,
     stamp: u32,
-    /// Detections with their image keys, before sorting.
-    image: Vec<(u64, Detection, Origin)>,
+    /// Detections, before sorting.
+    image: Vec<(Detection, Origin)>,
+    /// Their sort keys: image position, then index into `image`.
+    image_order: Vec<u128>,
+}
+
+/// Stable insertion sort of detections (with their origins) by intensity
+/// ([`f64::total_cmp`]).
+#[cold]
+fn sort_run_by_intensity(d: &mut [Detection], o: &mut [Origin]) {
+    for i in 1..d.len() {
+        let mut j = i;
+        while j > 0 && d[j - 1].intensity_db.total_cmp(&d[j].intensity_db).is_gt() {
+            d.swap(j - 1, j);
+            o.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+/// Adds a detection at image position `key` to a ping's image and its keys.
+#[inline]
+fn push_image(
+    image: &mut Vec<(Detection, Origin)>,
+    order: &mut Vec<u128>,
+    key: u64,
+    d: Detection,
+    o: Origin,
+) {
+    order.push((key as u128) << 64 | image.len() as u128);
+    image.push((d, o));
 }
 
 thread_local! {
@@ -97,6 +126,7 @@ thread_local! {
             beam_stamp: Vec::new(),
             stamp: 0,
             image: Vec::new(),
+            image_order: Vec::new(),
         })
     };
 }
@@ -112,16 +142,31 @@ impl Offers<'_> {
     /// with heading (cos, sin) `trig`; kept if inside the fan.
     #[inline]
     pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
-        if let Some(r) = self.fan.contains(dx, dy, trig) {
-            let ahead = dx * trig.0 + dy * trig.1;
-            let right = -dx * trig.1 + dy * trig.0;
-            self.candidates.push(Candidate {
-                id: id as u32,
-                beam: 0,
-                range_m: r,
-                ahead,
-                right,
-            });
+        // `Fan::contains`'s test, evaluated without branches (whether a
+        // neighbour is inside the fan is a coin toss the branch predictor
+        // loses): the candidate is written in any case and kept if inside.
+        let f = self.fan;
+        let r2 = dx * dx + dy * dy;
+        let r = r2.sqrt();
+        let ahead = dx * trig.0 + dy * trig.1;
+        let inside = (r2 <= f.max_range_m * f.max_range_m)
+            & (r2 >= f.min_range_m * f.min_range_m)
+            & (ahead >= f.cos_half_fov * r);
+        let c = Candidate {
+            id: id as u32,
+            beam: 0,
+            range_m: r,
+            ahead,
+            right: -dx * trig.1 + dy * trig.0,
+        };
+        let n = self.candidates.len();
+        if let Some(slot) = self.candidates.spare_capacity_mut().first_mut() {
+            slot.write(c);
+            // SAFETY: the element at `n` was just initialised, and it is
+            // within the capacity.
+            unsafe { self.candidates.set_len(n + inside as usize) };
+        } else if inside {
+            self.candidates.push(c);
         }
     }
 }
@@ -250,10 +295,12 @@ impl Fls {
             s.candidates.clear();
             s.order.clear();
             s.image.clear();
+            s.image_order.clear();
             // Sized once per thread (the first ping), never grown afterwards.
             s.candidates.reserve(self.max_targets);
             s.order.reserve(self.max_targets);
             s.image.reserve(self.ping.detections.capacity());
+            s.image_order.reserve(self.ping.detections.capacity());
             targets(&mut Offers {
                 fan: &self.fan,
                 candidates: &mut s.candidates,
@@ -290,6 +337,7 @@ impl Fls {
             }));
         s.order.sort_unstable();
         s.image.clear();
+        s.image_order.clear();
         for &key in &s.order {
             let c = s.candidates[key as u32 as usize];
             let slot = &mut s.beam_stamp[c.beam as usize];
@@ -309,7 +357,9 @@ impl Fls {
             let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };
-            s.image.push((
+            push_image(
+                &mut s.image,
+                &mut s.image_order,
                 image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
@@ -317,7 +367,7 @@ impl Fls {
                     intensity_db: snr,
                 },
                 Origin::Vehicle(c.id),
-            ));
+            );
         }
         let k = if self.clutter_per_ping > 0.0 {
             poisson_below(&mut self.rng, self.exp_neg_clutter)
@@ -328,7 +378,9 @@ impl Fls {
             let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
             let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);
             let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
-            s.image.push((
+            push_image(
+                &mut s.image,
+                &mut s.image_order,
                 image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
@@ -336,19 +388,35 @@ impl Fls {
                     intensity_db: level,
                 },
                 Origin::Clutter,
-            ));
+            );
         }
         // By bearing then range: the beam and cell centres grow with their
-        // indices, so the indices order them.
-        s.image.sort_unstable_by(|a, b| {
-            a.0.cmp(&b.0)
-                .then_with(|| a.1.intensity_db.total_cmp(&b.1.intensity_db))
-        });
+        // indices, so the indices order them; ties by intensity, then in the
+        // order found (as a stable sort of the detections would leave them).
+        // One integer key per detection sorts by position and order found;
+        // the rare runs of one position are then put in intensity order.
+        s.image_order.sort_unstable();
         self.ping.detections.clear();
         self.ping.origins.clear();
-        for (_, d, o) in &s.image {
-            self.ping.detections.push(*d);
-            self.ping.origins.push(*o);
+        for &key in &s.image_order {
+            let (d, o) = s.image[key as u64 as usize];
+            self.ping.detections.push(d);
+            self.ping.origins.push(o);
+        }
+        let keys = &s.image_order;
+        let mut a = 0;
+        while a < keys.len() {
+            let mut b = a + 1;
+            while b < keys.len() && keys[b] >> 64 == keys[a] >> 64 {
+                b += 1;
+            }
+            if b - a > 1 {
+                sort_run_by_intensity(
+                    &mut self.ping.detections[a..b],
+                    &mut self.ping.origins[a..b],
+                );
+            }
+            a = b;
         }
     }
 }

@@ -79,8 +79,44 @@ impl Normals {
     }
 
     /// The next standard normal draw.
-    #[inline]
+    #[inline(always)]
     pub fn draw(&self, rng: &mut ChaCha8Rng) -> f64 {
+        // The first try's common case inline (99% of draws), the rest of the
+        // loop below, out of line: the same draws in the same order.
+        let bits = rng.random::<u64>();
+        let i = (bits & 0xff) as usize;
+        let u = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let fx = 2.0 * u - 1.0;
+        let x = fx * self.x[i];
+        if x.abs() < self.x[i + 1] {
+            return x;
+        }
+        self.draw_rest(rng, i, fx, x)
+    }
+
+    /// [`Normals::draw`] after its first try fell outside the rectangle `i`:
+    /// the tail or wedge test of that try, then further tries.
+    #[cold]
+    #[inline(never)]
+    fn draw_rest(&self, rng: &mut ChaCha8Rng, i: usize, fx: f64, x: f64) -> f64 {
+        if i == 0 {
+            loop {
+                let a = -(1.0 - uniform(rng)).ln() / ZIG_R;
+                let b = -(1.0 - uniform(rng)).ln();
+                if 2.0 * b >= a * a {
+                    return if fx < 0.0 { -(ZIG_R + a) } else { ZIG_R + a };
+                }
+            }
+        }
+        if self.f[i + 1] + (self.f[i] - self.f[i + 1]) * uniform(rng) < (-0.5 * x * x).exp() {
+            return x;
+        }
+        self.draw_loop(rng)
+    }
+
+    /// The ziggurat's loop (Marsaglia and Tsang 2000), every try.
+    #[inline(never)]
+    fn draw_loop(&self, rng: &mut ChaCha8Rng) -> f64 {
         loop {
             let bits = rng.random::<u64>();
             let i = (bits & 0xff) as usize;

@@ -222,7 +222,12 @@ pub struct Tracker {
     target: Option<usize>,
     last_known: Option<Estimate>,
     slot: (f64, f64),
-    // Per-ping scratch, preallocated.
+}
+
+/// A ping's working buffers, one set per thread, shared by its trackers (a
+/// fleet's trackers then do not crowd the cache); they grow to the largest
+/// ping a thread has seen and are not freed.
+struct Scratch {
     /// (confirmed first, cost, |S^-1|, track, detection).
     pairs: Vec<(u8, f64, f64, u16, u16)>,
     fixes: Vec<Option<WorldFix>>,
@@ -230,6 +235,19 @@ pub struct Tracker {
     det_far: Vec<bool>,
     det_used: Vec<bool>,
     track_det: Vec<u16>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = const {
+        std::cell::RefCell::new(Scratch {
+            pairs: Vec::new(),
+            fixes: Vec::new(),
+            det_gated: Vec::new(),
+            det_far: Vec::new(),
+            det_used: Vec::new(),
+            track_det: Vec::new(),
+        })
+    };
 }
 
 impl Tracker {
@@ -243,12 +261,6 @@ impl Tracker {
             target: None,
             last_known: None,
             slot: (0.0, 0.0),
-            pairs: Vec::with_capacity(4 * n),
-            fixes: Vec::with_capacity(64),
-            det_gated: Vec::with_capacity(64),
-            det_far: Vec::with_capacity(64),
-            det_used: Vec::with_capacity(64),
-            track_det: Vec::with_capacity(n),
         }
     }
 
@@ -309,6 +321,18 @@ impl Tracker {
         sr: f64,
         sb: f64,
     ) -> Option<usize> {
+        SCRATCH.with_borrow_mut(|s| self.on_ping_with(s, t_s, own, detections, sr, sb))
+    }
+
+    fn on_ping_with(
+        &mut self,
+        s: &mut Scratch,
+        t_s: f64,
+        own: &VehicleState,
+        detections: &[Detection],
+        sr: f64,
+        sb: f64,
+    ) -> Option<usize> {
         let fix = |d: &Detection| {
             WorldFix::from_polar(
                 own.x_m,
@@ -322,13 +346,25 @@ impl Tracker {
         };
         let m = detections.len().min(NONE as usize);
         let detections = &detections[..m];
-        self.fixes.clear();
-        self.fixes.resize(m, None);
-        self.det_gated.clear();
-        self.det_gated.resize(m, false);
-        self.det_far.clear();
-        self.det_far.resize(m, false);
-        self.pairs.clear();
+        // The thread's buffers start at the sizes each tracker's own had
+        // (64 detections, 4 pairs per track), so they rarely grow.
+        let n = self.tracks.capacity();
+        s.pairs.clear();
+        s.pairs.reserve(4 * n);
+        s.track_det.clear();
+        s.track_det.reserve(n);
+        for v in [&mut s.det_gated, &mut s.det_far, &mut s.det_used] {
+            v.clear();
+            v.reserve(m.max(64));
+        }
+        s.fixes.clear();
+        s.fixes.reserve(m.max(64));
+        s.fixes.resize(m, None);
+        s.det_gated.clear();
+        s.det_gated.resize(m, false);
+        s.det_far.clear();
+        s.det_far.resize(m, false);
+        s.pairs.clear();
         // With a confirmed target, watch its neighbourhood only: the other
         // tracks farther than watch_radius_m from its prediction are dropped,
         // and the detections farther than that update no other track and start
@@ -358,8 +394,8 @@ impl Tracker {
                 } else {
                     d.range_m
                 };
-                self.det_far[j] = (d.range_m - r_t).abs() > r || off_ray > r || {
-                    let w = *self.fixes[j].get_or_insert_with(|| fix(d));
+                s.det_far[j] = (d.range_m - r_t).abs() > r || off_ray > r || {
+                    let w = *s.fixes[j].get_or_insert_with(|| fix(d));
                     far(w.z[0], w.z[1])
                 };
             }
@@ -382,20 +418,20 @@ impl Tracker {
             let rank = u8::from(!tr.confirmed);
             let is_target = self.target == Some(i);
             for (j, d) in detections.iter().enumerate() {
-                if self.det_far[j] && !is_target {
+                if s.det_far[j] && !is_target {
                     continue;
                 }
                 let dr = d.range_m - r_pred;
                 if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
                     continue;
                 }
-                let w = *self.fixes[j].get_or_insert_with(|| fix(d));
+                let w = *s.fixes[j].get_or_insert_with(|| fix(d));
                 let (d2, si) = f.distance2(&w);
                 if d2 <= self.p.gate_chi2 {
                     // Inside a gate: this detection starts no new track.
-                    self.det_gated[j] = true;
+                    s.det_gated[j] = true;
                     if d.intensity_db >= min_level {
-                        self.pairs
+                        s.pairs
                             .push((rank, d2, si.determinant(), i as u16, j as u16));
                     }
                 }
@@ -409,27 +445,27 @@ impl Tracker {
         // grown does not take another's echo. Only pairs that share a track or
         // a detection with another need the logarithm; the order of the rest
         // does not change the assignment.
-        let np = self.pairs.len();
+        let np = s.pairs.len();
         for a in 0..np {
-            let (_, _, _, i, j) = self.pairs[a];
-            if (0..np).any(|b| b != a && (self.pairs[b].3 == i || self.pairs[b].4 == j)) {
-                self.pairs[a].1 -= self.pairs[a].2.ln();
+            let (_, _, _, i, j) = s.pairs[a];
+            if (0..np).any(|b| b != a && (s.pairs[b].3 == i || s.pairs[b].4 == j)) {
+                s.pairs[a].1 -= s.pairs[a].2.ln();
             }
         }
-        self.pairs.sort_unstable_by(|a, b| {
+        s.pairs.sort_unstable_by(|a, b| {
             a.0.cmp(&b.0)
                 .then(a.1.total_cmp(&b.1))
                 .then(a.3.cmp(&b.3))
                 .then(a.4.cmp(&b.4))
         });
-        self.track_det.clear();
-        self.track_det.resize(self.tracks.len(), NONE);
-        self.det_used.clear();
-        self.det_used.resize(m, false);
-        for &(_, _, _, i, j) in &self.pairs {
-            if self.track_det[i as usize] == NONE && !self.det_used[j as usize] {
-                self.track_det[i as usize] = j;
-                self.det_used[j as usize] = true;
+        s.track_det.clear();
+        s.track_det.resize(self.tracks.len(), NONE);
+        s.det_used.clear();
+        s.det_used.resize(m, false);
+        for &(_, _, _, i, j) in &s.pairs {
+            if s.track_det[i as usize] == NONE && !s.det_used[j as usize] {
+                s.track_det[i as usize] = j;
+                s.det_used[j as usize] = true;
             }
         }
         // Updates, confirmation, and the tentative tracks that failed M of N.
@@ -440,17 +476,17 @@ impl Tracker {
             (1u32 << window) - 1
         };
         let mut target_det = None;
-        let target_seen = self.target.is_some_and(|t| self.track_det[t] != NONE);
+        let target_seen = self.target.is_some_and(|t| s.track_det[t] != NONE);
         let mut i = self.tracks.len();
         while i > 0 {
             i -= 1;
-            let j = self.track_det[i];
+            let j = s.track_det[i];
             let tr = &mut self.tracks[i];
             tr.pings += 1;
             tr.hits <<= 1;
             tr.missed_last = j == NONE;
             if j != NONE {
-                let w = self.fixes[j as usize].expect("gated detections have fixes");
+                let w = s.fixes[j as usize].expect("gated detections have fixes");
                 let (_, si) = tr.filter.distance2(&w);
                 tr.filter.update_with(&w, &si);
                 let a = self.p.level_weight;
@@ -469,7 +505,7 @@ impl Tracker {
                 } else if tr.pings >= window {
                     // M of the first N pings failed: not a persistent contact.
                     self.remove(i);
-                    self.track_det.swap_remove(i);
+                    s.track_det.swap_remove(i);
                 }
             }
         }
@@ -481,12 +517,12 @@ impl Tracker {
         {
             if self.tracks[t].last_update_s < self.tracks[k].born_s {
                 self.tracks[k].heir = false;
-                if self.track_det[k] != NONE {
-                    target_det = Some(self.track_det[k] as usize);
+                if s.track_det[k] != NONE {
+                    target_det = Some(s.track_det[k] as usize);
                 }
                 let last = self.tracks.len() - 1;
                 self.tracks.swap_remove(t);
-                self.track_det.swap_remove(t);
+                s.track_det.swap_remove(t);
                 self.target = Some(if k == last { t } else { k });
             } else {
                 self.tracks[k].heir = false;
@@ -495,19 +531,19 @@ impl Tracker {
         // Initiation on the strong detections inside no gate.
         let strongest = detections
             .iter()
-            .zip(&self.det_far)
+            .zip(&s.det_far)
             .filter(|(_, far)| !**far)
             .map(|(d, _)| d.intensity_db)
             .fold(f64::NEG_INFINITY, f64::max);
         for (j, d) in detections.iter().enumerate() {
-            if self.det_gated[j]
-                || self.det_far[j]
+            if s.det_gated[j]
+                || s.det_far[j]
                 || d.intensity_db < strongest - self.p.init_window_db
                 || self.tracks.len() >= self.tracks.capacity()
             {
                 continue;
             }
-            let w = *self.fixes[j].get_or_insert_with(|| fix(d));
+            let w = *s.fixes[j].get_or_insert_with(|| fix(d));
             let heir = self.target.is_some_and(|t| {
                 let tt = &self.tracks[t];
                 tt.confirmed
@@ -526,15 +562,15 @@ impl Tracker {
                 heir,
                 born_s: t_s,
             });
-            self.det_gated[j] = true;
-            self.track_det.push(j as u16);
+            s.det_gated[j] = true;
+            s.track_det.push(j as u16);
         }
         if self.target.is_none() {
             // Name the track nearest where the target would be seen from the slot.
-            let (s, c) = own.psi_rad.sin_cos();
+            let (sin, cos) = own.psi_rad.sin_cos();
             let (ax, ay) = (
-                own.x_m + self.slot.0 * c - self.slot.1 * s,
-                own.y_m + self.slot.0 * s + self.slot.1 * c,
+                own.x_m + self.slot.0 * cos - self.slot.1 * sin,
+                own.y_m + self.slot.0 * sin + self.slot.1 * cos,
             );
             let off = |t: &Track| (t.filter.x[0] - ax).powi(2) + (t.filter.x[1] - ay).powi(2);
             // A track seen at the same ping as the target's is another contact.
@@ -546,7 +582,7 @@ impl Tracker {
                 .min_by(|a, b| off(a.1).total_cmp(&off(b.1)))
                 .map(|(i, _)| i);
             target_det = self.target.and_then(|i| {
-                let j = self.track_det[i];
+                let j = s.track_det[i];
                 (j != NONE && !self.tracks[i].missed_last).then_some(j as usize)
             });
         }
