@@ -358,19 +358,33 @@ impl Observer for Metrics {
         if self.followers.len() >= PARALLEL_FROM {
             self.slot_err.resize(self.followers.len(), f64::NAN);
             let min = (self.followers.len() / (2 * rayon::current_num_threads())).max(64);
-            self.followers
-                .par_iter_mut()
-                .zip(self.slot_err.par_iter_mut())
-                .with_min_len(min)
-                .for_each(|(f, e)| *e = f.on_step(view, tol));
+            let (followers, slot_err) = (&mut self.followers, &mut self.slot_err);
+            // The separation grid is binned beside the followers' statistics.
+            rayon::join(
+                || {
+                    followers
+                        .par_iter_mut()
+                        .zip(slot_err.par_iter_mut())
+                        .with_min_len(min)
+                        .for_each(|(f, e)| *e = f.on_step(view, tol))
+                },
+                || {
+                    if let Some(sep) = &mut self.separation {
+                        sep.index(view);
+                    }
+                },
+            );
             self.slot_err.iter().for_each(|&e| add(e));
+            if let Some(sep) = &mut self.separation {
+                sep.scan(view);
+            }
         } else {
             for f in &mut self.followers {
                 add(f.on_step(view, tol));
             }
-        }
-        if let Some(sep) = &mut self.separation {
-            sep.on_step(view);
+            if let Some(sep) = &mut self.separation {
+                sep.on_step(view);
+            }
         }
         if view.step.is_multiple_of(self.every) && self.samples.capacity() > 0 {
             let n = self.followers.len().max(1) as f64;

@@ -152,14 +152,26 @@ impl Separation {
 
     /// Looks at one step.
     pub fn on_step(&mut self, view: &StepView<'_>) {
+        self.index(view);
+        self.scan(view);
+    }
+
+    /// The first part of [`Separation::on_step`]: bins the positions in the
+    /// grid (so that it can run beside other work of the step).
+    pub fn index(&mut self, view: &StepView<'_>) {
+        let states = view.states;
+        if states.len() >= 2 && states.len() > SMALL_FLEET {
+            self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
+        }
+    }
+
+    /// The rest of [`Separation::on_step`], after [`Separation::index`].
+    pub fn scan(&mut self, view: &StepView<'_>) {
         let states = view.states;
         if states.len() < 2 {
             return;
         }
         let small = states.len() <= SMALL_FLEET;
-        if !small {
-            self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
-        }
         for a in &mut self.active {
             a.seen = false;
         }

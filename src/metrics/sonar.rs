@@ -132,17 +132,17 @@ impl SonarAcc {
         let s = &mut self.s;
         s.pings += 1;
         s.detections += p.detections.len() as u64;
-        let mut seen = false;
+        // Counted without branches (the origins come in no order a branch
+        // predictor could learn): each is clutter, the target or another vehicle.
+        let (mut clutter, mut target) = (0u64, 0u64);
         for o in p.origins {
-            match *o {
-                Origin::Clutter => s.false_detections += 1,
-                Origin::Vehicle(v) if v == self.target => {
-                    s.target_detections += 1;
-                    seen = true;
-                }
-                Origin::Vehicle(_) => s.other_vehicle_detections += 1,
-            }
+            clutter += matches!(o, Origin::Clutter) as u64;
+            target += matches!(o, Origin::Vehicle(v) if *v == self.target) as u64;
         }
+        s.false_detections += clutter;
+        s.target_detections += target;
+        s.other_vehicle_detections += p.origins.len() as u64 - clutter - target;
+        let seen = target > 0;
         if p.target_in_fov && !seen {
             s.missed_detections += 1;
         }

@@ -289,26 +289,8 @@ impl World {
         }
         self.command_all(t_s);
         // Pings are shown to the observers after the commands, in arena order.
-        for (i, v) in self
-            .vehicles
-            .iter_mut()
-            .enumerate()
-            .filter(|_| self.has_sonar)
-        {
-            if let Pilot::SonarFollow(f) = &mut v.pilot
-                && let Some(p) = f.pinged.take()
-            {
-                obs.on_ping(&PingView {
-                    vehicle: i,
-                    target: f.target,
-                    t_s,
-                    step: self.step,
-                    detections: &f.sonar.ping.detections,
-                    origins: &f.sonar.ping.origins,
-                    associated: p.associated,
-                    target_in_fov: p.target_in_fov,
-                });
-            }
+        if self.has_sonar {
+            self.show_pings(obs, t_s);
         }
         obs.on_step(&StepView {
             step: self.step,
@@ -357,6 +339,37 @@ impl World {
             return Ok(Some(StopReason::TimeLimit));
         }
         Ok(None)
+    }
+
+    /// Shows this step's pings to the observers, in arena order. This is the
+    /// serial part of a fleet's step, and each ping's data was written by
+    /// whichever core computed its follower: the follower a few places ahead
+    /// is looked at early, and its origins are prefetched, so that the
+    /// memory accesses overlap.
+    fn show_pings(&mut self, obs: &mut dyn Observer, t_s: f64) {
+        const AHEAD: usize = 4;
+        let n = self.vehicles.len();
+        for i in 0..n {
+            if let Some(Pilot::SonarFollow(f)) = self.vehicles.get(i + AHEAD).map(|v| &v.pilot)
+                && f.pinged.is_some()
+            {
+                prefetch(f.sonar.ping.origins.as_ptr());
+            }
+            if let Pilot::SonarFollow(f) = &mut self.vehicles[i].pilot
+                && let Some(p) = f.pinged.take()
+            {
+                obs.on_ping(&PingView {
+                    vehicle: i,
+                    target: f.target,
+                    t_s,
+                    step: self.step,
+                    detections: &f.sonar.ping.detections,
+                    origins: &f.sonar.ping.origins,
+                    associated: p.associated,
+                    target_in_fov: p.target_in_fov,
+                });
+            }
+        }
     }
 
     /// Step 3 of the loop: every state advances, and its heading's (cos, sin)
@@ -442,6 +455,20 @@ impl World {
             }
         }
     }
+}
+
+/// Asks for the cache line at `p` (a hint; nothing on other targets).
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch does not access memory; any address is allowed.
+    #[allow(unused_unsafe)]
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>(p as *const i8);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 /// Parallel loops over `n` vehicles hand out pieces of at least this many (two
@@ -628,12 +655,14 @@ impl Snapshot<'_> {
         let own = &self.states[i];
         let r = law.avoidance_radius_m();
         const KEEP: usize = 32;
-        let mut near = [(0u32, 0.0f64); KEEP];
+        // Left uninitialised: a vehicle rarely has a neighbour this close, and
+        // zeroing the buffer every step cost more than the query.
+        let mut near = [std::mem::MaybeUninit::<(u32, f64)>::uninit(); KEEP];
         let mut n = 0;
         self.near(own.x_m, own.y_m, r, |j, d| {
             if j != i {
                 if n < KEEP {
-                    near[n] = (j as u32, d);
+                    near[n].write((j as u32, d));
                 }
                 n += 1;
             }
@@ -643,7 +672,8 @@ impl Snapshot<'_> {
             law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
         };
         if n <= KEEP {
-            let near = &mut near[..n];
+            // SAFETY: the first n entries were written above.
+            let near = unsafe { &mut *(&mut near[..n] as *mut [_] as *mut [(u32, f64)]) };
             near.sort_unstable_by_key(|p| p.0);
             for &(j, d) in near.iter() {
                 add(j as usize, d);

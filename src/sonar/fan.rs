@@ -118,8 +118,21 @@ impl Fan {
     /// the fan's edges; nearer (or for a zero offset) the exact `atan2` does.
     #[inline]
     pub fn beam_of_turned(&self, ahead: f64, right: f64, turn_rad: f64) -> Option<u32> {
+        self.beam_of_turned_approx(atan2_approx(right, ahead), ahead, right, turn_rad)
+    }
+
+    /// [`Fan::beam_of_turned`] given `approx = atan2_approx(right, ahead)`
+    /// (so that several turns of one direction share the approximation).
+    #[inline]
+    pub fn beam_of_turned_approx(
+        &self,
+        approx: f64,
+        ahead: f64,
+        right: f64,
+        turn_rad: f64,
+    ) -> Option<u32> {
         const MARGIN_RAD: f64 = 1e-6;
-        let b = atan2_approx(right, ahead) + turn_rad;
+        let b = approx + turn_rad;
         // Within about 1e-13 beams of `beam_of`'s own quotient, far inside the margin.
         let x = (b + self.half_fov_rad) * self.beams_per_rad + 1e-9;
         let m = MARGIN_RAD * self.beams_per_rad;

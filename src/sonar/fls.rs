@@ -24,7 +24,7 @@ use crate::angle::deg_to_rad;
 
 use super::SonarParams;
 use super::equation::SonarEquation;
-use super::fan::Fan;
+use super::fan::{Fan, atan2_approx};
 use super::noise::{Normals, exponential, poisson_below, sensor_rng, uniform};
 use super::ping::{PingClock, effective_rate_hz};
 
@@ -64,6 +64,8 @@ struct Candidate {
     id: u32,
     /// Beam (the last one for a bearing exactly on the starboard edge).
     beam: u32,
+    /// The bearing by [`super::fan::atan2_approx`] (NaN until the beam is set).
+    approx_rad: f64,
     range_m: f64,
     ahead: f64,
     right: f64,
@@ -155,6 +157,7 @@ impl Offers<'_> {
         let c = Candidate {
             id: id as u32,
             beam: 0,
+            approx_rad: f64::NAN,
             range_m: r,
             ahead,
             right: -dx * trig.1 + dy * trig.0,
@@ -324,8 +327,9 @@ impl Fls {
         let fan = self.fan;
         for c in &mut s.candidates {
             // A bearing exactly on the starboard edge belongs to the last beam.
+            c.approx_rad = atan2_approx(c.right, c.ahead);
             c.beam = fan
-                .beam_of_turned(c.ahead, c.right, 0.0)
+                .beam_of_turned_approx(c.approx_rad, c.ahead, c.right, 0.0)
                 .unwrap_or(fan.beams - 1);
         }
         // By range, ties by arena index: a non-negative range's bits order like
@@ -353,7 +357,7 @@ impl Fls {
             let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
             // The bearing `atan2(right, ahead) + noise` is needed only as its beam.
             let turn = self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
-            let beam = fan.beam_of_turned(c.ahead, c.right, turn);
+            let beam = fan.beam_of_turned_approx(c.approx_rad, c.ahead, c.right, turn);
             let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };

@@ -418,11 +418,11 @@ impl Tracker {
             let rank = u8::from(!tr.confirmed);
             let is_target = self.target == Some(i);
             for (j, d) in detections.iter().enumerate() {
-                if s.det_far[j] && !is_target {
-                    continue;
-                }
+                // Both cheap tests at once, one branch (each alone is one
+                // the predictor often loses).
                 let dr = d.range_m - r_pred;
-                if dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb) {
+                let outside = dr * dr > self.p.gate_chi2 * (p_tr + d.range_m * d.range_m * sb * sb);
+                if (s.det_far[j] & !is_target) | outside {
                     continue;
                 }
                 let w = *s.fixes[j].get_or_insert_with(|| fix(d));
