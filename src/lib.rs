@@ -49,6 +49,7 @@
 #![warn(missing_docs)]
 
 pub mod angle;
+mod cache;
 pub mod control;
 pub mod formation;
 pub mod guidance;

@@ -62,6 +62,17 @@ impl SonarFollower {
         self.sonar.fan.max_range_m.max(avoid)
     }
 
+    /// Asks for the follower's memory (itself, its tracks, its last ping)
+    /// before its step reads it.
+    #[inline(always)]
+    pub(super) fn prefetch(&self) {
+        let me = self as *const SonarFollower as *const u8;
+        crate::cache::prefetch_bytes(me, std::mem::size_of::<SonarFollower>(), 32);
+        self.tracker.prefetch();
+        crate::cache::prefetch_slice(&self.sonar.ping.detections, 8);
+        crate::cache::prefetch_slice(&self.sonar.ping.origins, 2);
+    }
+
     /// One step of vehicle `me` (see the module docs); `ping` says whether the
     /// sonar pings now.
     pub(super) fn step(

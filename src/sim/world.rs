@@ -353,7 +353,7 @@ impl World {
             if let Some(Pilot::SonarFollow(f)) = self.vehicles.get(i + AHEAD).map(|v| &v.pilot)
                 && f.pinged.is_some()
             {
-                prefetch(f.sonar.ping.origins.as_ptr());
+                crate::cache::prefetch(f.sonar.ping.origins.as_ptr());
             }
             if let Pilot::SonarFollow(f) = &mut self.vehicles[i].pilot
                 && let Some(p) = f.pinged.take()
@@ -455,20 +455,6 @@ impl World {
             }
         }
     }
-}
-
-/// Asks for the cache line at `p` (a hint; nothing on other targets).
-#[inline(always)]
-fn prefetch<T>(p: *const T) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: a prefetch does not access memory; any address is allowed.
-    #[allow(unused_unsafe)]
-    unsafe {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        _mm_prefetch::<_MM_HINT_T0>(p as *const i8);
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = p;
 }
 
 /// Parallel loops over `n` vehicles hand out pieces of at least this many (two
@@ -593,6 +579,7 @@ impl Snapshot<'_> {
     /// code stays small.
     #[inline(never)]
     fn sonar_follow(&self, f: &mut SonarFollower, i: usize) -> (Command, Telemetry) {
+        f.prefetch();
         let ping = f.sonar.due(self.t_s);
         f.step(i, ping, self)
     }

@@ -609,6 +609,12 @@ impl Tracker {
         self.last_known.as_ref()
     }
 
+    /// Asks for the tracks' memory (a cache hint).
+    #[inline(always)]
+    pub fn prefetch(&self) {
+        crate::cache::prefetch_slice(&self.tracks, 32);
+    }
+
     /// Tracks held now (the target's and every other contact's).
     pub fn track_count(&self) -> usize {
         self.tracks.len()
