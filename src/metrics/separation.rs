@@ -422,6 +422,72 @@ mod tests {
         assert!(sep.closest_m[2].is_infinite());
     }
 
+    /// Each vehicle's nearest neighbour by a scan of all pairs: the nearest
+    /// root of the squared distance, the lower index on a tie.
+    fn nearest_by_all_pairs(states: &[VehicleState], r: f64, nm: f64) -> Vec<(f64, u32, bool)> {
+        (0..states.len())
+            .map(|i| {
+                let mut best = (f64::INFINITY, u32::MAX, false);
+                for (j, s) in states.iter().enumerate() {
+                    let (dx, dy) = (s.x_m - states[i].x_m, s.y_m - states[i].y_m);
+                    let d2 = dx * dx + dy * dy;
+                    if j == i || d2 > r * r {
+                        continue;
+                    }
+                    let d = d2.sqrt();
+                    if d < best.0 || (d == best.0 && (j as u32) < best.1) {
+                        best = (d, j as u32, best.2);
+                    }
+                    best.2 |= d < nm;
+                }
+                best
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_grid_scan_finds_the_nearest_as_a_scan_of_all_pairs_does_even_when_roots_tie() {
+        let th = Thresholds {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 15.0,
+        };
+        // 60 vehicles scattered over 60 m (a fixed linear congruential
+        // sequence), so that the grid is used.
+        let mut u = 12345u64;
+        let mut next = || {
+            u = u
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (u >> 11) as f64 / (1u64 << 53) as f64 * 60.0
+        };
+        let mut states: Vec<VehicleState> = (0..60).map(|_| at(next(), next())).collect();
+        // Vehicle 50 alone at (-1000, 0) with two neighbours 5 m away whose
+        // squared distances differ by an ulp while their roots are equal:
+        // the lower index (13) is the nearest, though 40 is nearer squared.
+        states[50] = at(-1000.0, 0.0);
+        states[13] = at(-997.0, 4.0);
+        states[40] = at(-997.0, 4f64.next_down());
+        let d2 = |s: &VehicleState| (s.x_m + 1000.0).powi(2) + s.y_m.powi(2);
+        assert!(d2(&states[40]) < d2(&states[13]));
+        assert_eq!(d2(&states[40]).sqrt(), d2(&states[13]).sqrt());
+        let mut sep = Separation::new(states.len(), th);
+        let tel = vec![Telemetry::default(); states.len()];
+        sep.on_step(&StepView {
+            step: 0,
+            t_s: 0.0,
+            states: &states,
+            telemetry: &tel,
+        });
+        let want = nearest_by_all_pairs(&states, th.search_radius_m, th.near_miss_m);
+        assert_eq!(sep.nearest[50], (5.0, 13, false));
+        assert_eq!(sep.nearest, want);
+        assert!(
+            want.iter().filter(|n| n.2).count() > 3,
+            "some near misses checked"
+        );
+    }
+
     #[test]
     fn a_collision_is_classified_as_one() {
         let th = Thresholds {
