@@ -347,9 +347,17 @@ impl World {
     /// is looked at early, and its origins are prefetched, so that the
     /// memory accesses overlap.
     fn show_pings(&mut self, obs: &mut dyn Observer, t_s: f64) {
-        const AHEAD: usize = 4;
+        // Two stages: the follower's own fields far ahead, then (once they
+        // are in) the origins they point to.
+        const AHEAD: usize = 6;
+        const FAR_AHEAD: usize = 16;
         let n = self.vehicles.len();
         for i in 0..n {
+            if let Some(Pilot::SonarFollow(f)) = self.vehicles.get(i + FAR_AHEAD).map(|v| &v.pilot)
+            {
+                crate::cache::prefetch(&f.pinged);
+                crate::cache::prefetch(&f.sonar.ping);
+            }
             if let Some(Pilot::SonarFollow(f)) = self.vehicles.get(i + AHEAD).map(|v| &v.pilot)
                 && f.pinged.is_some()
             {

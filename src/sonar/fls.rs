@@ -66,6 +66,7 @@ struct Candidate {
     beam: u32,
     /// The bearing by [`super::fan::atan2_approx`] (NaN until the beam is set).
     approx_rad: f64,
+    /// The squared range when offered, the range (its root) once fired.
     range_m: f64,
     ahead: f64,
     right: f64,
@@ -149,16 +150,27 @@ impl Offers<'_> {
         // loses): the candidate is written in any case and kept if inside.
         let f = self.fan;
         let r2 = dx * dx + dy * dy;
-        let r = r2.sqrt();
         let ahead = dx * trig.0 + dy * trig.1;
-        let inside = (r2 <= f.max_range_m * f.max_range_m)
-            & (r2 >= f.min_range_m * f.min_range_m)
-            & (ahead >= f.cos_half_fov * r);
+        let ring = (r2 <= f.max_range_m * f.max_range_m) & (r2 >= f.min_range_m * f.min_range_m);
+        // Its cone test `ahead >= cos(fov / 2) sqrt(r2)` without the root:
+        // for a field of view up to 180 degrees, on the squares, unless they
+        // are within a relative 1e-9 of each other (rounding then might
+        // decide), where the root is taken as `contains` takes it.
+        let ch = f.cos_half_fov;
+        let (lhs, rhs) = (ahead * ahead, ch * ch * r2);
+        let surely_in = (ahead >= 0.0) & (lhs > rhs * (1.0 + 1e-9));
+        let surely_out = (ahead < 0.0) | (lhs < rhs * (1.0 - 1e-9));
+        let cone = if ch >= 0.0 && (surely_in | surely_out) {
+            surely_in
+        } else {
+            ahead >= ch * r2.sqrt()
+        };
+        let inside = ring & cone;
         let c = Candidate {
             id: id as u32,
             beam: 0,
             approx_rad: f64::NAN,
-            range_m: r,
+            range_m: r2,
             ahead,
             right: -dx * trig.1 + dy * trig.0,
         };
@@ -326,6 +338,8 @@ impl Fls {
         // Each candidate's beam first: independent of each other, these pipeline.
         let fan = self.fan;
         for c in &mut s.candidates {
+            // The range (`Fan::contains`'s), from the square kept by the offer.
+            c.range_m = c.range_m.sqrt();
             // A bearing exactly on the starboard edge belongs to the last beam.
             c.approx_rad = atan2_approx(c.right, c.ahead);
             c.beam = fan
@@ -421,6 +435,76 @@ impl Fls {
                 );
             }
             a = b;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Which of these offsets an offer keeps, with the range it keeps.
+    fn kept(fan: &Fan, points: &[(f64, f64)], trig: (f64, f64)) -> Vec<(u32, f64)> {
+        let mut candidates = Vec::with_capacity(points.len());
+        let mut offers = Offers {
+            fan,
+            candidates: &mut candidates,
+        };
+        for (id, &(dx, dy)) in points.iter().enumerate() {
+            offers.offer(id, dx, dy, trig);
+        }
+        candidates
+            .iter()
+            .map(|c| (c.id, c.range_m.sqrt()))
+            .collect()
+    }
+
+    #[test]
+    fn an_offer_keeps_exactly_what_the_fan_contains_also_at_its_edges() {
+        for fov_deg in [120.0, 90.0, 180.0, 130.0, 200.0] {
+            let p = SonarParams {
+                fov_deg,
+                max_range_m: 40.0,
+                min_range_m: 1.0,
+                ..SonarParams::default()
+            };
+            let fan = Fan::new(&p);
+            let psi: f64 = 0.3;
+            let trig = (psi.cos(), psi.sin());
+            // Bearings a few ulps around each fan edge and ranges around the
+            // ring's edges, plus a spread of others.
+            let mut points = Vec::new();
+            for edge in [-fan.half_fov_rad, fan.half_fov_rad] {
+                for k in -300..=300 {
+                    let b = edge + k as f64 * 2e-16;
+                    for r in [
+                        0.5,
+                        1.0,
+                        1.0 + 1e-15,
+                        7.3,
+                        39.999999999999,
+                        40.0,
+                        40.0 + 1e-14,
+                    ] {
+                        points.push((r * (psi + b).cos(), r * (psi + b).sin()));
+                    }
+                }
+            }
+            for k in 0..2000 {
+                let (b, r) = (k as f64 * 0.0137, 0.5 + (k % 97) as f64 * 0.43);
+                points.push((r * b.cos(), r * b.sin()));
+            }
+            let want: Vec<(u32, f64)> = points
+                .iter()
+                .enumerate()
+                .filter_map(|(id, &(dx, dy))| fan.contains(dx, dy, trig).map(|r| (id as u32, r)))
+                .collect();
+            let got = kept(&fan, &points, trig);
+            assert_eq!(got, want, "fov {fov_deg}");
+            assert!(
+                want.len() > 1000 && want.len() < points.len(),
+                "fov {fov_deg}"
+            );
         }
     }
 }
