@@ -587,7 +587,10 @@ impl Snapshot<'_> {
     /// code stays small.
     #[inline(never)]
     fn sonar_follow(&self, f: &mut SonarFollower, i: usize) -> (Command, Telemetry) {
-        f.prefetch();
+        // (A small world's followers stay in the cache anyway.)
+        if self.states.len() >= PARALLEL_FROM {
+            f.prefetch();
+        }
         let ping = f.sonar.due(self.t_s);
         f.step(i, ping, self)
     }
