@@ -152,14 +152,26 @@ impl Separation {
 
     /// Looks at one step.
     pub fn on_step(&mut self, view: &StepView<'_>) {
+        self.index(view);
+        self.scan(view);
+    }
+
+    /// The first part of [`Separation::on_step`]: bins the positions in the
+    /// grid (so that it can run beside other work of the step).
+    pub fn index(&mut self, view: &StepView<'_>) {
+        let states = view.states;
+        if states.len() >= 2 && states.len() > SMALL_FLEET {
+            self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
+        }
+    }
+
+    /// The rest of [`Separation::on_step`], after [`Separation::index`].
+    pub fn scan(&mut self, view: &StepView<'_>) {
         let states = view.states;
         if states.len() < 2 {
             return;
         }
         let small = states.len() <= SMALL_FLEET;
-        if !small {
-            self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
-        }
         for a in &mut self.active {
             a.seen = false;
         }
@@ -169,16 +181,35 @@ impl Separation {
         let near_miss = self.th.near_miss_m;
         let nearest = |(i, slot): (usize, &mut (f64, u32, bool))| {
             let s = &states[i];
+            let (x, y) = (s.x_m, s.y_m);
             let mut best = (f64::INFINITY, u32::MAX, false);
-            within(grid, small, states, s.x_m, s.y_m, r, |j, d| {
-                if j != i {
-                    if d < best.0 || (d == best.0 && (j as u32) < best.1) {
-                        best.0 = d;
-                        best.1 = j as u32;
+            if small {
+                within(grid, small, states, x, y, r, |j, d| {
+                    if j != i {
+                        if d < best.0 || (d == best.0 && (j as u32) < best.1) {
+                            best.0 = d;
+                            best.1 = j as u32;
+                        }
+                        best.2 |= d < near_miss;
                     }
-                    best.2 |= d < near_miss;
-                }
-            });
+                });
+            } else {
+                // `Grid::for_each_within`'s test and the same rule, without
+                // branches: whether a neighbour in the cells is within the
+                // radius is a coin toss the branch predictor loses.
+                let (r2, me) = (r * r, i as u32);
+                grid.for_each_in_box((x - r, y - r), (x + r, y + r), |j, px, py| {
+                    let (dx, dy) = (px - x, py - y);
+                    let d2 = dx * dx + dy * dy;
+                    let d = d2.sqrt();
+                    let j = j as u32;
+                    let ok = (d2 <= r2) & (j != me);
+                    let better = ok & ((d < best.0) | ((d == best.0) & (j < best.1)));
+                    best.0 = if better { d } else { best.0 };
+                    best.1 = if better { j } else { best.1 };
+                    best.2 |= ok & (d < near_miss);
+                });
+            }
             *slot = best;
         };
         self.nearest
@@ -389,6 +420,72 @@ mod tests {
             "{e:?}"
         );
         assert!(sep.closest_m[2].is_infinite());
+    }
+
+    /// Each vehicle's nearest neighbour by a scan of all pairs: the nearest
+    /// root of the squared distance, the lower index on a tie.
+    fn nearest_by_all_pairs(states: &[VehicleState], r: f64, nm: f64) -> Vec<(f64, u32, bool)> {
+        (0..states.len())
+            .map(|i| {
+                let mut best = (f64::INFINITY, u32::MAX, false);
+                for (j, s) in states.iter().enumerate() {
+                    let (dx, dy) = (s.x_m - states[i].x_m, s.y_m - states[i].y_m);
+                    let d2 = dx * dx + dy * dy;
+                    if j == i || d2 > r * r {
+                        continue;
+                    }
+                    let d = d2.sqrt();
+                    if d < best.0 || (d == best.0 && (j as u32) < best.1) {
+                        best = (d, j as u32, best.2);
+                    }
+                    best.2 |= d < nm;
+                }
+                best
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_grid_scan_finds_the_nearest_as_a_scan_of_all_pairs_does_even_when_roots_tie() {
+        let th = Thresholds {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 15.0,
+        };
+        // 60 vehicles scattered over 60 m (a fixed linear congruential
+        // sequence), so that the grid is used.
+        let mut u = 12345u64;
+        let mut next = || {
+            u = u
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (u >> 11) as f64 / (1u64 << 53) as f64 * 60.0
+        };
+        let mut states: Vec<VehicleState> = (0..60).map(|_| at(next(), next())).collect();
+        // Vehicle 50 alone at (-1000, 0) with two neighbours 5 m away whose
+        // squared distances differ by an ulp while their roots are equal:
+        // the lower index (13) is the nearest, though 40 is nearer squared.
+        states[50] = at(-1000.0, 0.0);
+        states[13] = at(-997.0, 4.0);
+        states[40] = at(-997.0, 4f64.next_down());
+        let d2 = |s: &VehicleState| (s.x_m + 1000.0).powi(2) + s.y_m.powi(2);
+        assert!(d2(&states[40]) < d2(&states[13]));
+        assert_eq!(d2(&states[40]).sqrt(), d2(&states[13]).sqrt());
+        let mut sep = Separation::new(states.len(), th);
+        let tel = vec![Telemetry::default(); states.len()];
+        sep.on_step(&StepView {
+            step: 0,
+            t_s: 0.0,
+            states: &states,
+            telemetry: &tel,
+        });
+        let want = nearest_by_all_pairs(&states, th.search_radius_m, th.near_miss_m);
+        assert_eq!(sep.nearest[50], (5.0, 13, false));
+        assert_eq!(sep.nearest, want);
+        assert!(
+            want.iter().filter(|n| n.2).count() > 3,
+            "some near misses checked"
+        );
     }
 
     #[test]

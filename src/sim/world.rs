@@ -295,6 +295,7 @@ impl World {
                 .rebuild(self.states.iter().map(|s| (s.x_m, s.y_m)));
         }
         self.command_all(t_s);
+        // Pings are shown to the observers after the commands, in arena order.
         if self.has_sonar {
             self.show_pings(obs, t_s);
         }
@@ -347,12 +348,30 @@ impl World {
         Ok(None)
     }
 
-    /// Step 2 of the loop, for sonar followers: this step's pings go to the
-    /// observers, after the commands, in arena order.
+    /// Shows this step's pings to the observers, in arena order. This is the
+    /// serial part of a fleet's step, and each ping's data was written by
+    /// whichever core computed its follower: the follower a few places ahead
+    /// is looked at early, and its origins are prefetched, so that the
+    /// memory accesses overlap.
     #[inline(never)]
     fn show_pings(&mut self, obs: &mut dyn Observer, t_s: f64) {
-        for (i, v) in self.vehicles.iter_mut().enumerate() {
-            if let Pilot::SonarFollow(f) = &mut v.pilot
+        // Two stages: the follower's own fields far ahead, then (once they
+        // are in) the origins they point to.
+        const AHEAD: usize = 6;
+        const FAR_AHEAD: usize = 16;
+        let n = self.vehicles.len();
+        for i in 0..n {
+            if let Some(Pilot::SonarFollow(f)) = self.vehicles.get(i + FAR_AHEAD).map(|v| &v.pilot)
+            {
+                crate::cache::prefetch(&f.pinged);
+                crate::cache::prefetch(&f.sonar.ping);
+            }
+            if let Some(Pilot::SonarFollow(f)) = self.vehicles.get(i + AHEAD).map(|v| &v.pilot)
+                && f.pinged.is_some()
+            {
+                crate::cache::prefetch(f.sonar.ping.origins.as_ptr());
+            }
+            if let Pilot::SonarFollow(f) = &mut self.vehicles[i].pilot
                 && let Some(p) = f.pinged.take()
             {
                 obs.on_ping(&PingView {
@@ -578,8 +597,7 @@ impl Snapshot<'_> {
                         let est = estimator.update(self.dt_s, measured);
                         self.avoid(law, i);
                         let lost = estimator.is_lost();
-                        law.command(own, est.as_ref(), lost, autopilot, self.dt_s)
-                            .0
+                        law.command(own, est.as_ref(), lost, autopilot, self.dt_s).0
                     }
                 };
                 let slot = self.slot_truth(law, i, *target);
@@ -606,6 +624,10 @@ impl Snapshot<'_> {
     /// code stays small.
     #[inline(never)]
     fn sonar_follow(&self, f: &mut SonarFollower, i: usize) -> (Command, Telemetry) {
+        // (A small world's followers stay in the cache anyway.)
+        if self.states.len() >= PARALLEL_FROM {
+            f.prefetch();
+        }
         let ping = f.sonar.due(self.t_s);
         f.step(i, ping, self)
     }
@@ -668,12 +690,14 @@ impl Snapshot<'_> {
         let own = &self.states[i];
         let r = law.avoidance_radius_m();
         const KEEP: usize = 32;
-        let mut near = [(0u32, 0.0f64); KEEP];
+        // Left uninitialised: a vehicle rarely has a neighbour this close, and
+        // zeroing the buffer every step cost more than the query.
+        let mut near = [std::mem::MaybeUninit::<(u32, f64)>::uninit(); KEEP];
         let mut n = 0;
         self.near(own.x_m, own.y_m, r, |j, d| {
             if j != i {
                 if n < KEEP {
-                    near[n] = (j as u32, d);
+                    near[n].write((j as u32, d));
                 }
                 n += 1;
             }
@@ -683,7 +707,8 @@ impl Snapshot<'_> {
             law.add_neighbour(o.x_m - own.x_m, o.y_m - own.y_m, d);
         };
         if n <= KEEP {
-            let near = &mut near[..n];
+            // SAFETY: the first n entries were written above.
+            let near = unsafe { &mut *(&mut near[..n] as *mut [_] as *mut [(u32, f64)]) };
             near.sort_unstable_by_key(|p| p.0);
             for &(j, d) in near.iter() {
                 add(j as usize, d);

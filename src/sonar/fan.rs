@@ -118,16 +118,33 @@ impl Fan {
     /// the fan's edges; nearer (or for a zero offset) the exact `atan2` does.
     #[inline]
     pub fn beam_of_turned(&self, ahead: f64, right: f64, turn_rad: f64) -> Option<u32> {
+        self.beam_of_turned_approx(atan2_approx(right, ahead), ahead, right, turn_rad)
+    }
+
+    /// [`Fan::beam_of_turned`] given `approx = atan2_approx(right, ahead)`
+    /// (so that several turns of one direction share the approximation).
+    #[inline]
+    pub fn beam_of_turned_approx(
+        &self,
+        approx: f64,
+        ahead: f64,
+        right: f64,
+        turn_rad: f64,
+    ) -> Option<u32> {
         const MARGIN_RAD: f64 = 1e-6;
-        let b = atan2_approx(right, ahead) + turn_rad;
+        let b = approx + turn_rad;
         // Within about 1e-13 beams of `beam_of`'s own quotient, far inside the margin.
         let x = (b + self.half_fov_rad) * self.beams_per_rad + 1e-9;
         let m = MARGIN_RAD * self.beams_per_rad;
         let (lo, hi) = (x - m, x + m);
         let n = self.beams as f64;
         // (Every comparison is false for NaN, which takes the exact path.)
-        if lo >= 0.0 && hi < n && lo as u32 == hi as u32 {
-            return Some(lo as u32);
+        if lo >= 0.0 && hi < n {
+            // SAFETY: both are finite, non-negative and below `beams`, a u32.
+            let (a, b) = unsafe { (lo.to_int_unchecked::<u32>(), hi.to_int_unchecked::<u32>()) };
+            if a == b {
+                return Some(a);
+            }
         }
         if hi < 0.0 || lo >= n {
             return None;

@@ -24,7 +24,7 @@ use crate::angle::deg_to_rad;
 
 use super::SonarParams;
 use super::equation::SonarEquation;
-use super::fan::Fan;
+use super::fan::{Fan, atan2_approx};
 use super::noise::{Normals, exponential, poisson_below, sensor_rng, uniform};
 use super::ping::{PingClock, effective_rate_hz};
 
@@ -64,6 +64,9 @@ struct Candidate {
     id: u32,
     /// Beam (the last one for a bearing exactly on the starboard edge).
     beam: u32,
+    /// The bearing by [`super::fan::atan2_approx`] (NaN until the beam is set).
+    approx_rad: f64,
+    /// The squared range when offered, the range (its root) once fired.
     range_m: f64,
     ahead: f64,
     right: f64,
@@ -85,8 +88,37 @@ struct Scratch {
     /// Per beam, the last ping (stamp) that put a target in it.
     beam_stamp: Vec<u32>,
     stamp: u32,
-    /// Detections with their image keys, before sorting.
-    image: Vec<(u64, Detection, Origin)>,
+    /// Detections, before sorting.
+    image: Vec<(Detection, Origin)>,
+    /// Their sort keys: image position, then index into `image`.
+    image_order: Vec<u128>,
+}
+
+/// Stable insertion sort of detections (with their origins) by intensity
+/// ([`f64::total_cmp`]).
+#[cold]
+fn sort_run_by_intensity(d: &mut [Detection], o: &mut [Origin]) {
+    for i in 1..d.len() {
+        let mut j = i;
+        while j > 0 && d[j - 1].intensity_db.total_cmp(&d[j].intensity_db).is_gt() {
+            d.swap(j - 1, j);
+            o.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+/// Adds a detection at image position `key` to a ping's image and its keys.
+#[inline]
+fn push_image(
+    image: &mut Vec<(Detection, Origin)>,
+    order: &mut Vec<u128>,
+    key: u64,
+    d: Detection,
+    o: Origin,
+) {
+    order.push((key as u128) << 64 | image.len() as u128);
+    image.push((d, o));
 }
 
 thread_local! {
@@ -97,6 +129,7 @@ thread_local! {
             beam_stamp: Vec::new(),
             stamp: 0,
             image: Vec::new(),
+            image_order: Vec::new(),
         })
     };
 }
@@ -112,16 +145,43 @@ impl Offers<'_> {
     /// with heading (cos, sin) `trig`; kept if inside the fan.
     #[inline]
     pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
-        if let Some(r) = self.fan.contains(dx, dy, trig) {
-            let ahead = dx * trig.0 + dy * trig.1;
-            let right = -dx * trig.1 + dy * trig.0;
-            self.candidates.push(Candidate {
-                id: id as u32,
-                beam: 0,
-                range_m: r,
-                ahead,
-                right,
-            });
+        // `Fan::contains`'s test, evaluated without branches (whether a
+        // neighbour is inside the fan is a coin toss the branch predictor
+        // loses): the candidate is written in any case and kept if inside.
+        let f = self.fan;
+        let r2 = dx * dx + dy * dy;
+        let ahead = dx * trig.0 + dy * trig.1;
+        let ring = (r2 <= f.max_range_m * f.max_range_m) & (r2 >= f.min_range_m * f.min_range_m);
+        // Its cone test `ahead >= cos(fov / 2) sqrt(r2)` without the root:
+        // for a field of view up to 180 degrees, on the squares, unless they
+        // are within a relative 1e-9 of each other (rounding then might
+        // decide), where the root is taken as `contains` takes it.
+        let ch = f.cos_half_fov;
+        let (lhs, rhs) = (ahead * ahead, ch * ch * r2);
+        let surely_in = (ahead >= 0.0) & (lhs > rhs * (1.0 + 1e-9));
+        let surely_out = (ahead < 0.0) | (lhs < rhs * (1.0 - 1e-9));
+        let cone = if ch >= 0.0 && (surely_in | surely_out) {
+            surely_in
+        } else {
+            ahead >= ch * r2.sqrt()
+        };
+        let inside = ring & cone;
+        let c = Candidate {
+            id: id as u32,
+            beam: 0,
+            approx_rad: f64::NAN,
+            range_m: r2,
+            ahead,
+            right: -dx * trig.1 + dy * trig.0,
+        };
+        let n = self.candidates.len();
+        if let Some(slot) = self.candidates.spare_capacity_mut().first_mut() {
+            slot.write(c);
+            // SAFETY: the element at `n` was just initialised, and it is
+            // within the capacity.
+            unsafe { self.candidates.set_len(n + inside as usize) };
+        } else if inside {
+            self.candidates.push(c);
         }
     }
 }
@@ -250,10 +310,12 @@ impl Fls {
             s.candidates.clear();
             s.order.clear();
             s.image.clear();
+            s.image_order.clear();
             // Sized once per thread (the first ping), never grown afterwards.
             s.candidates.reserve(self.max_targets);
             s.order.reserve(self.max_targets);
             s.image.reserve(self.ping.detections.capacity());
+            s.image_order.reserve(self.ping.detections.capacity());
             targets(&mut Offers {
                 fan: &self.fan,
                 candidates: &mut s.candidates,
@@ -276,9 +338,12 @@ impl Fls {
         // Each candidate's beam first: independent of each other, these pipeline.
         let fan = self.fan;
         for c in &mut s.candidates {
+            // The range (`Fan::contains`'s), from the square kept by the offer.
+            c.range_m = c.range_m.sqrt();
             // A bearing exactly on the starboard edge belongs to the last beam.
+            c.approx_rad = atan2_approx(c.right, c.ahead);
             c.beam = fan
-                .beam_of_turned(c.ahead, c.right, 0.0)
+                .beam_of_turned_approx(c.approx_rad, c.ahead, c.right, 0.0)
                 .unwrap_or(fan.beams - 1);
         }
         // By range, ties by arena index: a non-negative range's bits order like
@@ -290,6 +355,7 @@ impl Fls {
             }));
         s.order.sort_unstable();
         s.image.clear();
+        s.image_order.clear();
         for &key in &s.order {
             let c = s.candidates[key as u32 as usize];
             let slot = &mut s.beam_stamp[c.beam as usize];
@@ -305,11 +371,13 @@ impl Fls {
             let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
             // The bearing `atan2(right, ahead) + noise` is needed only as its beam.
             let turn = self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
-            let beam = fan.beam_of_turned(c.ahead, c.right, turn);
+            let beam = fan.beam_of_turned_approx(c.approx_rad, c.ahead, c.right, turn);
             let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };
-            s.image.push((
+            push_image(
+                &mut s.image,
+                &mut s.image_order,
                 image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
@@ -317,7 +385,7 @@ impl Fls {
                     intensity_db: snr,
                 },
                 Origin::Vehicle(c.id),
-            ));
+            );
         }
         let k = if self.clutter_per_ping > 0.0 {
             poisson_below(&mut self.rng, self.exp_neg_clutter)
@@ -328,7 +396,9 @@ impl Fls {
             let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
             let cell = ((uniform(&mut self.rng) * fan.cells as f64) as u32).min(fan.cells - 1);
             let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
-            s.image.push((
+            push_image(
+                &mut s.image,
+                &mut s.image_order,
                 image_key(beam, cell),
                 Detection {
                     range_m: fan.cell_centre(cell),
@@ -336,19 +406,105 @@ impl Fls {
                     intensity_db: level,
                 },
                 Origin::Clutter,
-            ));
+            );
         }
         // By bearing then range: the beam and cell centres grow with their
-        // indices, so the indices order them.
-        s.image.sort_unstable_by(|a, b| {
-            a.0.cmp(&b.0)
-                .then_with(|| a.1.intensity_db.total_cmp(&b.1.intensity_db))
-        });
+        // indices, so the indices order them; ties by intensity, then in the
+        // order found (as a stable sort of the detections would leave them).
+        // One integer key per detection sorts by position and order found;
+        // the rare runs of one position are then put in intensity order.
+        s.image_order.sort_unstable();
         self.ping.detections.clear();
         self.ping.origins.clear();
-        for (_, d, o) in &s.image {
-            self.ping.detections.push(*d);
-            self.ping.origins.push(*o);
+        for &key in &s.image_order {
+            let (d, o) = s.image[key as u64 as usize];
+            self.ping.detections.push(d);
+            self.ping.origins.push(o);
+        }
+        let keys = &s.image_order;
+        let mut a = 0;
+        while a < keys.len() {
+            let mut b = a + 1;
+            while b < keys.len() && keys[b] >> 64 == keys[a] >> 64 {
+                b += 1;
+            }
+            if b - a > 1 {
+                sort_run_by_intensity(
+                    &mut self.ping.detections[a..b],
+                    &mut self.ping.origins[a..b],
+                );
+            }
+            a = b;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Which of these offsets an offer keeps, with the range it keeps.
+    fn kept(fan: &Fan, points: &[(f64, f64)], trig: (f64, f64)) -> Vec<(u32, f64)> {
+        let mut candidates = Vec::with_capacity(points.len());
+        let mut offers = Offers {
+            fan,
+            candidates: &mut candidates,
+        };
+        for (id, &(dx, dy)) in points.iter().enumerate() {
+            offers.offer(id, dx, dy, trig);
+        }
+        candidates
+            .iter()
+            .map(|c| (c.id, c.range_m.sqrt()))
+            .collect()
+    }
+
+    #[test]
+    fn an_offer_keeps_exactly_what_the_fan_contains_also_at_its_edges() {
+        for fov_deg in [120.0, 90.0, 180.0, 130.0, 200.0] {
+            let p = SonarParams {
+                fov_deg,
+                max_range_m: 40.0,
+                min_range_m: 1.0,
+                ..SonarParams::default()
+            };
+            let fan = Fan::new(&p);
+            let psi: f64 = 0.3;
+            let trig = (psi.cos(), psi.sin());
+            // Bearings a few ulps around each fan edge and ranges around the
+            // ring's edges, plus a spread of others.
+            let mut points = Vec::new();
+            for edge in [-fan.half_fov_rad, fan.half_fov_rad] {
+                for k in -300..=300 {
+                    let b = edge + k as f64 * 2e-16;
+                    for r in [
+                        0.5,
+                        1.0,
+                        1.0 + 1e-15,
+                        7.3,
+                        39.999999999999,
+                        40.0,
+                        40.0 + 1e-14,
+                    ] {
+                        points.push((r * (psi + b).cos(), r * (psi + b).sin()));
+                    }
+                }
+            }
+            for k in 0..2000 {
+                let (b, r) = (k as f64 * 0.0137, 0.5 + (k % 97) as f64 * 0.43);
+                points.push((r * b.cos(), r * b.sin()));
+            }
+            let want: Vec<(u32, f64)> = points
+                .iter()
+                .enumerate()
+                .filter_map(|(id, &(dx, dy))| fan.contains(dx, dy, trig).map(|r| (id as u32, r)))
+                .collect();
+            let got = kept(&fan, &points, trig);
+            assert_eq!(got, want, "fov {fov_deg}");
+            assert!(
+                want.len() > 1000 && want.len() < points.len(),
+                "fov {fov_deg}"
+            );
         }
     }
 }
