@@ -82,63 +82,59 @@ impl Normals {
     #[inline(always)]
     pub fn draw(&self, rng: &mut ChaCha8Rng) -> f64 {
         // The first try's common case inline (99% of draws), the rest of the
-        // loop below, out of line: the same draws in the same order.
-        let bits = rng.random::<u64>();
-        let i = (bits & 0xff) as usize;
-        let u = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-        let fx = 2.0 * u - 1.0;
-        let x = fx * self.x[i];
+        // loop out of line: the same draws in the same order.
+        let (i, fx, x) = self.try_layer(rng);
         if x.abs() < self.x[i + 1] {
             return x;
         }
         self.draw_rest(rng, i, fx, x)
     }
 
-    /// [`Normals::draw`] after its first try fell outside the rectangle `i`:
-    /// the tail or wedge test of that try, then further tries.
-    #[cold]
-    #[inline(never)]
-    fn draw_rest(&self, rng: &mut ChaCha8Rng, i: usize, fx: f64, x: f64) -> f64 {
+    /// One try: a layer `i` and a point `x = fx x_i` across it, from one u64.
+    #[inline(always)]
+    fn try_layer(&self, rng: &mut ChaCha8Rng) -> (usize, f64, f64) {
+        let bits = rng.random::<u64>();
+        let i = (bits & 0xff) as usize;
+        // 53 high bits -> u in [0, 1), then a sign-symmetric f in [-1, 1).
+        let u = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let fx = 2.0 * u - 1.0;
+        (i, fx, fx * self.x[i])
+    }
+
+    /// A try that fell outside its layer's rectangle: the tail beyond R for
+    /// the base layer (Marsaglia 1964), else the wedge test; `None` when the
+    /// try is rejected.
+    #[inline(always)]
+    fn edge(&self, rng: &mut ChaCha8Rng, i: usize, fx: f64, x: f64) -> Option<f64> {
         if i == 0 {
             loop {
                 let a = -(1.0 - uniform(rng)).ln() / ZIG_R;
                 let b = -(1.0 - uniform(rng)).ln();
                 if 2.0 * b >= a * a {
-                    return if fx < 0.0 { -(ZIG_R + a) } else { ZIG_R + a };
+                    return Some(if fx < 0.0 { -(ZIG_R + a) } else { ZIG_R + a });
                 }
             }
         }
-        if self.f[i + 1] + (self.f[i] - self.f[i + 1]) * uniform(rng) < (-0.5 * x * x).exp() {
-            return x;
-        }
-        self.draw_loop(rng)
+        let y = self.f[i + 1] + (self.f[i] - self.f[i + 1]) * uniform(rng);
+        (y < (-0.5 * x * x).exp()).then_some(x)
     }
 
-    /// The ziggurat's loop (Marsaglia and Tsang 2000), every try.
+    /// [`Normals::draw`] after its first try fell outside its rectangle: that
+    /// try's edge test, then further tries (the ziggurat's loop, Marsaglia and
+    /// Tsang 2000).
+    #[cold]
     #[inline(never)]
-    fn draw_loop(&self, rng: &mut ChaCha8Rng) -> f64 {
+    fn draw_rest(&self, rng: &mut ChaCha8Rng, i: usize, fx: f64, x: f64) -> f64 {
+        if let Some(v) = self.edge(rng, i, fx, x) {
+            return v;
+        }
         loop {
-            let bits = rng.random::<u64>();
-            let i = (bits & 0xff) as usize;
-            // 53 high bits -> u in [0, 1), then a sign-symmetric f in [-1, 1).
-            let u = (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-            let fx = 2.0 * u - 1.0;
-            let x = fx * self.x[i];
+            let (i, fx, x) = self.try_layer(rng);
             if x.abs() < self.x[i + 1] {
                 return x;
             }
-            if i == 0 {
-                // The tail beyond R (Marsaglia 1964).
-                loop {
-                    let a = -(1.0 - uniform(rng)).ln() / ZIG_R;
-                    let b = -(1.0 - uniform(rng)).ln();
-                    if 2.0 * b >= a * a {
-                        return if fx < 0.0 { -(ZIG_R + a) } else { ZIG_R + a };
-                    }
-                }
-            }
-            if self.f[i + 1] + (self.f[i] - self.f[i + 1]) * uniform(rng) < (-0.5 * x * x).exp() {
-                return x;
+            if let Some(v) = self.edge(rng, i, fx, x) {
+                return v;
             }
         }
     }
