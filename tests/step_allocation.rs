@@ -37,13 +37,18 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
-fn wedge_5_on_fls_steps_without_allocating() {
-    let p = shoal::scenario::preset("wedge-5").unwrap();
-    let sc = shoal::scenario::load(p.toml, "preset wedge-5", "wedge-5", &[])
+/// The world and observers of a preset, built before counting starts.
+fn built(preset: &str) -> shoal::scenario::Built {
+    let p = shoal::scenario::preset(preset).unwrap();
+    let sc = shoal::scenario::load(p.toml, &format!("preset {preset}"), preset, &[])
         .unwrap()
         .scenario;
-    let mut built = shoal::scenario::build(&sc).unwrap();
+    shoal::scenario::build(&sc).unwrap()
+}
+
+#[test]
+fn wedge_5_on_fls_steps_without_allocating() {
+    let mut built = built("wedge-5");
     let mut obs = shoal::sim::NoObserver;
     // The first pings size the trackers' buffers.
     for _ in 0..100 {
@@ -69,11 +74,7 @@ fn wedge_5_on_fls_steps_without_allocating() {
 
 #[test]
 fn the_thesis_mission_steps_without_allocating_from_the_first_step() {
-    let p = shoal::scenario::preset("thesis").unwrap();
-    let sc = shoal::scenario::load(p.toml, "preset thesis", "thesis", &[])
-        .unwrap()
-        .scenario;
-    let mut built = shoal::scenario::build(&sc).unwrap();
+    let mut built = built("thesis");
     let mut obs = shoal::sim::NoObserver;
     ARMED.with(|a| a.set(true));
     let mut steps = 0;
