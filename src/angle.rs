@@ -6,6 +6,8 @@
 
 use std::f64::consts::PI;
 
+mod fdlibm;
+
 /// Degrees to radians, evaluated as `deg * pi / 180` (the appendix's own order of
 /// operations, so saturation limits match it bit for bit).
 #[inline]
@@ -21,17 +23,19 @@ pub fn rad_to_deg(rad: f64) -> f64 {
 
 /// A heading's (cos, sin), as the kinematics and every frame change use them.
 ///
-/// From the `libm` crate (a port of musl's `sin`/`cos` kernels, error under
-/// 1 ulp like the C library's); it is faster than glibc's `sincos` in the step
-/// loop, which saves and restores the floating-point environment on each call.
+/// The `libm` crate's `sincos` (a port of musl's `sin`/`cos` kernels, error
+/// under 1 ulp like the C library's), bit for bit, as written out in
+/// `angle::fdlibm` (faster in the step loop than the crate's own);
+/// it is faster than glibc's `sincos` too, which saves and restores the
+/// floating-point environment on each call.
 #[inline]
 pub fn cos_sin(psi_rad: f64) -> (f64, f64) {
-    let (s, c) = libm::sincos(psi_rad);
+    let (s, c) = fdlibm::sincos(psi_rad);
     (c, s)
 }
 
 /// `atan2(y, x)`, rad: the `libm` crate's (musl's, error under 1 ulp), bit for
-/// bit, for the same reason as [`cos_sin`].
+/// bit, for the same reason as [`cos_sin`], with its `atan` from `angle::fdlibm`.
 ///
 /// musl's `atan2` is `z = atan(|y / x|)` placed in its quadrant, `z`, `-z`,
 /// `pi - (z - pi_lo)` or `(z - pi_lo) - pi`, after a ladder of special cases
@@ -51,7 +55,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     if !(normal && ex.abs_diff(ey) <= 62) {
         return libm::atan2(y, x);
     }
-    let z = libm::atan((y / x).abs());
+    let z = fdlibm::atan((y / x).abs());
     let a = if x < 0.0 { PI - (z - PI_LO) } else { z };
     a.copysign(y)
 }

@@ -274,7 +274,7 @@ impl World {
     }
 
     /// Runs until every mission is complete or the time limit.
-    pub fn run(&mut self, obs: &mut dyn Observer) -> Result<StopReason, SimError> {
+    pub fn run<O: Observer + ?Sized>(&mut self, obs: &mut O) -> Result<StopReason, SimError> {
         loop {
             if let Some(reason) = self.step(obs)? {
                 return Ok(reason);
@@ -283,7 +283,11 @@ impl World {
     }
 
     /// Takes one step; returns why the run stops, if it does after this step.
-    pub fn step(&mut self, obs: &mut dyn Observer) -> Result<Option<StopReason>, SimError> {
+    #[inline]
+    pub fn step<O: Observer + ?Sized>(
+        &mut self,
+        obs: &mut O,
+    ) -> Result<Option<StopReason>, SimError> {
         if self.step >= self.max_steps {
             return Ok(Some(StopReason::TimeLimit));
         }
@@ -305,7 +309,7 @@ impl World {
             states: &self.states,
             telemetry: &self.telemetry,
         });
-        self.advance_all(t_s);
+        let finite = self.advance_all(t_s);
         for (i, v) in self.vehicles.iter_mut().enumerate() {
             if let Pilot::Mission { guidance, .. } = &mut v.pilot {
                 if guidance.is_finished() {
@@ -322,7 +326,8 @@ impl World {
             }
         }
         self.step += 1;
-        if let Some(i) = self.states.iter().position(|s| !s.is_finite()) {
+        if !finite {
+            let i = self.states.iter().position(|s| !s.is_finite()).unwrap_or(0);
             let s = self.states[i];
             return Err(SimError::Diverged {
                 t_s: self.time_s(),
@@ -354,7 +359,7 @@ impl World {
     /// is looked at early, and its origins are prefetched, so that the
     /// memory accesses overlap.
     #[inline(never)]
-    fn show_pings(&mut self, obs: &mut dyn Observer, t_s: f64) {
+    fn show_pings<O: Observer + ?Sized>(&mut self, obs: &mut O, t_s: f64) {
         // Two stages: the follower's own fields far ahead, then (once they
         // are in) the origins they point to.
         const AHEAD: usize = 6;
@@ -390,8 +395,9 @@ impl World {
 
     /// Step 3 of the loop: every state advances, and its heading's (cos, sin)
     /// and velocity over ground for the next step follow; on all cores for
-    /// large fleets (each vehicle touches only its own entries).
-    fn advance_all(&mut self, t_s: f64) {
+    /// large fleets (each vehicle touches only its own entries). Returns whether
+    /// every new state is finite.
+    fn advance_all(&mut self, t_s: f64) -> bool {
         let (scheme, current, dt, target_frame) =
             (self.integrator, self.current, self.dt_s, self.target_frame);
         let t_next = (self.step + 1) as f64 * dt;
@@ -415,9 +421,11 @@ impl World {
                 .enumerate()
                 .with_min_len(min_len(n))
                 .for_each(|(i, (((s, lag), trig), gv))| one(i, s, lag, trig, gv));
+            self.states.iter().all(VehicleState::is_finite)
         } else {
             // The same, as a plain loop: small worlds (the thesis's two vehicles)
             // are latency-bound, and this is the form the compiler inlines fully.
+            let mut finite = true;
             for i in 0..n {
                 let s = &mut self.states[i];
                 let cmd = commands[i];
@@ -434,7 +442,9 @@ impl World {
                 );
                 (self.trig[i], self.ground_vel[i]) =
                     derived(&current, target_frame, s, cmd, t_next);
+                finite &= s.is_finite();
             }
+            finite
         }
     }
 
