@@ -155,29 +155,27 @@ const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
 const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
 
 /// x - n pi/2 = y0 + y1 with n = x / (pi/2) rounded, for |x| < 2^20 pi/2
-/// (e_rem_pio2.c's "medium" case: Cody-Waite in up to three rounds).
+/// (e_rem_pio2.c's "medium" case: Cody-Waite in up to three rounds, each
+/// taking the next 33 bits of pi/2 off when the last left too few bits).
 #[inline]
 fn rem_pio2_medium(x: f64, ix: u32) -> (i32, f64, f64) {
     let f_n = (x * INV_PIO2 + TO_INT) - TO_INT;
     let n = f_n as i32;
+    let exponent = |y: f64| (y.to_bits() >> 52) as i32 & 0x7ff;
+    let ex = (ix >> 20) as i32;
     let mut r = x - f_n * PIO2_1;
     let mut w = f_n * PIO2_1T;
     let mut y0 = r - w;
-    let ex = (ix >> 20) as i32;
-    let ey = (y0.to_bits() >> 52) as i32 & 0x7ff;
-    if ex - ey > 16 {
-        let t = r;
-        w = f_n * PIO2_2;
-        r = t - w;
-        w = f_n * PIO2_2T - ((t - r) - w);
-        y0 = r - w;
-        let ey = (y0.to_bits() >> 52) as i32 & 0x7ff;
-        if ex - ey > 49 {
-            let t = r;
-            w = f_n * PIO2_3;
-            r = t - w;
-            w = f_n * PIO2_3T - ((t - r) - w);
-            y0 = r - w;
+    // One more round: r - n (p + pt), keeping the rounding error of r - n p.
+    let round = |t: f64, p: f64, pt: f64| {
+        let r = t - f_n * p;
+        let w = f_n * pt - ((t - r) - f_n * p);
+        (r, w, r - w)
+    };
+    if ex - exponent(y0) > 16 {
+        (r, w, y0) = round(r, PIO2_2, PIO2_2T);
+        if ex - exponent(y0) > 49 {
+            (r, w, y0) = round(r, PIO2_3, PIO2_3T);
         }
     }
     (n, y0, (r - y0) - w)
