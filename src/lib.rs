@@ -25,7 +25,7 @@
 //! - [`tracking`]: the follower's Kalman tracks of the contacts in its fan, one
 //!   named its target, and its search;
 //! - [`ocean`]: currents, uniform now;
-//! - [`spatial`]: neighbour queries over the fleet (a hashed grid);
+//! - [`spatial`]: neighbour queries over the fleet (a uniform grid, dense or hashed);
 //! - [`sim`]: the [`World`](sim::World) arena, integration schemes, the fixed-step loop;
 //! - [`metrics`]: statistics computed as the run goes.
 //!

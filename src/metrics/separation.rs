@@ -102,6 +102,8 @@ pub struct Separation {
     /// Fleet minimum separation at each step (within the search radius, else inf).
     pub step_min_m: f64,
     nearest: Vec<(f64, u32, bool)>,
+    /// One vehicle's neighbours inside the near-miss distance (index, m).
+    close_pairs: Vec<(u32, f64)>,
 }
 
 /// Fleets at least this large look for neighbours on all cores.
@@ -138,7 +140,10 @@ impl Separation {
     pub fn new(n: usize, th: Thresholds) -> Separation {
         Separation {
             th,
-            grid: Grid::new(th.search_radius_m),
+            // Dense cells of half the radius: a vehicle's query box reads
+            // five short rows (about 14 vehicles in fleet-1000, against 20
+            // on cells of the radius).
+            grid: Grid::with_cells(th.search_radius_m / 2.0, th.search_radius_m),
             min: (f64::INFINITY, 0, 0, 0.0),
             closest_m: vec![f64::INFINITY; n],
             active: Vec::with_capacity(64),
@@ -147,6 +152,7 @@ impl Separation {
             collisions: 0,
             step_min_m: f64::INFINITY,
             nearest: Vec::with_capacity(n),
+            close_pairs: Vec::with_capacity(64),
         }
     }
 
@@ -264,42 +270,7 @@ impl Separation {
                 self.min = (d, a, b, t);
             }
             if close {
-                // Rare: every pair (i, j > i) inside the near-miss distance.
-                let s = &states[i];
-                let active = &mut self.active;
-                within(
-                    &self.grid,
-                    small,
-                    states,
-                    s.x_m,
-                    s.y_m,
-                    near_miss,
-                    |j, d| {
-                        if j <= i {
-                            return;
-                        }
-                        let (a, b) = (i as u32, j as u32);
-                        match active.iter_mut().find(|e| e.a == a && e.b == b) {
-                            Some(e) => {
-                                e.seen = true;
-                                e.last_s = t;
-                                if d < e.min_m {
-                                    e.min_m = d;
-                                    e.min_at_s = t;
-                                }
-                            }
-                            None => active.push(Active {
-                                a,
-                                b,
-                                start_s: t,
-                                last_s: t,
-                                min_m: d,
-                                min_at_s: t,
-                                seen: true,
-                            }),
-                        }
-                    },
-                );
+                self.encounters_of(i, states, small, t);
             }
         }
         self.step_min_m = step_min;
@@ -310,6 +281,58 @@ impl Separation {
             } else {
                 let e = self.active.swap_remove(k);
                 self.close(e);
+            }
+        }
+    }
+
+    /// Vehicle `i`'s pairs (i, j > i) inside the near-miss distance at time
+    /// `t` (rare), taken in arena order (as a small fleet's scan finds them),
+    /// so that the order of the encounters does not depend on the grid's cells.
+    #[cold]
+    fn encounters_of(
+        &mut self,
+        i: usize,
+        states: &[crate::model::VehicleState],
+        small: bool,
+        t: f64,
+    ) {
+        let s = &states[i];
+        let pairs = &mut self.close_pairs;
+        pairs.clear();
+        within(
+            &self.grid,
+            small,
+            states,
+            s.x_m,
+            s.y_m,
+            self.th.near_miss_m,
+            |j, d| {
+                if j > i {
+                    pairs.push((j as u32, d));
+                }
+            },
+        );
+        pairs.sort_unstable_by_key(|p| p.0);
+        for &(b, d) in pairs.iter() {
+            let a = i as u32;
+            match self.active.iter_mut().find(|e| e.a == a && e.b == b) {
+                Some(e) => {
+                    e.seen = true;
+                    e.last_s = t;
+                    if d < e.min_m {
+                        e.min_m = d;
+                        e.min_at_s = t;
+                    }
+                }
+                None => self.active.push(Active {
+                    a,
+                    b,
+                    start_s: t,
+                    last_s: t,
+                    min_m: d,
+                    min_at_s: t,
+                    seen: true,
+                }),
             }
         }
     }

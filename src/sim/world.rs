@@ -150,9 +150,15 @@ pub struct World {
 
 /// Fleets at least this large compute their commands on all cores.
 const PARALLEL_FROM: usize = 128;
-/// The grid's cell is the widest neighbourhood over this: a ping's fan box
-/// then touches about a dozen cells of a few vehicles each in a dense fleet.
-const GRID_CELLS_PER_REACH: f64 = 2.0;
+/// The grid's cell is the widest neighbourhood over this while the fleet fills
+/// its dense layout: a query then reads one range of cells per row, and fine
+/// cells keep the box's rows close to the box (by area, a ping's fan box then
+/// reads about 33 vehicles in fleet-1000, against 53 on cells half the reach).
+const DENSE_CELLS_PER_REACH: f64 = 8.0;
+/// The cell over the widest neighbourhood for a fleet spread too thinly for
+/// the dense layout: a hashed query looks up each cell, so a ping's fan box
+/// should touch about a dozen.
+const HASHED_CELLS_PER_REACH: f64 = 2.0;
 /// Up to this many vehicles, neighbour queries scan them all instead of a grid.
 pub const SMALL_WORLD: usize = 16;
 
@@ -220,7 +226,10 @@ impl World {
             max_steps,
             step: 0,
             missions_left,
-            grid: Grid::new((neighbour_radius_m / GRID_CELLS_PER_REACH).max(1.0)),
+            grid: Grid::with_cells(
+                (neighbour_radius_m / DENSE_CELLS_PER_REACH).max(0.5),
+                (neighbour_radius_m / HASHED_CELLS_PER_REACH).max(1.0),
+            ),
             neighbour_radius_m,
             target_frame,
             has_sonar,
