@@ -135,6 +135,34 @@ fn within(
     }
 }
 
+/// How far beyond last step's nearest distance a vehicle first looks, m:
+/// more than two vehicles close in a step at any speed these vehicles reach.
+const HINT_MARGIN_M: f64 = 0.5;
+
+/// Vehicle `i`'s nearest neighbour through the grid within `r` of its
+/// position (x, y) (nearer, then lower index), and whether any neighbour is
+/// within `near_miss` (which must be below `r` for this to cover them all).
+#[inline]
+fn nearest_in(grid: &Grid, i: usize, x: f64, y: f64, r: f64, near_miss: f64) -> (f64, u32, bool) {
+    // `Grid::for_each_within`'s test and the tie rule, without branches:
+    // whether a neighbour in the cells is within the radius is a coin toss
+    // the branch predictor loses.
+    let mut best = (f64::INFINITY, u32::MAX, false);
+    let (r2, me) = (r * r, i as u32);
+    grid.for_each_in_box((x - r, y - r), (x + r, y + r), |j, px, py| {
+        let (dx, dy) = (px - x, py - y);
+        let d2 = dx * dx + dy * dy;
+        let d = d2.sqrt();
+        let j = j as u32;
+        let ok = (d2 <= r2) & (j != me);
+        let better = ok & ((d < best.0) | ((d == best.0) & (j < best.1)));
+        best.0 = if better { d } else { best.0 };
+        best.1 = if better { j } else { best.1 };
+        best.2 |= ok & (d < near_miss);
+    });
+    best
+}
+
 impl Separation {
     /// Statistics for `n` vehicles.
     pub fn new(n: usize, th: Thresholds) -> Separation {
@@ -200,21 +228,16 @@ impl Separation {
                     }
                 });
             } else {
-                // `Grid::for_each_within`'s test and the same rule, without
-                // branches: whether a neighbour in the cells is within the
-                // radius is a coin toss the branch predictor loses.
-                let (r2, me) = (r * r, i as u32);
-                grid.for_each_in_box((x - r, y - r), (x + r, y + r), |j, px, py| {
-                    let (dx, dy) = (px - x, py - y);
-                    let d2 = dx * dx + dy * dy;
-                    let d = d2.sqrt();
-                    let j = j as u32;
-                    let ok = (d2 <= r2) & (j != me);
-                    let better = ok & ((d < best.0) | ((d == best.0) & (j < best.1)));
-                    best.0 = if better { d } else { best.0 };
-                    best.1 = if better { j } else { best.1 };
-                    best.2 |= ok & (d < near_miss);
-                });
+                // Last step's nearest distance, a little widened, bounds this
+                // step's: a neighbour found well inside that radius is the
+                // nearest within the search radius too (every point outside
+                // it is farther); if none is, the whole radius is searched.
+                let prev = slot.0;
+                let hint = (prev.max(near_miss) + HINT_MARGIN_M).min(r);
+                best = nearest_in(grid, i, x, y, hint, near_miss);
+                if hint < r && !(best.0 < hint * (1.0 - 1e-9)) {
+                    best = nearest_in(grid, i, x, y, r, near_miss);
+                }
             }
             *slot = best;
         };
@@ -509,6 +532,57 @@ mod tests {
             want.iter().filter(|n| n.2).count() > 3,
             "some near misses checked"
         );
+    }
+
+    #[test]
+    fn last_steps_nearest_as_a_hint_changes_no_result() {
+        // 60 vehicles over 60 m drifting a little each step, and every fifth
+        // step one of them jumping far (where last step's nearest is no
+        // longer a bound and the whole radius must be searched): each step's
+        // nearest is the all-pairs scan's.
+        let th = Thresholds {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 15.0,
+        };
+        let mut u = 777u64;
+        let mut next = || {
+            u = u
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (u >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut states: Vec<VehicleState> =
+            (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect();
+        let mut sep = Separation::new(states.len(), th);
+        let tel = vec![Telemetry::default(); states.len()];
+        let mut fallbacks = 0;
+        for step in 0..40 {
+            for s in states.iter_mut() {
+                s.x_m += 0.3 * (next() - 0.5);
+                s.y_m += 0.3 * (next() - 0.5);
+            }
+            if step % 5 == 4 {
+                let k = (next() * 60.0) as usize;
+                states[k] = at(60.0 * next(), 60.0 * next());
+            }
+            let before = sep.nearest.clone();
+            sep.on_step(&StepView {
+                step,
+                t_s: step as f64,
+                states: &states,
+                telemetry: &tel,
+            });
+            let want = nearest_by_all_pairs(&states, th.search_radius_m, th.near_miss_m);
+            assert_eq!(sep.nearest, want, "step {step}");
+            // Count the vehicles whose nearest moved beyond its hint.
+            fallbacks += before
+                .iter()
+                .zip(&want)
+                .filter(|(b, w)| b.0.is_finite() && w.0 > b.0.max(3.0) + HINT_MARGIN_M)
+                .count();
+        }
+        assert!(fallbacks > 3, "the fallback was exercised ({fallbacks})");
     }
 
     #[test]
