@@ -416,26 +416,39 @@ impl Fls {
         s.image_order.sort_unstable();
         self.ping.detections.clear();
         self.ping.origins.clear();
+        // (Two detections in one cell are rare: noted while copying, so that
+        // the usual ping needs no second pass.)
+        let mut tie = false;
+        let mut last = None;
         for &key in &s.image_order {
+            let position = (key >> 64) as u64;
+            tie |= last == Some(position);
+            last = Some(position);
             let (d, o) = s.image[key as u64 as usize];
             self.ping.detections.push(d);
             self.ping.origins.push(o);
         }
-        let keys = &s.image_order;
-        let mut a = 0;
-        while a < keys.len() {
-            let mut b = a + 1;
-            while b < keys.len() && keys[b] >> 64 == keys[a] >> 64 {
-                b += 1;
-            }
-            if b - a > 1 {
-                sort_run_by_intensity(
-                    &mut self.ping.detections[a..b],
-                    &mut self.ping.origins[a..b],
-                );
-            }
-            a = b;
+        if tie {
+            sort_ties_by_intensity(&s.image_order, &mut self.ping);
         }
+    }
+}
+
+/// Puts each run of detections at one image position (`keys`, sorted, in the
+/// ping's order) in intensity order.
+#[cold]
+#[inline(never)]
+fn sort_ties_by_intensity(keys: &[u128], ping: &mut Ping) {
+    let mut a = 0;
+    while a < keys.len() {
+        let mut b = a + 1;
+        while b < keys.len() && keys[b] >> 64 == keys[a] >> 64 {
+            b += 1;
+        }
+        if b - a > 1 {
+            sort_run_by_intensity(&mut ping.detections[a..b], &mut ping.origins[a..b]);
+        }
+        a = b;
     }
 }
 
