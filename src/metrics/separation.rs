@@ -135,8 +135,9 @@ fn within(
     }
 }
 
-/// How far beyond last step's nearest distance a vehicle first looks, m:
-/// more than two vehicles close in a step at any speed these vehicles reach.
+/// How far beyond last step's nearest distance a vehicle first looks, m: more
+/// than two vehicles at 2 m/s close in a 0.0625 s step, so the first look
+/// rarely comes back empty. The results do not depend on it.
 const HINT_MARGIN_M: f64 = 0.5;
 
 /// Vehicle `i`'s nearest neighbour through the grid within `r` of its
@@ -169,8 +170,8 @@ impl Separation {
         Separation {
             th,
             // Dense cells of half the radius: a vehicle's query box reads
-            // five short rows (about 14 vehicles in fleet-1000, against 20
-            // on cells of the radius).
+            // five short rows (by area about 14 vehicles in fleet-1000,
+            // against 20 on cells of the radius).
             grid: Grid::with_cells(th.search_radius_m / 2.0, th.search_radius_m),
             min: (f64::INFINITY, 0, 0, 0.0),
             closest_m: vec![f64::INFINITY; n],
@@ -231,7 +232,10 @@ impl Separation {
                 // Last step's nearest distance, a little widened, bounds this
                 // step's: a neighbour found well inside that radius is the
                 // nearest within the search radius too (every point outside
-                // it is farther); if none is, the whole radius is searched.
+                // it is farther, also after rounding its root: hence "well",
+                // a relative 1e-9); if none is, the whole radius is searched.
+                // The hint is at least the near-miss distance plus the
+                // margin, so the near-miss flag sees every close neighbour.
                 let prev = slot.0;
                 let hint = (prev.max(near_miss) + HINT_MARGIN_M).min(r);
                 best = nearest_in(grid, i, x, y, hint, near_miss);
