@@ -102,6 +102,8 @@ pub struct Separation {
     /// Fleet minimum separation at each step (within the search radius, else inf).
     pub step_min_m: f64,
     nearest: Vec<(f64, u32, bool)>,
+    /// One vehicle's neighbours inside the near-miss distance (index, m).
+    close_pairs: Vec<(u32, f64)>,
 }
 
 /// Fleets at least this large look for neighbours on all cores.
@@ -133,12 +135,44 @@ fn within(
     }
 }
 
+/// How far beyond last step's nearest distance a vehicle first looks, m: more
+/// than two vehicles at 2 m/s close in a 0.0625 s step, so the first look
+/// rarely comes back empty. The results do not depend on it.
+const HINT_MARGIN_M: f64 = 0.5;
+
+/// Vehicle `i`'s nearest neighbour through the grid within `r` of its
+/// position (x, y) (nearer, then lower index), and whether any neighbour is
+/// within `near_miss` (which must be below `r` for this to cover them all).
+#[inline]
+fn nearest_in(grid: &Grid, i: usize, x: f64, y: f64, r: f64, near_miss: f64) -> (f64, u32, bool) {
+    // `Grid::for_each_within`'s test and the tie rule, without branches:
+    // whether a neighbour in the cells is within the radius is a coin toss
+    // the branch predictor loses.
+    let mut best = (f64::INFINITY, u32::MAX, false);
+    let (r2, me) = (r * r, i as u32);
+    grid.for_each_in_box((x - r, y - r), (x + r, y + r), |j, px, py| {
+        let (dx, dy) = (px - x, py - y);
+        let d2 = dx * dx + dy * dy;
+        let d = d2.sqrt();
+        let j = j as u32;
+        let ok = (d2 <= r2) & (j != me);
+        let better = ok & ((d < best.0) | ((d == best.0) & (j < best.1)));
+        best.0 = if better { d } else { best.0 };
+        best.1 = if better { j } else { best.1 };
+        best.2 |= ok & (d < near_miss);
+    });
+    best
+}
+
 impl Separation {
     /// Statistics for `n` vehicles.
     pub fn new(n: usize, th: Thresholds) -> Separation {
         Separation {
             th,
-            grid: Grid::new(th.search_radius_m),
+            // Dense cells of half the radius: a vehicle's query box reads
+            // five short rows (by area about 14 vehicles in fleet-1000,
+            // against 20 on cells of the radius).
+            grid: Grid::with_cells(th.search_radius_m / 2.0, th.search_radius_m),
             min: (f64::INFINITY, 0, 0, 0.0),
             closest_m: vec![f64::INFINITY; n],
             active: Vec::with_capacity(64),
@@ -147,6 +181,7 @@ impl Separation {
             collisions: 0,
             step_min_m: f64::INFINITY,
             nearest: Vec::with_capacity(n),
+            close_pairs: Vec::with_capacity(64),
         }
     }
 
@@ -194,21 +229,19 @@ impl Separation {
                     }
                 });
             } else {
-                // `Grid::for_each_within`'s test and the same rule, without
-                // branches: whether a neighbour in the cells is within the
-                // radius is a coin toss the branch predictor loses.
-                let (r2, me) = (r * r, i as u32);
-                grid.for_each_in_box((x - r, y - r), (x + r, y + r), |j, px, py| {
-                    let (dx, dy) = (px - x, py - y);
-                    let d2 = dx * dx + dy * dy;
-                    let d = d2.sqrt();
-                    let j = j as u32;
-                    let ok = (d2 <= r2) & (j != me);
-                    let better = ok & ((d < best.0) | ((d == best.0) & (j < best.1)));
-                    best.0 = if better { d } else { best.0 };
-                    best.1 = if better { j } else { best.1 };
-                    best.2 |= ok & (d < near_miss);
-                });
+                // Last step's nearest distance, a little widened, bounds this
+                // step's: a neighbour found well inside that radius is the
+                // nearest within the search radius too (every point outside
+                // it is farther, also after rounding its root: hence "well",
+                // a relative 1e-9); if none is, the whole radius is searched.
+                // The hint is at least the near-miss distance plus the
+                // margin, so the near-miss flag sees every close neighbour.
+                let prev = slot.0;
+                let hint = (prev.max(near_miss) + HINT_MARGIN_M).min(r);
+                best = nearest_in(grid, i, x, y, hint, near_miss);
+                if hint < r && !(best.0 < hint * (1.0 - 1e-9)) {
+                    best = nearest_in(grid, i, x, y, r, near_miss);
+                }
             }
             *slot = best;
         };
@@ -264,42 +297,7 @@ impl Separation {
                 self.min = (d, a, b, t);
             }
             if close {
-                // Rare: every pair (i, j > i) inside the near-miss distance.
-                let s = &states[i];
-                let active = &mut self.active;
-                within(
-                    &self.grid,
-                    small,
-                    states,
-                    s.x_m,
-                    s.y_m,
-                    near_miss,
-                    |j, d| {
-                        if j <= i {
-                            return;
-                        }
-                        let (a, b) = (i as u32, j as u32);
-                        match active.iter_mut().find(|e| e.a == a && e.b == b) {
-                            Some(e) => {
-                                e.seen = true;
-                                e.last_s = t;
-                                if d < e.min_m {
-                                    e.min_m = d;
-                                    e.min_at_s = t;
-                                }
-                            }
-                            None => active.push(Active {
-                                a,
-                                b,
-                                start_s: t,
-                                last_s: t,
-                                min_m: d,
-                                min_at_s: t,
-                                seen: true,
-                            }),
-                        }
-                    },
-                );
+                self.encounters_of(i, states, small, t);
             }
         }
         self.step_min_m = step_min;
@@ -310,6 +308,58 @@ impl Separation {
             } else {
                 let e = self.active.swap_remove(k);
                 self.close(e);
+            }
+        }
+    }
+
+    /// Vehicle `i`'s pairs (i, j > i) inside the near-miss distance at time
+    /// `t` (rare), taken in arena order (as a small fleet's scan finds them),
+    /// so that the order of the encounters does not depend on the grid's cells.
+    #[cold]
+    fn encounters_of(
+        &mut self,
+        i: usize,
+        states: &[crate::model::VehicleState],
+        small: bool,
+        t: f64,
+    ) {
+        let s = &states[i];
+        let pairs = &mut self.close_pairs;
+        pairs.clear();
+        within(
+            &self.grid,
+            small,
+            states,
+            s.x_m,
+            s.y_m,
+            self.th.near_miss_m,
+            |j, d| {
+                if j > i {
+                    pairs.push((j as u32, d));
+                }
+            },
+        );
+        pairs.sort_unstable_by_key(|p| p.0);
+        for &(b, d) in pairs.iter() {
+            let a = i as u32;
+            match self.active.iter_mut().find(|e| e.a == a && e.b == b) {
+                Some(e) => {
+                    e.seen = true;
+                    e.last_s = t;
+                    if d < e.min_m {
+                        e.min_m = d;
+                        e.min_at_s = t;
+                    }
+                }
+                None => self.active.push(Active {
+                    a,
+                    b,
+                    start_s: t,
+                    last_s: t,
+                    min_m: d,
+                    min_at_s: t,
+                    seen: true,
+                }),
             }
         }
     }
@@ -486,6 +536,57 @@ mod tests {
             want.iter().filter(|n| n.2).count() > 3,
             "some near misses checked"
         );
+    }
+
+    #[test]
+    fn last_steps_nearest_as_a_hint_changes_no_result() {
+        // 60 vehicles over 60 m drifting a little each step, and every fifth
+        // step one of them jumping far (where last step's nearest is no
+        // longer a bound and the whole radius must be searched): each step's
+        // nearest is the all-pairs scan's.
+        let th = Thresholds {
+            collision_m: 1.0,
+            near_miss_m: 3.0,
+            search_radius_m: 15.0,
+        };
+        let mut u = 777u64;
+        let mut next = || {
+            u = u
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (u >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut states: Vec<VehicleState> =
+            (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect();
+        let mut sep = Separation::new(states.len(), th);
+        let tel = vec![Telemetry::default(); states.len()];
+        let mut fallbacks = 0;
+        for step in 0..40 {
+            for s in states.iter_mut() {
+                s.x_m += 0.3 * (next() - 0.5);
+                s.y_m += 0.3 * (next() - 0.5);
+            }
+            if step % 5 == 4 {
+                let k = (next() * 60.0) as usize;
+                states[k] = at(60.0 * next(), 60.0 * next());
+            }
+            let before = sep.nearest.clone();
+            sep.on_step(&StepView {
+                step,
+                t_s: step as f64,
+                states: &states,
+                telemetry: &tel,
+            });
+            let want = nearest_by_all_pairs(&states, th.search_radius_m, th.near_miss_m);
+            assert_eq!(sep.nearest, want, "step {step}");
+            // Count the vehicles whose nearest moved beyond its hint.
+            fallbacks += before
+                .iter()
+                .zip(&want)
+                .filter(|(b, w)| b.0.is_finite() && w.0 > b.0.max(3.0) + HINT_MARGIN_M)
+                .count();
+        }
+        assert!(fallbacks > 3, "the fallback was exercised ({fallbacks})");
     }
 
     #[test]
