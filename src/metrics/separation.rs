@@ -474,6 +474,18 @@ mod tests {
 
     /// Each vehicle's nearest neighbour by a scan of all pairs: the nearest
     /// root of the squared distance, the lower index on a tie.
+    /// A fixed sequence in [0, 1) (a linear congruential generator), for
+    /// scattering test vehicles the same way on every run.
+    fn unit_sequence(seed: u64) -> impl FnMut() -> f64 {
+        let mut u = seed;
+        move || {
+            u = u
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (u >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     fn nearest_by_all_pairs(states: &[VehicleState], r: f64, nm: f64) -> Vec<(f64, u32, bool)> {
         (0..states.len())
             .map(|i| {
@@ -502,16 +514,10 @@ mod tests {
             near_miss_m: 3.0,
             search_radius_m: 15.0,
         };
-        // 60 vehicles scattered over 60 m (a fixed linear congruential
-        // sequence), so that the grid is used.
-        let mut u = 12345u64;
-        let mut next = || {
-            u = u
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (u >> 11) as f64 / (1u64 << 53) as f64 * 60.0
-        };
-        let mut states: Vec<VehicleState> = (0..60).map(|_| at(next(), next())).collect();
+        // 60 vehicles scattered over 60 m, so that the grid is used.
+        let mut next = unit_sequence(12345);
+        let mut states: Vec<VehicleState> =
+            (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect();
         // Vehicle 50 alone at (-1000, 0) with two neighbours 5 m away whose
         // squared distances differ by an ulp while their roots are equal:
         // the lower index (13) is the nearest, though 40 is nearer squared.
@@ -549,13 +555,7 @@ mod tests {
             near_miss_m: 3.0,
             search_radius_m: 15.0,
         };
-        let mut u = 777u64;
-        let mut next = || {
-            u = u
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (u >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = unit_sequence(777);
         let mut states: Vec<VehicleState> =
             (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect();
         let mut sep = Separation::new(states.len(), th);
