@@ -35,6 +35,11 @@ pub const DENSE_CELLS_PER_POINT: usize = 16;
 /// Cells the dense layout may always use, however few the points.
 const DENSE_CELLS_MIN: usize = 1024;
 
+/// Buckets of the hashed layout for `n` points: at least two per point.
+fn hashed_buckets(n: usize) -> usize {
+    (2 * n).next_power_of_two().max(16)
+}
+
 /// How the cells are laid out (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Layout {
@@ -159,7 +164,7 @@ impl Grid {
             }
         } else {
             Layout::Hashed {
-                mask: (2 * n).next_power_of_two().max(16) - 1,
+                mask: hashed_buckets(n) - 1,
             }
         }
     }
@@ -184,7 +189,7 @@ impl Grid {
         // Room for the most slots either layout may take for n points, so
         // that a fleet whose rectangle grows step by step allocates nothing.
         let most = DENSE_CELLS_PER_POINT * n + DENSE_CELLS_MIN + 1;
-        let most = most.max((2 * n).next_power_of_two().max(16) + 1);
+        let most = most.max(hashed_buckets(n) + 1);
         for v in [&mut self.start, &mut self.next] {
             v.clear();
             v.reserve(most);
