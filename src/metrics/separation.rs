@@ -474,6 +474,19 @@ mod tests {
 
     /// Each vehicle's nearest neighbour by a scan of all pairs: the nearest
     /// root of the squared distance, the lower index on a tie.
+    /// Thresholds of the grid tests: a 15 m search over vehicles a few
+    /// metres apart.
+    const GRID_TEST: Thresholds = Thresholds {
+        collision_m: 1.0,
+        near_miss_m: 3.0,
+        search_radius_m: 15.0,
+    };
+
+    /// 60 vehicles scattered over a 60 m square by `next`.
+    fn scattered(next: &mut impl FnMut() -> f64) -> Vec<VehicleState> {
+        (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect()
+    }
+
     /// A fixed sequence in [0, 1) (a linear congruential generator), for
     /// scattering test vehicles the same way on every run.
     fn unit_sequence(seed: u64) -> impl FnMut() -> f64 {
@@ -509,15 +522,10 @@ mod tests {
 
     #[test]
     fn the_grid_scan_finds_the_nearest_as_a_scan_of_all_pairs_does_even_when_roots_tie() {
-        let th = Thresholds {
-            collision_m: 1.0,
-            near_miss_m: 3.0,
-            search_radius_m: 15.0,
-        };
+        let th = GRID_TEST;
         // 60 vehicles scattered over 60 m, so that the grid is used.
         let mut next = unit_sequence(12345);
-        let mut states: Vec<VehicleState> =
-            (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect();
+        let mut states = scattered(&mut next);
         // Vehicle 50 alone at (-1000, 0) with two neighbours 5 m away whose
         // squared distances differ by an ulp while their roots are equal:
         // the lower index (13) is the nearest, though 40 is nearer squared.
@@ -550,14 +558,9 @@ mod tests {
         // step one of them jumping far (where last step's nearest is no
         // longer a bound and the whole radius must be searched): each step's
         // nearest is the all-pairs scan's.
-        let th = Thresholds {
-            collision_m: 1.0,
-            near_miss_m: 3.0,
-            search_radius_m: 15.0,
-        };
+        let th = GRID_TEST;
         let mut next = unit_sequence(777);
-        let mut states: Vec<VehicleState> =
-            (0..60).map(|_| at(60.0 * next(), 60.0 * next())).collect();
+        let mut states = scattered(&mut next);
         let mut sep = Separation::new(states.len(), th);
         let tel = vec![Telemetry::default(); states.len()];
         let mut fallbacks = 0;
