@@ -105,6 +105,12 @@ pub struct PingView<'a> {
 /// Called from inside the loop, so implementations must not allocate per call
 /// in steady state.
 pub trait Observer {
+    /// Whether this observer reads [`StepView::telemetry`]. When the run's
+    /// observer does not, the world does not compute the telemetry of the
+    /// mission and gate-sensor pilots, and the view's slice is empty.
+    fn wants_telemetry(&self) -> bool {
+        true
+    }
     /// Called once per step, before the state update.
     fn on_step(&mut self, view: &StepView<'_>);
     /// Called when `vehicle` reached waypoint `waypoint` (1-based) in the step that
@@ -119,10 +125,16 @@ pub trait Observer {
 pub struct NoObserver;
 
 impl Observer for NoObserver {
+    fn wants_telemetry(&self) -> bool {
+        false
+    }
     fn on_step(&mut self, _view: &StepView<'_>) {}
 }
 
 impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn wants_telemetry(&self) -> bool {
+        self.0.wants_telemetry() || self.1.wants_telemetry()
+    }
     fn on_step(&mut self, view: &StepView<'_>) {
         self.0.on_step(view);
         self.1.on_step(view);
@@ -138,6 +150,9 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
 }
 
 impl<T: Observer + ?Sized> Observer for &mut T {
+    fn wants_telemetry(&self) -> bool {
+        (**self).wants_telemetry()
+    }
     fn on_step(&mut self, view: &StepView<'_>) {
         (**self).on_step(view)
     }

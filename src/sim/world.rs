@@ -307,7 +307,14 @@ impl World {
             self.grid
                 .rebuild(self.states.iter().map(|s| (s.x_m, s.y_m)));
         }
-        self.command_all(t_s);
+        // Telemetry is computed only for observers that read it (a run with
+        // none steps the vehicles alone).
+        let telemetry = obs.wants_telemetry();
+        if telemetry {
+            self.command_all::<true>(t_s);
+        } else {
+            self.command_all::<false>(t_s);
+        }
         // Pings are shown to the observers after the commands, in arena order.
         if self.has_sonar {
             self.show_pings(obs, t_s);
@@ -316,7 +323,7 @@ impl World {
             step: self.step,
             t_s,
             states: &self.states,
-            telemetry: &self.telemetry,
+            telemetry: if telemetry { &self.telemetry } else { &[] },
         });
         let finite = self.advance_all(t_s);
         for (i, v) in self.vehicles.iter_mut().enumerate() {
@@ -407,21 +414,12 @@ impl World {
     /// large fleets (each vehicle touches only its own entries). Returns whether
     /// every new state is finite.
     fn advance_all(&mut self, t_s: f64) -> bool {
-        let (scheme, current, dt, target_frame) =
-            (self.integrator, self.current, self.dt_s, self.target_frame);
-        let t_next = (self.step + 1) as f64 * dt;
-        let (vehicles, commands) = (&self.vehicles, &self.commands);
-        let one = |i: usize,
-                   s: &mut VehicleState,
-                   lag: &mut SteeringDerivative,
-                   trig: &mut (f64, f64),
-                   gv: &mut (f64, f64)| {
-            let model = &vehicles[i].model;
-            advance(scheme, model, &current, t_s, dt, s, *trig, commands[i], lag);
-            (*trig, *gv) = derived(&current, target_frame, s, commands[i], t_next);
-        };
+        let t_next = (self.step + 1) as f64 * self.dt_s;
         let n = self.states.len();
         if n >= PARALLEL_FROM {
+            let (scheme, current, dt, target_frame) =
+                (self.integrator, self.current, self.dt_s, self.target_frame);
+            let (vehicles, commands) = (&self.vehicles, &self.commands);
             self.states
                 .par_iter_mut()
                 .zip(self.lag.par_iter_mut())
@@ -429,39 +427,62 @@ impl World {
                 .zip(self.ground_vel.par_iter_mut())
                 .enumerate()
                 .with_min_len(min_len(n))
-                .for_each(|(i, (((s, lag), trig), gv))| one(i, s, lag, trig, gv));
+                .for_each(|(i, (((s, lag), trig), gv))| {
+                    let cmd = commands[i];
+                    advance(
+                        scheme,
+                        &vehicles[i].model,
+                        &current,
+                        t_s,
+                        dt,
+                        s,
+                        *trig,
+                        cmd,
+                        lag,
+                    );
+                    (*trig, *gv) = derived(&current, target_frame, s, cmd, t_next);
+                });
             self.states.iter().all(VehicleState::is_finite)
         } else {
-            // The same, as a plain loop: small worlds (the thesis's two vehicles)
-            // are latency-bound, and this is the form the compiler inlines fully.
-            let mut finite = true;
-            for i in 0..n {
-                let s = &mut self.states[i];
-                let cmd = commands[i];
-                advance(
-                    scheme,
-                    &vehicles[i].model,
-                    &current,
-                    t_s,
-                    dt,
-                    s,
-                    self.trig[i],
-                    cmd,
-                    &mut self.lag[i],
-                );
-                (self.trig[i], self.ground_vel[i]) =
-                    derived(&current, target_frame, s, cmd, t_next);
-                finite &= s.is_finite();
+            // A plain loop for small worlds (the thesis's two vehicles), one
+            // copy per scheme so that the scheme is decided once per step.
+            match self.integrator {
+                Integrator::LaggedEuler => {
+                    self.advance_serial(Integrator::LaggedEuler, t_s, t_next)
+                }
+                Integrator::Euler => self.advance_serial(Integrator::Euler, t_s, t_next),
+                Integrator::Rk4 => self.advance_serial(Integrator::Rk4, t_s, t_next),
             }
-            finite
         }
+    }
+
+    /// [`advance_all`](Self::advance_all) on one core with the scheme given.
+    #[inline(always)]
+    fn advance_serial(&mut self, scheme: Integrator, t_s: f64, t_next: f64) -> bool {
+        let (current, dt, target_frame) = (self.current, self.dt_s, self.target_frame);
+        let vehicles = self
+            .vehicles
+            .iter()
+            .zip(&self.commands)
+            .zip(&mut self.states)
+            .zip(&mut self.lag)
+            .zip(&mut self.trig)
+            .zip(&mut self.ground_vel);
+        let mut finite = true;
+        for (((((v, &cmd), s), lag), trig), gv) in vehicles {
+            advance(scheme, &v.model, &current, t_s, dt, s, *trig, cmd, lag);
+            (*trig, *gv) = derived(&current, target_frame, s, cmd, t_next);
+            finite &= s.is_finite();
+        }
+        finite
     }
 
     /// Step 1 of the loop: every vehicle's command from the start-of-step states,
     /// on all cores for large fleets (each vehicle reads only the shared snapshot
     /// and writes only its own pilot, command and telemetry, so the result does not
-    /// depend on the thread count).
-    fn command_all(&mut self, t_s: f64) {
+    /// depend on the thread count). `TELEMETRY`: whether to fill in the
+    /// telemetry too.
+    fn command_all<const TELEMETRY: bool>(&mut self, t_s: f64) {
         let ctx = Snapshot {
             states: &self.states,
             trig: &self.trig,
@@ -481,7 +502,7 @@ impl World {
                 .with_min_len(min_len(self.states.len()))
                 .for_each(|(i, (((v, s), c), t))| {
                     ctx.sense(i, &mut v.pilot, s);
-                    ctx.control(i, &mut v.pilot, s, c, t);
+                    ctx.control::<TELEMETRY>(i, &mut v.pilot, s, c, t);
                 });
         } else {
             for (i, (v, s)) in self.vehicles.iter_mut().zip(&mut self.sensed).enumerate() {
@@ -494,7 +515,7 @@ impl World {
                 .zip(self.commands.iter_mut())
                 .zip(self.telemetry.iter_mut());
             for (i, (((v, s), c), t)) in work.enumerate() {
-                ctx.control(i, &mut v.pilot, s, c, t);
+                ctx.control::<TELEMETRY>(i, &mut v.pilot, s, c, t);
             }
         }
     }
@@ -568,9 +589,10 @@ impl Snapshot<'_> {
         }
     }
 
-    /// Step 1b: the command from what [`Snapshot::sense`] found.
+    /// Step 1b: the command from what [`Snapshot::sense`] found, and with
+    /// `TELEMETRY` what the observers are shown of it.
     #[inline(always)]
-    fn control(
+    fn control<const TELEMETRY: bool>(
         &self,
         i: usize,
         pilot: &mut Pilot,
@@ -595,6 +617,9 @@ impl Snapshot<'_> {
                     rudder_rad: rudder,
                     speed_mps: *speed_mps,
                 };
+                if !TELEMETRY {
+                    return;
+                }
                 // The other fields keep the defaults `World::new` gave them.
                 tel_out.rudder_rad = rudder;
                 tel_out.speed_mps = *speed_mps;
@@ -619,8 +644,11 @@ impl Snapshot<'_> {
                         law.command(own, est.as_ref(), lost, autopilot, self.dt_s).0
                     }
                 };
-                let slot = self.slot_truth(law, i, *target);
                 *cmd_out = cmd;
+                if !TELEMETRY {
+                    return;
+                }
+                let slot = self.slot_truth(law, i, *target);
                 // The measured and estimated fields keep the defaults (NaN)
                 // `World::new` gave them: this sensor reports the truth.
                 tel_out.rudder_rad = cmd.rudder_rad;
