@@ -264,7 +264,7 @@ impl World {
 
     /// Simulated time now, s.
     pub fn time_s(&self) -> f64 {
-        self.step as f64 * self.dt_s
+        step_time_s(self.step, self.dt_s)
     }
 
     /// The step length, s.
@@ -414,7 +414,7 @@ impl World {
     /// large fleets (each vehicle touches only its own entries). Returns whether
     /// every new state is finite.
     fn advance_all(&mut self, t_s: f64) -> bool {
-        let t_next = (self.step + 1) as f64 * self.dt_s;
+        let t_next = step_time_s(self.step + 1, self.dt_s);
         let n = self.states.len();
         if n >= PARALLEL_FROM {
             let (scheme, current, dt, target_frame) =
@@ -519,6 +519,14 @@ impl World {
             }
         }
     }
+}
+
+/// The time of step `step`, s: `step dt`. The count goes through `i64`, whose
+/// conversion is one instruction on x86-64 (`u64`'s takes several); the value
+/// is the same for any count below 2^63.
+#[inline(always)]
+fn step_time_s(step: u64, dt_s: f64) -> f64 {
+    (step as i64) as f64 * dt_s
 }
 
 /// Parallel loops over `n` vehicles hand out pieces of at least this many (two
