@@ -4,8 +4,9 @@
 //! observer, and compares every step's states bit for bit. The small worlds
 //! step on one core with one loop per integration scheme, so each scheme is run.
 
+mod common;
+
 use shoal::model::VehicleState;
-use shoal::scenario::{self, Override};
 use shoal::sim::{NoObserver, Observer, StepView};
 
 /// Records every step's states, and how much telemetry it was shown.
@@ -36,12 +37,8 @@ impl Observer for States {
 }
 
 fn run(preset: &str, sets: &[&str], wants: bool) -> (States, Vec<VehicleState>, u64) {
-    let p = scenario::preset(preset).unwrap();
-    let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
-    let sc = scenario::load(p.toml, &format!("preset {preset}"), preset, &overrides)
-        .unwrap()
-        .scenario;
-    let mut world = scenario::build(&sc).unwrap().world;
+    let sc = common::preset(preset, sets);
+    let mut world = shoal::scenario::build(&sc).unwrap().world;
     let mut obs = States::new(wants);
     world.run(&mut obs).unwrap();
     (obs, world.states().to_vec(), world.steps())
