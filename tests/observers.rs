@@ -98,7 +98,10 @@ fn combined_observers_want_telemetry_if_either_does() {
     assert!(!(NoObserver, NoObserver).wants_telemetry());
     assert!((NoObserver, States::new(true)).wants_telemetry());
     assert!((States::new(true), NoObserver).wants_telemetry());
-    assert!(!(&mut NoObserver).wants_telemetry());
-    let mut recorder = States::new(true);
-    assert!((&mut recorder).wants_telemetry());
+    // Through the impl for `&mut T`, as `World::run(&mut obs)` sees them.
+    fn by_ref<O: Observer>(o: O) -> bool {
+        o.wants_telemetry()
+    }
+    assert!(!by_ref(&mut NoObserver));
+    assert!(by_ref(&mut States::new(true)));
 }

@@ -18,6 +18,11 @@
 //! > software is freely granted, provided that this notice
 //! > is preserved.
 
+// The constants are fdlibm's, digit for digit as its sources print them (some
+// with more digits than an f64 holds, some equal to std's pi / 4 and pi / 2),
+// so that each can be checked against its source line.
+#![allow(clippy::excessive_precision, clippy::approx_constant)]
+
 /// atan(0.5), atan(1), atan(1.5), atan(inf): high parts.
 const ATANHI: [f64; 4] = [
     4.636_476_090_008_060_935_15e-1,
