@@ -239,7 +239,11 @@ impl Separation {
                 let prev = slot.0;
                 let hint = (prev.max(near_miss) + HINT_MARGIN_M).min(r);
                 best = nearest_in(grid, i, x, y, hint, near_miss);
-                if hint < r && !(best.0 < hint * (1.0 - 1e-9)) {
+                // "Not well inside" rather than ">=", so that a NaN distance
+                // (a diverged state) takes the full search too.
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let not_well_inside = !(best.0 < hint * (1.0 - 1e-9));
+                if hint < r && not_well_inside {
                     best = nearest_in(grid, i, x, y, r, near_miss);
                 }
             }

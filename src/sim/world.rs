@@ -59,6 +59,9 @@ pub enum Pilot {
 }
 
 /// How a follower turns what it senses into a command.
+// One per follower, read every step: the larger variant stays inline rather
+// than behind a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum FollowLaw {
     /// The thesis's range/bearing law (Eqs. 45, 49): slot in the follower's frame.
