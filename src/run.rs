@@ -228,7 +228,11 @@ fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     rayon::scope(|_| f())
 }
 
-fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) -> Summary {
+/// The summary of a run of `sc` that `world` has stepped to `stop` with
+/// `metrics` watching every step (timing left empty): what [`run`] returns,
+/// for a caller that steps the world itself (flying a vehicle from outside,
+/// stopping between steps).
+pub fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) -> Summary {
     let steps = world.steps();
     let names: Vec<String> = world.vehicles().iter().map(|v| v.name.clone()).collect();
     Summary {
