@@ -7,13 +7,13 @@
 //!
 //! | index | name | meaning |
 //! | --- | --- | --- |
-//! | 0 | `range_m` | estimated range to the target, m (0 without contact) |
+//! | 0 | `range_m` | estimated range to the target, m (0 without contact; at most 1000) |
 //! | 1 | `bearing_rad` | estimated bearing, relative to the heading, wrapped to [-pi, pi) (0 without) |
-//! | 2 | `range_rate_mps` | change of the estimated range over the last step, m/s (0 unless contact in both) |
-//! | 3 | `bearing_rate_radps` | change of the estimated bearing, rad/s (likewise) |
+//! | 2 | `range_rate_mps` | change of the estimated range over the last step, m/s (0 unless contact in both; within +-100) |
+//! | 3 | `bearing_rate_radps` | change of the estimated bearing, rad/s (likewise, within +-100) |
 //! | 4 | `contact` | 1 with an estimate of the target this step, else 0 |
 //! | 5 | `time_since_contact_s` | time without one, s (up to `lost_after_s`) |
-//! | 6 | `yaw_rate_radps` | the follower's own yaw rate (its gyro) |
+//! | 6 | `yaw_rate_radps` | the follower's own yaw rate (its gyro; within +-10) |
 //! | 7 | `speed_mps` | its speed command now |
 //! | 8 | `rudder_rad` | its rudder command now |
 //!
@@ -80,6 +80,44 @@ struct Config {
     end_together: bool,
     /// Reset an ended world at its next step (gymnasium's next-step autoreset).
     autoreset: bool,
+}
+
+/// Largest range observed, m.
+const RANGE_MAX_M: f32 = 1000.0;
+/// Largest range rate and bearing rate observed (a rate is clipped to it).
+const RATE_MAX: f32 = 100.0;
+/// Largest yaw rate observed, rad/s.
+const YAW_RATE_MAX: f32 = 10.0;
+
+impl Config {
+    /// The bounds of an observation (a value beyond is clipped to them).
+    fn bounds(&self) -> ([f32; OBS], [f32; OBS]) {
+        let pi = std::f64::consts::PI as f32;
+        (
+            [
+                0.0,
+                -pi,
+                -RATE_MAX,
+                -RATE_MAX,
+                0.0,
+                0.0,
+                -YAW_RATE_MAX,
+                self.speed_min_mps as f32,
+                -self.rudder_limit_rad as f32,
+            ],
+            [
+                RANGE_MAX_M,
+                pi,
+                RATE_MAX,
+                RATE_MAX,
+                1.0,
+                self.lost_after_s as f32,
+                YAW_RATE_MAX,
+                self.speed_max_mps as f32,
+                self.rudder_limit_rad as f32,
+            ],
+        )
+    }
 }
 
 /// One agent's follower in one world.
@@ -242,8 +280,9 @@ impl Episode {
                 a.command.speed_mps,
                 a.command.rudder_rad,
             ];
-            for (o, v) in o.iter_mut().zip(values) {
-                *o = v as f32;
+            let (low, high) = config.bounds();
+            for (((o, v), lo), hi) in o.iter_mut().zip(values).zip(low).zip(high) {
+                *o = (v as f32).clamp(lo, hi);
             }
         }
     }
@@ -619,32 +658,11 @@ impl PyEnvCore {
         &self,
         py: Python<'py>,
     ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
-        let c = &self.config;
-        let inf = f32::INFINITY;
-        let pi = std::f64::consts::PI as f32;
-        let low = vec![
-            0.0,
-            -pi,
-            -inf,
-            -inf,
-            0.0,
-            0.0,
-            -inf,
-            c.speed_min_mps as f32,
-            -c.rudder_limit_rad as f32,
-        ];
-        let high = vec![
-            inf,
-            pi,
-            inf,
-            inf,
-            1.0,
-            c.lost_after_s as f32,
-            inf,
-            c.speed_max_mps as f32,
-            c.rudder_limit_rad as f32,
-        ];
-        (PyArray1::from_vec(py, low), PyArray1::from_vec(py, high))
+        let (low, high) = self.config.bounds();
+        (
+            PyArray1::from_slice(py, &low),
+            PyArray1::from_slice(py, &high),
+        )
     }
 
     /// The bounds of one agent's action: `(low, high)` of (speed_mps,

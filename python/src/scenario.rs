@@ -276,6 +276,56 @@ impl PyScenario {
         Ok(slf)
     }
 
+    /// Removes a key or a whole table by its dotted path (from the text and
+    /// from any `.set()` of it or inside it), e.g.
+    /// `unset("vehicles.follower.tracker")`, and returns the scenario. The
+    /// text is edited, so error messages then name the source as edited.
+    fn unset<'py>(mut slf: PyRefMut<'py, Self>, key: &str) -> PyResult<PyRefMut<'py, Self>> {
+        let next = guard(|| {
+            let key = key.trim();
+            let mut doc: toml_edit::DocumentMut =
+                slf.text.parse().map_err(|e: toml_edit::TomlError| {
+                    errors::bad_input(&format!("{}: {}", slf.source, e.message()))
+                })?;
+            let parts: Vec<&str> = key.split('.').map(str::trim).collect();
+            let (last, parents) = parts.split_last().expect("split gives one part");
+            let mut table: Option<&mut dyn toml_edit::TableLike> = Some(doc.as_table_mut());
+            for p in parents {
+                table = table
+                    .and_then(|t| t.get_mut(p))
+                    .and_then(toml_edit::Item::as_table_like_mut);
+            }
+            let in_text = table.is_some_and(|t| t.remove(last).is_some());
+            let inside = format!("{key}.");
+            let overrides: Vec<Override> = slf
+                .overrides
+                .iter()
+                .filter(|o| o.key != key && !o.key.starts_with(&inside))
+                .cloned()
+                .collect();
+            if !in_text && overrides.len() == slf.overrides.len() {
+                return Err(PyKeyError::new_err(format!(
+                    "{key}: {} has no such key to remove",
+                    slf.source
+                )));
+            }
+            let source = if in_text && !slf.source.ends_with(" (edited)") {
+                format!("{} (edited)", slf.source)
+            } else {
+                slf.source.clone()
+            };
+            let text = if in_text {
+                doc.to_string()
+            } else {
+                slf.text.clone()
+            };
+            PyScenario::load(text, source, slf.default_name.clone(), overrides)
+                .map_err(|e| errors::scenario_error(&e, None))
+        })?;
+        *slf = next;
+        Ok(slf)
+    }
+
     /// The value at a dotted key of the scenario as it runs (after the
     /// overrides, formations expanded), e.g. `get("current.north")`.
     fn get<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {

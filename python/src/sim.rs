@@ -313,10 +313,10 @@ impl PySim {
     /// long `step(n)` releases the GIL and stops at Ctrl-C.
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<Option<&'static str>> {
+        self.usable()?;
         if let Some(reason) = self.stop {
             return Ok(Some(stop_name(reason)));
         }
-        self.usable()?;
         let (world, trace, metrics) = (
             &mut self.world,
             self.trace
@@ -414,8 +414,8 @@ impl PySim {
     /// Every vehicle's state now: a NumPy structured array, one record per
     /// vehicle in arena order, fields `x_m` (north), `y_m` (east), `psi_rad`
     /// (heading clockwise from north, not wrapped), `v_mps` (sway), `r_radps`
-    /// (yaw rate). `numpy.lib.recfunctions.structured_to_unstructured` makes
-    /// it an (n, 5) float array.
+    /// (yaw rate). `numpy.lib.recfunctions.structured_to_unstructured(s)`
+    /// makes it an (n, 5) float array.
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let mut v = Vec::with_capacity(self.names.len() * 5);
         for s in self.world.states() {

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyTuple, PyType};
 use rayon::prelude::*;
 use shoal::sweep::{
-    Cell, Dropped, MAX_RUNS, Options, Plan, Point, Row, SEED_KEY, Spec, SpecProblem, Status, Sweep,
+    Cell, Dropped, MAX_RUNS, Options, Plan, Point, Row, SEED_KEY, SpecProblem, Status, Sweep,
     Table, Vary, VaryError, summary_columns,
 };
 
@@ -83,6 +83,8 @@ fn varies(vary: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Vary>> {
             out.push(Vary::parse(&format!("{key}={text}")).map_err(spec_err)?);
             continue;
         }
+        // A list, as `--vary KEY=a,b,c` would give it (the same reading:
+        // `[0, 0.5]` is two reals, as `0,0.5` is).
         let value = values::to_toml(&v)?;
         let list = match value {
             toml::Value::Array(a) => a,
@@ -99,13 +101,7 @@ fn varies(vary: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Vary>> {
             .map(values::toml_text)
             .collect::<Vec<_>>()
             .join(",");
-        // The key is checked as `--vary` checks it.
-        Vary::parse(&format!("{key}=0")).map_err(spec_err)?;
-        out.push(Vary {
-            key: key.trim().to_string(),
-            spec: Spec::List(list),
-            text,
-        });
+        out.push(Vary::parse(&format!("{key}={text}")).map_err(spec_err)?);
     }
     Ok(out)
 }
