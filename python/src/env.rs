@@ -120,6 +120,13 @@ impl Config {
     }
 }
 
+/// The length of (dx, dy), as the core measures ranges (`f64::hypot` is
+/// several times slower and guards against overflows no pose has).
+#[inline]
+fn distance(dx: f64, dy: f64) -> f64 {
+    (dx * dx + dy * dy).sqrt()
+}
+
 /// One agent's follower in one world.
 #[derive(Debug, Clone, Copy)]
 struct Agent {
@@ -129,6 +136,8 @@ struct Agent {
     command: Command,
     since_contact_s: f64,
     last: Option<(f64, f64)>,
+    /// The target's pose at the start of the step (for its velocity).
+    target_before: Pose,
 }
 
 /// One world and its episode.
@@ -223,6 +232,7 @@ impl Episode {
                     },
                     since_contact_s: 0.0,
                     last: None,
+                    target_before: Pose::default(),
                 }
             })
             .collect::<Vec<_>>();
@@ -308,11 +318,9 @@ impl Episode {
             };
             self.world.set_command(a.id, a.command);
         }
-        let before: Vec<Pose> = self
-            .agents
-            .iter()
-            .map(|a| self.world.poses()[a.target])
-            .collect();
+        for a in &mut self.agents {
+            a.target_before = self.world.poses()[a.target];
+        }
         let dt = self.world.dt_s();
         let result = self.world.step(&mut NoObserver);
         self.steps += 1;
@@ -337,15 +345,15 @@ impl Episode {
         for (k, a) in self.agents.iter().enumerate() {
             let own = &poses[a.id];
             let target = &poses[a.target];
-            let b = &before[k];
+            let b = &a.target_before;
             let velocity = ((target.x_m - b.x_m) / dt, (target.y_m - b.y_m) / dt);
             let (sx, sy) = a.slot.of(own, target, velocity);
-            let slot_error = (sx - own.x_m).hypot(sy - own.y_m);
+            let slot_error = distance(sx - own.x_m, sy - own.y_m);
             let closest = poses
                 .iter()
                 .enumerate()
                 .filter(|&(j, _)| j != a.id)
-                .map(|(_, p)| (p.x_m - own.x_m).hypot(p.y_m - own.y_m))
+                .map(|(_, p)| distance(p.x_m - own.x_m, p.y_m - own.y_m))
                 .fold(f64::INFINITY, f64::min);
             let collided = closest < collision_m;
             let lost = a.since_contact_s > config.lost_after_s;
