@@ -27,7 +27,7 @@ def main(argv=None) -> dict:
     total, steps = 0.0, 0
     while True:
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
-        total += reward
+        total += float(reward)
         steps += 1
         if terminated or truncated:
             break

@@ -4,8 +4,8 @@ forward-looking sonar, simulated in Rust and driven from Python.
     >>> import shoal
     >>> sc = shoal.Scenario.preset("thesis").set("current.north", 0.2)
     >>> run = shoal.run(sc)                      # as `shoal run thesis --set current.north=0.2`
-    >>> run.summary["steps"]
-    8690
+    >>> run.summary["stop_reason"]
+    'mission-complete'
     >>> trace = run.trace.to_polars()            # Arrow memory, no copy
 
 - ``Scenario``: presets, files, TOML text; ``.set(key, value)`` as ``--set``.

@@ -183,6 +183,7 @@ struct Out<'a> {
     terminated: &'a mut [bool],
     truncated: &'a mut [bool],
     slot_error: &'a mut [f64],
+    t_s: &'a mut f64,
 }
 
 impl Episode {
@@ -333,6 +334,7 @@ impl Episode {
                 out.slot_error.fill(f64::NAN);
                 out.terminated.fill(true);
                 out.truncated.fill(false);
+                *out.t_s = self.world.time_s();
                 self.ended = true;
                 return;
             }
@@ -382,6 +384,7 @@ impl Episode {
             out.truncated[k] = truncated && !out.terminated[k];
         }
         self.ended = truncated || out.terminated.iter().any(|&t| t);
+        *out.t_s = self.world.time_s();
     }
 }
 
@@ -576,56 +579,44 @@ impl PyEnvCore {
             let (config, collision_m) = (self.config, self.collision_m);
             let (base, names) = (&self.base, &self.agent_names);
             let episodes = &mut self.episodes;
+            let outs: Vec<Out<'_>> = obs
+                .chunks_mut(k * OBS)
+                .zip(reward.chunks_mut(k))
+                .zip(terminated.chunks_mut(k))
+                .zip(truncated.chunks_mut(k))
+                .zip(slot_error.chunks_mut(k))
+                .zip(t_s.iter_mut())
+                .map(
+                    |(((((obs, reward), terminated), truncated), slot_error), t_s)| Out {
+                        obs,
+                        reward,
+                        terminated,
+                        truncated,
+                        slot_error,
+                        t_s,
+                    },
+                )
+                .collect();
             let failed: Option<scenario::Invalid> = py.detach(|| {
-                let one = |(((((((e, a), o), r), te), tr), se), t): (
-                    (
-                        (
-                            (
-                                (((&mut Episode, &[f64]), &mut [f32]), &mut [f64]),
-                                &mut [bool],
-                            ),
-                            &mut [bool],
-                        ),
-                        &mut [f64],
-                    ),
-                    &mut f64,
-                )|
-                 -> Option<scenario::Invalid> {
+                let one = |((e, a), out): ((&mut Episode, &[f64]), Out<'_>)| {
                     if e.ended && config.autoreset {
                         let seed = e.rng.next_u64();
                         match Episode::start(base, names, &config, seed) {
                             Ok(new) => *e = new,
                             Err(inv) => return Some(inv),
                         }
-                        e.write_obs(&config, o);
-                        *t = e.world.time_s();
+                        e.write_obs(&config, out.obs);
+                        *out.t_s = e.world.time_s();
                         return None;
                     }
-                    e.step(
-                        &config,
-                        collision_m,
-                        a,
-                        Out {
-                            obs: o,
-                            reward: r,
-                            terminated: te,
-                            truncated: tr,
-                            slot_error: se,
-                        },
-                    );
-                    *t = e.world.time_s();
+                    e.step(&config, collision_m, a, out);
                     None
                 };
                 if w >= PARALLEL_FROM {
                     episodes
                         .par_iter_mut()
                         .zip(acts.par_chunks(2 * k))
-                        .zip(obs.par_chunks_mut(k * OBS))
-                        .zip(reward.par_chunks_mut(k))
-                        .zip(terminated.par_chunks_mut(k))
-                        .zip(truncated.par_chunks_mut(k))
-                        .zip(slot_error.par_chunks_mut(k))
-                        .zip(t_s.par_iter_mut())
+                        .zip(outs)
                         .with_min_len((w / (4 * rayon::current_num_threads())).max(4))
                         .map(one)
                         .find_any(Option::is_some)
@@ -634,12 +625,7 @@ impl PyEnvCore {
                     episodes
                         .iter_mut()
                         .zip(acts.chunks(2 * k))
-                        .zip(obs.chunks_mut(k * OBS))
-                        .zip(reward.chunks_mut(k))
-                        .zip(terminated.chunks_mut(k))
-                        .zip(truncated.chunks_mut(k))
-                        .zip(slot_error.chunks_mut(k))
-                        .zip(t_s.iter_mut())
+                        .zip(outs)
                         .map(one)
                         .find(Option::is_some)
                         .flatten()

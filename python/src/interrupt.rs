@@ -98,3 +98,33 @@ fn on_pool_thread<R: Send>(work: impl FnOnce(&dyn Fn() -> bool) -> R + Send) -> 
     });
     (result, seen)
 }
+
+/// Runs `work`, which cannot poll (a sweep's plan being checked), on a
+/// thread of its own with the GIL released, while this thread reads
+/// Ctrl-C; at Ctrl-C this returns the `KeyboardInterrupt` at once and
+/// leaves the thread to finish and drop its result.
+pub fn abandonable<R: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce() -> R + Send + 'static,
+) -> PyResult<R> {
+    let (tx, rx) = mpsc::channel();
+    std::thread::Builder::new()
+        .name("shoal-plan".into())
+        .spawn(move || {
+            let _ = tx.send(catch_unwind(AssertUnwindSafe(work)));
+        })
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("cannot start a thread: {e}")))?;
+    py.detach(move || {
+        loop {
+            match rx.recv_timeout(EVERY) {
+                Ok(r) => return r.map_err(|p| errors::internal(&errors::panic_text(p.as_ref()))),
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    Python::attach(|py| py.check_signals())?;
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(errors::internal("the worker thread ended without a result"));
+                }
+            }
+        }
+    })
+}

@@ -17,6 +17,7 @@ use shoal::sweep::{
 
 use crate::arrow::PyTable;
 use crate::errors::{self, guard};
+use crate::interrupt;
 use crate::run::PyRun;
 use crate::scenario::PyScenario;
 use crate::values;
@@ -187,18 +188,18 @@ impl PyPlan {
                 traces: None,
                 max_runs: if allow_large { usize::MAX } else { MAX_RUNS },
             };
-            let sw = py
-                .detach(|| {
-                    Sweep::new(
-                        &base.text,
-                        &base.source,
-                        &base.default_name,
-                        &base.overrides,
-                        varies,
-                        opts,
-                    )
-                })
-                .map_err(|e| errors::sweep_error(&e))?;
+            // Checking every value of a large plan takes a while: Ctrl-C
+            // stops the wait.
+            let (text, source, name, sets) = (
+                base.text.clone(),
+                base.source.clone(),
+                base.default_name.clone(),
+                base.overrides.clone(),
+            );
+            let sw = interrupt::abandonable(py, move || {
+                Sweep::new(&text, &source, &name, &sets, varies, opts).map_err(Box::new)
+            })?
+            .map_err(|e| errors::sweep_error(&e))?;
             for d in &sw.dropped {
                 warn(py, &dropped_note(d))?;
             }

@@ -187,3 +187,36 @@ def test_run_takes_a_preset_name_or_a_path(tmp_path):
     assert shoal.run(str(path), trace=False).summary["steps"] == 480
     assert shoal.run(path, trace=False).summary["steps"] == 480
     assert shoal.run("thesis", trace=False).summary["steps"] == 8690
+
+
+# The digests of tests/preset_golden.rs: trace.csv and detections.csv as the
+# code before the core's reshaping wrote them.
+GOLDEN = [
+    ("thesis", {}, "8de4796d3a3127dd98864a3f01d135a8cedfb0a7633700ab888f9956c0937e37", None),
+    ("thesis-sonar", {}, "18594605fa124be6933566bafc63773a0610e332c9fc783243e523f15aea6596",
+     "0a50c7f31849f8e62db8fe5fc751c187e16f3de4a7483587fb0a8d6a4d96d6c7"),
+    ("wedge-5", {}, "5ef4f592e2643f52a5517dbaf906a1011abec1a0161004d891c8245761c4e3c0",
+     "5e66e5fcb7b552bd5f98a0eeb244e900f44eba852f6db384dbb9f771506c0624"),
+    ("fleet-1000", {"simulation.duration_s": 10, "output.record_every": 8},
+     "64cfd321a2022ceda10f2bc3a1d83178785d633e21fd28be46d6eff1df806637",
+     "d10126a4f57f35f3d5cb4e64f1d8cbfd0b2e55c308b0f9c4cd6782fde61a5bee"),
+]
+
+
+@pytest.mark.parametrize("preset,sets,trace,detections", GOLDEN, ids=[g[0] for g in GOLDEN])
+def test_presets_keep_their_golden_traces_from_python(preset, sets, trace, detections, tmp_path):
+    import hashlib
+
+    sc = shoal.Scenario.preset(preset)
+    for k, v in sets.items():
+        sc.set(k, v)
+    out = shoal.run(sc).save(tmp_path / preset, plots=False)
+    digest = lambda name: hashlib.sha256((out / name).read_bytes()).hexdigest()
+    assert digest("trace.csv") == trace
+    if detections:
+        assert digest("detections.csv") == detections
+    # Stepped from Python, the same.
+    sim = shoal.Sim(sc)
+    sim.step(10**9)
+    out = sim.finish().save(tmp_path / f"{preset}-sim", plots=False)
+    assert digest("trace.csv") == trace

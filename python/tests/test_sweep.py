@@ -128,3 +128,26 @@ def test_bad_specs_raise_the_command_lines_message(cli, tmp_path):
 def test_seeds_that_change_nothing_are_warned_about():
     with pytest.warns(UserWarning, match="seeds of each point are identical runs"):
         shoal.Plan("thesis", {}, seeds=2)
+
+
+def test_the_progress_bar_draws_without_tqdm(capsys, monkeypatch):
+    import builtins
+
+    from shoal import _progress
+
+    real = builtins.__import__
+
+    def no_tqdm(name, *a, **k):
+        if name.startswith("tqdm"):
+            raise ImportError(name)
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_tqdm)
+    bar = _progress.Bar(10)
+    bar(4, 10)
+    bar(10, 10)
+    bar.close()
+    err = capsys.readouterr().err
+    assert "\rsweep [" in err and "10/10 runs" in err and err.endswith("\n")
+    shoal.sweep("thesis", vary={"current.north": [0, 0.1]}, progress=True)
+    assert "2/2 runs" in capsys.readouterr().err

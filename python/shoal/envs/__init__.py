@@ -142,7 +142,7 @@ try:
     from gymnasium.vector import AutoresetMode, VectorEnv
     from gymnasium.vector.utils import batch_space
 except ImportError:  # pragma: no cover - gymnasium is optional
-    gym = None
+    gym = None  # type: ignore[assignment]
 
 
 if gym is not None:
@@ -289,7 +289,7 @@ else:  # pragma: no cover
 try:
     from pettingzoo import ParallelEnv
 except ImportError:  # pragma: no cover - pettingzoo is optional
-    ParallelEnv = None
+    ParallelEnv = None  # type: ignore[assignment,misc]
 
 
 if ParallelEnv is not None and gym is not None:
