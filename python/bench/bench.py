@@ -52,6 +52,16 @@ def bench_run(repeats: int) -> dict:
             subprocess.run([str(exe), "run", "thesis", "--out", str(out), "--no-plots"], check=True,
                            capture_output=True)
             cli.append(json.loads((out / "summary.json").read_text())["timing"]["wall_time_s"])
+    # Cold against cold: the first shoal.run in a fresh Python process.
+    first = []
+    code = (
+        "import time, shoal\n"
+        "sc = shoal.Scenario.preset('thesis')\n"
+        "t = time.perf_counter(); shoal.run(sc); print(time.perf_counter() - t)\n"
+    )
+    for _ in range(repeats):
+        out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+        first.append(float(out.stdout))
     sc = shoal.Scenario.preset("thesis")
     shoal.run(sc)  # warm
     py_call, py_inside = [], []
@@ -62,10 +72,13 @@ def bench_run(repeats: int) -> dict:
         py_inside.append(r.summary["timing"]["wall_time_s"])
     return {
         "cli_simulated_s": {"best": min(cli), "median": statistics.median(cli)},
+        "py_first_call_s": {"best": min(first), "median": statistics.median(first)},
         "py_run_call_s": {"best": min(py_call), "median": statistics.median(py_call)},
         "py_run_inside_s": {"best": min(py_inside), "median": statistics.median(py_inside)},
         "ratio_best": min(py_call) / min(cli),
         "ratio_median": statistics.median(py_call) / statistics.median(cli),
+        "ratio_first_best": min(first) / min(cli),
+        "ratio_first_median": statistics.median(first) / statistics.median(cli),
     }
 
 
@@ -102,12 +115,16 @@ def bench_step(calls: int, repeats: int) -> dict:
             sim.set_command("follower", speed_mps=1.5, rudder_rad=0.0 if not m.fixes else -0.1 * m.fixes[0].bearing_rad + s["r_radps"][1])
             sim.step()
         flown.append((time.perf_counter() - t) / n)
-    overhead = [a - b for a, b in zip(per_call, inside)]
     return {
         "calls": calls,
         "step_call_s": {"best": min(per_call), "median": statistics.median(per_call)},
         "step_in_rust_s": {"best": min(inside), "median": statistics.median(inside)},
-        "overhead_s": {"best": min(overhead), "median": statistics.median(overhead)},
+        # The cost of calling from Python: a call's time less the same step's
+        # inside one Rust loop (best against best, median against median).
+        "overhead_s": {
+            "best": min(per_call) - min(inside),
+            "median": statistics.median(per_call) - statistics.median(inside),
+        },
         "fly_loop_s": {"best": min(flown), "median": statistics.median(flown)},
     }
 
@@ -139,7 +156,7 @@ def main() -> None:
     a = ap.parse_args()
     repeats = 2 if a.quick else 7
     res = {
-        "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
+        "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0], "load_average": os.getloadavg()},
         "run": bench_run(repeats),
         "step": bench_step(20_000 if a.quick else 100_000, repeats),
         "vector": [bench_vector(n, 50 if a.quick else 400, repeats) for n in (256, 1024, 4096)],
@@ -147,7 +164,10 @@ def main() -> None:
     r, s = res["run"], res["step"]
     print(f"shoal.run(thesis): {r['py_run_call_s']['best'] * 1e3:.2f} ms best, {r['py_run_call_s']['median'] * 1e3:.2f} ms median;"
           f" command line {r['cli_simulated_s']['best'] * 1e3:.2f} ms best, {r['cli_simulated_s']['median'] * 1e3:.2f} ms median;"
-          f" ratio {r['ratio_best']:.3f} (best), {r['ratio_median']:.3f} (median)")
+          f" ratio {r['ratio_best']:.3f} (best), {r['ratio_median']:.3f} (median);"
+          f" first call in a fresh process {r['py_first_call_s']['best'] * 1e3:.2f} ms best,"
+          f" {r['py_first_call_s']['median'] * 1e3:.2f} ms median (ratio {r['ratio_first_best']:.3f},"
+          f" {r['ratio_first_median']:.3f})")
     print(f"Sim.step(): {s['step_call_s']['best'] * 1e6:.3f} us a call best ({s['step_call_s']['median'] * 1e6:.3f} median) over"
           f" {s['calls']} calls; the same steps in Rust {s['step_in_rust_s']['best'] * 1e6:.3f} us; overhead"
           f" {s['overhead_s']['best'] * 1e6:.3f} us best, {s['overhead_s']['median'] * 1e6:.3f} us median;"
@@ -155,6 +175,7 @@ def main() -> None:
     for v in res["vector"]:
         print(f"FollowVectorEnv({v['num_envs']}): {v['env_steps_per_s']['best'] / 1e6:.2f} M env-steps/s best,"
               f" {v['env_steps_per_s']['median'] / 1e6:.2f} M median ({v['threads']} cores)")
+    print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     if a.json:
         a.json.write_text(json.dumps(res, indent=2))
 
