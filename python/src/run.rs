@@ -198,7 +198,7 @@ impl PyRun {
     /// The summary, as `summary.json` holds it (a new dict each time).
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        crate::values::from_json(py, &self.output.summary)
+        guard(|| crate::values::from_json(py, &self.output.summary))
     }
 
     /// The trace: one row per vehicle per recorded step, the columns of

@@ -417,11 +417,13 @@ impl PySim {
     /// (yaw rate). `numpy.lib.recfunctions.structured_to_unstructured(s)`
     /// makes it an (n, 5) float array.
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let mut v = Vec::with_capacity(self.names.len() * 5);
-        for s in self.world.states() {
-            v.extend_from_slice(&[s.x_m, s.y_m, s.psi_rad, s.v_mps, s.r_radps]);
-        }
-        records(py, &STATE_DTYPE, &STATE_FIELDS, v)
+        guard(|| {
+            let mut v = Vec::with_capacity(self.names.len() * 5);
+            for s in self.world.states() {
+                v.extend_from_slice(&[s.x_m, s.y_m, s.psi_rad, s.v_mps, s.r_radps]);
+            }
+            records(py, &STATE_DTYPE, &STATE_FIELDS, v)
+        })
     }
 
     /// What each vehicle computed in the last step, from its state at that
@@ -431,22 +433,24 @@ impl PySim {
     /// detection used), `range_est_m`, `bearing_est_rad` (a tracker's
     /// estimate), `slot_x_m`, `slot_y_m` (the slot, true); NaN where none.
     fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let mut v = Vec::with_capacity(self.names.len() * TELEMETRY_FIELDS.len());
-        for t in self.world.telemetry() {
-            v.extend_from_slice(&[
-                t.rudder_rad,
-                t.speed_mps,
-                t.range_m,
-                t.bearing_rad,
-                t.range_meas_m,
-                t.bearing_meas_rad,
-                t.range_est_m,
-                t.bearing_est_rad,
-                t.slot_x_m,
-                t.slot_y_m,
-            ]);
-        }
-        records(py, &TELEMETRY_DTYPE, &TELEMETRY_FIELDS, v)
+        guard(|| {
+            let mut v = Vec::with_capacity(self.names.len() * TELEMETRY_FIELDS.len());
+            for t in self.world.telemetry() {
+                v.extend_from_slice(&[
+                    t.rudder_rad,
+                    t.speed_mps,
+                    t.range_m,
+                    t.bearing_rad,
+                    t.range_meas_m,
+                    t.bearing_meas_rad,
+                    t.range_est_m,
+                    t.bearing_est_rad,
+                    t.slot_x_m,
+                    t.slot_y_m,
+                ]);
+            }
+            records(py, &TELEMETRY_DTYPE, &TELEMETRY_FIELDS, v)
+        })
     }
 
     /// What `vehicle`'s sensor delivers in the current step (running the

@@ -258,9 +258,11 @@ impl PyPlan {
 
     /// The table of finished runs (rows in any order, each run once), with
     /// the columns of `runs.csv`.
-    fn table(&self, rows: Vec<PyRow>) -> PyTable {
-        let rows: Vec<Row> = rows.into_iter().map(|r| r.row).collect();
-        PyTable::of_sweep(Table::new(&self.sweep.plan.keys, rows))
+    fn table(&self, rows: Vec<PyRow>) -> PyResult<PyTable> {
+        guard(|| {
+            let rows: Vec<Row> = rows.into_iter().map(|r| r.row).collect();
+            Ok(PyTable::of_sweep(Table::new(&self.sweep.plan.keys, rows)))
+        })
     }
 
     /// Runs every point on `jobs` Rust threads (default: all cores) with the
@@ -562,33 +564,7 @@ impl PyPoint {
     /// Pickling (to send a point to another process): its place in the
     /// plan and its scenario.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
-        let py = slf.py();
-        let me = slf.get();
-        let sc = me.scenario_of()?.clone();
-        let sc = Py::new(py, sc)?;
-        let mut values = toml::Table::new();
-        values.insert(
-            "values".into(),
-            toml::Value::Array(
-                me.point
-                    .values
-                    .iter()
-                    .map(|(k, v)| {
-                        toml::Value::Array(vec![toml::Value::String(k.clone()), v.clone()])
-                    })
-                    .collect(),
-            ),
-        );
-        let args = (
-            me.point.index,
-            me.point.id.clone(),
-            toml::to_string(&values).expect("values serialise"),
-            me.point.seed,
-            sc,
-        )
-            .into_pyobject(py)?;
-        let restore = slf.get_type().getattr("_restore")?;
-        PyTuple::new(py, [restore, args.into_any()])
+        guard(|| reduce_point(slf))
     }
 
     #[classmethod]
@@ -628,6 +604,35 @@ impl PyPoint {
             scenario: cell,
         })
     }
+}
+
+/// A point as its restore function and arguments (for pickling).
+fn reduce_point<'py>(slf: &Bound<'py, PyPoint>) -> PyResult<Bound<'py, PyTuple>> {
+    let py = slf.py();
+    let me = slf.get();
+    let sc = me.scenario_of()?.clone();
+    let sc = Py::new(py, sc)?;
+    let mut values = toml::Table::new();
+    values.insert(
+        "values".into(),
+        toml::Value::Array(
+            me.point
+                .values
+                .iter()
+                .map(|(k, v)| toml::Value::Array(vec![toml::Value::String(k.clone()), v.clone()]))
+                .collect(),
+        ),
+    );
+    let args = (
+        me.point.index,
+        me.point.id.clone(),
+        toml::to_string(&values).expect("values serialise"),
+        me.point.seed,
+        sc,
+    )
+        .into_pyobject(py)?;
+    let restore = slf.get_type().getattr("_restore")?;
+    PyTuple::new(py, [restore, args.into_any()])
 }
 
 fn cell_to_py<'py>(py: Python<'py>, c: &Cell) -> PyResult<Bound<'py, PyAny>> {
