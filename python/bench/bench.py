@@ -151,15 +151,18 @@ def bench_vector(num_envs: int, calls: int, repeats: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke test)")
+    ap.add_argument("--quick", action="store_true", help="fewer repeats")
+    ap.add_argument("--smoke", action="store_true", help="a few calls of each, to check that it runs (figures meaningless)")
     ap.add_argument("--json", type=Path, help="also write the figures here")
     a = ap.parse_args()
-    repeats = 2 if a.quick else 7
+    repeats = 1 if a.smoke else 2 if a.quick else 7
+    calls = 2_000 if a.smoke else 20_000 if a.quick else 100_000
+    vector_calls = 3 if a.smoke else 50 if a.quick else 400
     res = {
         "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0], "load_average": os.getloadavg()},
         "run": bench_run(repeats),
-        "step": bench_step(20_000 if a.quick else 100_000, repeats),
-        "vector": [bench_vector(n, 50 if a.quick else 400, repeats) for n in (256, 1024, 4096)],
+        "step": bench_step(calls, repeats),
+        "vector": [bench_vector(n, vector_calls, repeats) for n in (256, 1024, 4096)],
     }
     r, s = res["run"], res["step"]
     print(f"shoal.run(thesis): {r['py_run_call_s']['best'] * 1e3:.2f} ms best, {r['py_run_call_s']['median'] * 1e3:.2f} ms median;"

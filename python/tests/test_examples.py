@@ -67,3 +67,14 @@ def test_the_cluster_sweep_gives_shoal_sweeps_table(cli, tmp_path):
         a, b = got.column(name).to_pylist(), want.column(name).to_pylist()
         norm = lambda v: None if v in (None, "") else v
         assert [norm(x) for x in a] == [norm(y) for y in b], name
+
+
+def test_the_benchmark_runs(tmp_path):
+    import json
+
+    p = subprocess.run([sys.executable, str(ROOT / "python" / "bench" / "bench.py"), "--smoke", "--json",
+                        str(tmp_path / "b.json")], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    figures = json.loads((tmp_path / "b.json").read_text())
+    assert figures["step"]["calls"] == 2000 and len(figures["vector"]) == 3
+    assert "env-steps/s" in p.stdout
