@@ -69,15 +69,17 @@ class SweepError(ShoalError, ValueError):
 
 
 class Diverged(ShoalError, ArithmeticError):
-    """The simulation blew up: a state became NaN or infinite.
+    """The simulation blew up: a state became NaN or infinite, or left its
+    model's envelope.
 
     ``t_s`` is the time at the end of the step that blew up, ``vehicle`` the
-    vehicle, ``state`` its state (component name to value); ``detail`` the
-    message without its source.
+    vehicle, ``breach`` what is wrong with its state, ``state`` the state
+    (component name to value); ``detail`` the message without its source.
     """
 
     t_s: float = float("nan")
     vehicle: str = ""
+    breach: str = ""
     state: Dict[str, float] = {}
     detail: Optional[str] = None
 

@@ -148,12 +148,15 @@ pub fn preset_names() -> String {
 }
 
 /// `shoal.Diverged`: `SOURCE: simulation diverged at t = ... s: vehicle ...`,
-/// with the time, the vehicle and its state as attributes.
+/// with the time, the vehicle, what is wrong with its state and the state as
+/// attributes.
 pub fn diverged(source: &str, e: &SimError) -> PyErr {
     let SimError::Diverged {
         t_s,
         vehicle,
+        breach,
         state,
+        ..
     } = e;
     Python::attach(|py| {
         let st = PyDict::new(py);
@@ -166,6 +169,7 @@ pub fn diverged(source: &str, e: &SimError) -> PyErr {
             &[
                 ("t_s", obj(py, *t_s)),
                 ("vehicle", obj(py, vehicle.as_str())),
+                ("breach", obj(py, breach.to_string())),
                 ("state", st.into_any().unbind()),
                 ("detail", obj(py, e.to_string())),
             ],

@@ -4,6 +4,7 @@ compare what Python gives with what `shoal` writes)."""
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 from pathlib import Path
 from typing import List
@@ -20,15 +21,19 @@ def root() -> Path:
 
 @pytest.fixture(scope="session")
 def cli() -> Path:
-    """The `shoal` binary of this checkout (built if missing)."""
+    """The `shoal` binary of this checkout, brought up to date with cargo
+    (a test compares what Python gives with what the command line gives)."""
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     exe = target / "release" / "shoal"
-    if not exe.exists():
+    if shutil.which("cargo"):
         subprocess.run(
             ["cargo", "build", "--release", "--locked", "--bin", "shoal"],
             cwd=ROOT,
             check=True,
+            capture_output=True,
         )
+    if not exe.exists():
+        pytest.skip("the command line is not built and cargo is not there to build it")
     return exe
 
 

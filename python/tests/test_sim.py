@@ -165,9 +165,13 @@ def test_finish_before_the_end_needs_early():
 
 
 def test_a_diverging_sim_raises_and_stays_failed():
-    sim = shoal.Sim(shoal.Scenario.preset("thesis").set("vehicles.follower.follow.yaw_rate_gain", -1000.0))
+    sc = shoal.Scenario.preset("thesis").set("vehicles.follower.follow.yaw_rate_gain", -1000.0)
+    with pytest.raises(shoal.Diverged) as run_e:
+        shoal.run(sc)
+    sim = shoal.Sim(sc)
     with pytest.raises(shoal.Diverged) as e:
         sim.step(10**6)
-    assert e.value.t_s == 20.375 and e.value.vehicle == "follower"
+    assert str(e.value) == str(run_e.value)
+    assert e.value.t_s == run_e.value.t_s and e.value.vehicle == "follower"
     with pytest.raises(shoal.Diverged):
         sim.step()

@@ -71,7 +71,7 @@ impl Default for Options {
 pub enum SweepError {
     /// The base scenario does not load.
     #[error(transparent)]
-    Base(ScenarioError),
+    Base(Box<ScenarioError>),
     /// A key is both varied and overridden in the base.
     #[error("{key}: the key is both varied and overridden")]
     AlsoSet {
@@ -140,7 +140,8 @@ impl Sweep {
         varies: Vec<Vary>,
         opts: Options,
     ) -> Result<Sweep, SweepError> {
-        let loaded = scenario::load(text, source, default_name, sets).map_err(SweepError::Base)?;
+        let loaded = scenario::load(text, source, default_name, sets)
+            .map_err(|e| SweepError::Base(Box::new(e)))?;
         if let Some(s) = sets.iter().find(|s| varies.iter().any(|v| v.key == s.key)) {
             return Err(SweepError::AlsoSet { key: s.key.clone() });
         }
@@ -227,7 +228,13 @@ impl Sweep {
     /// The scenario of one point.
     pub fn scenario(&self, p: &Point) -> Result<Scenario, PointError> {
         let mut values = p.values.clone();
-        values.push((SEED_KEY.to_string(), toml::Value::Integer(p.seed as i64)));
+        // TOML integers stop at i64::MAX; a larger seed is written as its
+        // decimal string, which the scenario's seed also reads.
+        let seed = i64::try_from(p.seed).map_or_else(
+            |_| toml::Value::String(p.seed.to_string()),
+            toml::Value::Integer,
+        );
+        values.push((SEED_KEY.to_string(), seed));
         self.base.scenario(&values, &mut Vec::new())
     }
 
