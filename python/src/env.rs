@@ -212,17 +212,17 @@ impl Episode {
             v.start.heading_deg += jitter(config.start_jitter_deg);
         }
         let mut world = scenario::build(&sc)?.world;
-        let speed = base
-            .vehicles
-            .get(&names[0])
-            .and_then(|v| v.follow.as_ref())
-            .map_or(1.5, |f| f.nominal_speed_mps)
-            .clamp(config.speed_min_mps, config.speed_max_mps);
         let agents = names
             .iter()
             .map(|n| {
                 let id = world.id(n).expect("checked agents");
                 let role = world.vehicles()[id].role.expect("checked agents");
+                // The agent starts at its follow law's nominal speed, as the law does.
+                let speed = base.vehicles[n]
+                    .follow
+                    .as_ref()
+                    .map_or(1.5, |f| f.nominal_speed_mps)
+                    .clamp(config.speed_min_mps, config.speed_max_mps);
                 Agent {
                     id,
                     target: role.target,
