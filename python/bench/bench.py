@@ -11,8 +11,8 @@
 3. The vectorised environment (``FollowVectorEnv``, the thesis follower,
    random actions): env-steps per second on all cores: target 1 million.
 
-Each figure is the best of several repeats (the machine is shared: its speed
-swings from minute to minute), with the median beside it.
+Each figure is the best of several repeats (a machine with other work on it
+swings in speed from minute to minute), with the median beside it.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -38,8 +39,11 @@ ROOT = Path(__file__).resolve().parents[2]
 def cli_path() -> Path:
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     exe = target / "release" / "shoal"
+    if shutil.which("cargo"):  # brought up to date with the checkout
+        subprocess.run(["cargo", "build", "--release", "--locked", "--bin", "shoal"], cwd=ROOT, check=True,
+                       capture_output=True)
     if not exe.exists():
-        subprocess.run(["cargo", "build", "--release", "--locked", "--bin", "shoal"], cwd=ROOT, check=True)
+        sys.exit(f"the command line is not built ({exe}) and cargo is not there to build it")
     return exe
 
 
