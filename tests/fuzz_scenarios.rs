@@ -22,9 +22,7 @@
 //!     cargo test --release --locked --test fuzz_scenarios -- --nocapture
 //! ```
 //!
-//! A panic inside the simulation core that is already known (and reported to
-//! its owner) is listed in [`KNOWN_CORE_PANICS`]; such cases are counted and
-//! printed, not failed. Remove an entry once the core is fixed.
+//! Any panic fails the case.
 
 use std::panic::{self, AssertUnwindSafe};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -48,21 +46,6 @@ const RUN_CAP_VEHICLE_STEPS: u64 = 40_000;
 const FLEET_COUNT: i64 = 40;
 /// Wall time after which one case counts as a hang.
 const HANG_S: u64 = if cfg!(debug_assertions) { 120 } else { 30 };
-
-/// A panic of the simulation core that is known and reported to its owner.
-struct KnownPanic {
-    /// The source file it happens in.
-    file: &'static str,
-    /// A part of its message.
-    message: &'static str,
-    /// The input that causes it.
-    cause: &'static str,
-}
-
-/// Panics of the simulation core that are known and reported: the harness
-/// counts these cases instead of failing on them. Remove an entry when the
-/// core is fixed; the list is empty when the core has none.
-const KNOWN_CORE_PANICS: &[KnownPanic] = &[];
 
 fn cases() -> u32 {
     std::env::var("SHOAL_FUZZ_CASES")
@@ -484,7 +467,6 @@ struct Tally {
     ran: u64,
     diverged: u64,
     too_costly: u64,
-    known_core_panics: u64,
 }
 
 /// A rejection must be one line that names a key.
@@ -636,16 +618,7 @@ fn mutated_scenarios_are_refused_on_one_line_or_run() {
             Ok(r) => r,
             Err(p) => {
                 let msg = panic_message(p.as_ref());
-                let known = KNOWN_CORE_PANICS
-                    .iter()
-                    .find(|k| msg.contains(k.message) && msg.contains(k.file));
-                if let Some(k) = known {
-                    eprintln!("known core panic, {}: {msg}", k.cause);
-                    tally.lock().unwrap().known_core_panics += 1;
-                    Ok(())
-                } else {
-                    Err(TestCaseError::fail(format!("panicked: {msg}\n{input:#?}")))
-                }
+                Err(TestCaseError::fail(format!("panicked: {msg}\n{input:#?}")))
             }
         }
     });
