@@ -168,6 +168,7 @@ def main() -> None:
         "step": bench_step(calls, repeats),
         "vector": [bench_vector(n, vector_calls, repeats) for n in (256, 1024, 4096)],
     }
+    res["machine"]["load_average_end"] = os.getloadavg()
     r, s = res["run"], res["step"]
     print(f"shoal.run(thesis): {r['py_run_call_s']['best'] * 1e3:.2f} ms best, {r['py_run_call_s']['median'] * 1e3:.2f} ms median;"
           f" command line {r['cli_simulated_s']['best'] * 1e3:.2f} ms best, {r['cli_simulated_s']['median'] * 1e3:.2f} ms median;"
@@ -182,7 +183,8 @@ def main() -> None:
     for v in res["vector"]:
         print(f"FollowVectorEnv({v['num_envs']}): {v['env_steps_per_s']['best'] / 1e6:.2f} M env-steps/s best,"
               f" {v['env_steps_per_s']['median'] / 1e6:.2f} M median ({v['threads']} cores)")
-    print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(f"load average: {res['machine']['load_average'][0]:.2f} at the start, "
+          f"{res['machine']['load_average_end'][0]:.2f} at the end, on {os.cpu_count()} cores")
     if a.json:
         a.json.write_text(json.dumps(res, indent=2))
 
