@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
-use crate::metrics::{FleetSample, FollowerSummary, Metrics, SeparationSummary, WaypointLog};
+use crate::metrics::{
+    EffortSummary, FleetSample, FollowerSummary, Metrics, SeparationSummary, WaypointLog,
+};
 use crate::model::{Dynamics, VehicleState};
 use crate::scenario::{self, Invalid, Scenario};
 use crate::sensor::{Detection, Sensors};
@@ -128,6 +130,10 @@ pub struct FinalState {
     /// State after the last step.
     #[serde(flatten)]
     pub state: VehicleState,
+    /// Forward speed through the water after the last step, for a vehicle
+    /// with propulsion (its speed is a state), m/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub u_mps: Option<f64>,
 }
 
 /// Wall-clock figures, filled in by the caller that owns a clock.
@@ -162,6 +168,8 @@ pub struct Summary {
     pub waypoints: Vec<WaypointLog>,
     /// Follower statistics.
     pub followers: Vec<FollowerSummary>,
+    /// Every vehicle's control effort, in arena order.
+    pub effort: Vec<EffortSummary>,
     /// Separation safety over the whole fleet (absent with one vehicle).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separation: Option<SeparationSummary>,
@@ -241,6 +249,7 @@ fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) 
         vehicles: world.vehicles().iter().map(|v| v.name.clone()).collect(),
         waypoints: metrics.waypoints().to_vec(),
         followers: metrics.followers(),
+        effort: metrics.effort(),
         separation: metrics.separation().map(|s| s.summary(&names)),
         final_states: world
             .vehicles()
@@ -249,6 +258,7 @@ fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) 
             .map(|(v, s)| FinalState {
                 name: v.name.clone(),
                 state: *s,
+                u_mps: v.speed_mps(),
             })
             .collect(),
         timing: None,

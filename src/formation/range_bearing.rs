@@ -13,12 +13,32 @@
 //!
 //! Rudder from bearing (Eq. 49): `delta = -k_b (B - B_com) + k_r r_f`, with the
 //! bearing error wrapped once and no saturation in the appendix.
+//!
+//! Two departures make the law continuous for a vehicle whose actuators
+//! have dynamics (both off by default, as the appendix has neither):
+//!
+//! - **A boundary layer on the speed law** (`follow.speed_boundary_m` =
+//!   `phi_R`), as the heading autopilot has with `phi`: `sign(R - R_com)` is
+//!   replaced by `sat((R - R_com) / phi_R)`. With the target dead ahead the
+//!   law is then `U = Uo + sat(e / phi_R) R / |proj|`, proportional within
+//!   `phi_R` of the commanded range (gain `1 / phi_R` m/s per m) and the
+//!   appendix's bang-bang beyond it. With speed set directly the range error
+//!   then decays with the time constant `phi_R`; through a speed loop of time
+//!   constant `tau_u` the pair `tau_u e'' + e' + e / phi_R = 0` is damped
+//!   (zeta >= 0.7) for `phi_R >= 2 tau_u`.
+//! - **A low-pass filter on the bearing error** (`follow.bearing_filter_s` =
+//!   `tau_b`): `b <- b + (1 - exp(-dt / tau_b)) ssa(B_err - b)` fed to Eq. 49
+//!   in place of the raw error, so that the jumps of a sonar track's bearing at
+//!   each ping (noise and 1 degree beams, times `k_b` = 5) do not reach the
+//!   rudder at full scale. The yaw-rate term, from the follower's own gyro, is
+//!   not filtered. The filter restarts from the raw error when the contact
+//!   comes back.
 
 use serde::{Deserialize, Serialize};
 
 use super::SlotGeometry;
 use super::slot::{AvoidanceParams, SlotFrame, SlotLawParams};
-use crate::angle::{AngleWrap, deg_to_rad};
+use crate::angle::{AngleWrap, deg_to_rad, ssa};
 use crate::control::Command;
 use crate::model::{Pose, THESIS_SPEED_MPS};
 use crate::sensor::Contact;
@@ -78,6 +98,14 @@ pub struct FollowParams {
     /// Rudder saturation, degrees; absent means none (the appendix).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rudder_limit_deg: Option<f64>,
+    /// Boundary layer of the speed law, m: `sign(R - R_com)` becomes
+    /// `sat((R - R_com) / speed_boundary_m)`. Absent: the sign (the appendix).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_boundary_m: Option<f64>,
+    /// Time constant of a low-pass filter on the bearing error fed to the
+    /// rudder law, s. Absent: none (the appendix).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bearing_filter_s: Option<f64>,
     /// Target frame: the slot's angle clockwise from the target's course,
     /// degrees (180 = dead astern, 135 = starboard quarter, 90 = starboard beam).
     #[serde(default = "d_angle")]
@@ -140,6 +168,14 @@ pub struct RangeBearingFollower {
     rudder_limit_rad: f64,
     wrap: AngleWrap,
     last_speed_mps: f64,
+    /// `1 / phi_R`, 1/m (0: the sign, the appendix).
+    inv_speed_boundary: f64,
+    /// The bearing filter's time constant, s (0: none).
+    bearing_filter_s: f64,
+    /// Its gain per step, `1 - exp(-dt / tau_b)` (1: no filtering).
+    bearing_alpha: f64,
+    /// The filtered bearing error, rad (None: restart from the next one).
+    bearing_filtered: Option<f64>,
 }
 
 impl RangeBearingFollower {
@@ -158,7 +194,19 @@ impl RangeBearingFollower {
             rudder_limit_rad: p.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad),
             wrap,
             last_speed_mps: p.nominal_speed_mps.clamp(p.min_speed_mps, p.max_speed_mps),
+            inv_speed_boundary: p.speed_boundary_m.map_or(0.0, |b| 1.0 / b),
+            bearing_filter_s: p.bearing_filter_s.unwrap_or(0.0),
+            bearing_alpha: 1.0,
+            bearing_filtered: None,
         }
+    }
+
+    /// The law stepped every `dt_s` (the bearing filter's gain per step).
+    pub fn with_step(mut self, dt_s: f64) -> Self {
+        if self.bearing_filter_s > 0.0 {
+            self.bearing_alpha = 1.0 - (-dt_s / self.bearing_filter_s).exp();
+        }
+        self
     }
 
     /// Commanded range, m.
@@ -198,6 +246,7 @@ impl RangeBearingFollower {
         contact: Option<&Contact>,
     ) -> Command {
         let Some(c) = contact else {
+            self.bearing_filtered = None;
             return Command {
                 rudder_rad: self.saturate(self.yaw_rate_gain * own.r_radps),
                 speed_mps: self.last_speed_mps,
@@ -210,8 +259,13 @@ impl RangeBearingFollower {
         // (Xf - X, Yf - Y): follower minus target.
         let (fx, fy) = (-c.dx_m, -c.dy_m);
         let uo = self.nominal_speed_mps;
-        let num =
-            -sign(c.range_m - self.range_cmd_m) * c.range_m + uo * cos_psi * fx + uo * sin_psi * fy;
+        let e = c.range_m - self.range_cmd_m;
+        let switch = if self.inv_speed_boundary > 0.0 {
+            (e * self.inv_speed_boundary).clamp(-1.0, 1.0)
+        } else {
+            sign(e)
+        };
+        let num = -switch * c.range_m + uo * cos_psi * fx + uo * sin_psi * fy;
         let den = cos_psi * fx + sin_psi * fy;
         let mut u = num / den;
         // The law is singular when the target is abeam of the projection heading;
@@ -226,7 +280,14 @@ impl RangeBearingFollower {
             u = self.max_speed_mps;
         }
         self.last_speed_mps = u;
-        let b_err = self.bearing_error(c.bearing_rad);
+        let mut b_err = self.bearing_error(c.bearing_rad);
+        if self.bearing_alpha < 1.0 {
+            let b = self
+                .bearing_filtered
+                .map_or(b_err, |b| ssa(b + self.bearing_alpha * ssa(b_err - b)));
+            self.bearing_filtered = Some(b);
+            b_err = b;
+        }
         let rudder = -self.bearing_gain * b_err + self.yaw_rate_gain * own.r_radps;
         Command {
             rudder_rad: self.saturate(rudder),

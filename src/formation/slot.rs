@@ -53,6 +53,18 @@
 //! preset uses 5 s, which keeps every target in the fan; 3 s is not always
 //! enough (docs/fleets.md).
 //!
+//! Filtering the command (`command_filter_s` = `tau_c`, optional): with a
+//! sonar, `v_t` and the slot (which turns with the target's estimated course)
+//! carry the track's noise, which jumps at each ping; the heading autopilot,
+//! whose boundary layer saturates the rudder for heading errors of about two
+//! degrees, turns that into full-scale rudder. A first-order low-pass filter
+//! on the commanded velocity, `v_f <- v_f + (1 - exp(-dt / tau_c)) (v_cmd - v_f)`,
+//! before it becomes a heading and a speed, takes the noise out: with
+//! `tau_c` = 2 s it passes the slot's own dynamics (poles near -0.02 and
+//! -0.13 1/s) and a turn's (0.14 rad/s) with little lag, and attenuates the
+//! ping-rate jumps (6.8 Hz) about 85-fold. It restarts from the raw command
+//! whenever the law comes back from having no estimate or being lost.
+//!
 //! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
 //! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for
 //! each neighbour at distance d < d0, `k_rep (1/d - 1/d0) / d^2` along the line
@@ -101,6 +113,14 @@ pub struct SlotLawParams {
     /// far ahead, both vehicles moving on at their present velocities, so a
     /// target that is about to sweep across the bow is turned toward in time.
     pub keep_in_view_ahead_s: f64,
+    /// Time constant of a low-pass filter on the commanded velocity, s (0 =
+    /// none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub command_filter_s: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for SlotLawParams {
@@ -113,6 +133,7 @@ impl Default for SlotLawParams {
             integrate_within_m: 2.0,
             keep_in_view_deg: 0.0,
             keep_in_view_ahead_s: 0.0,
+            command_filter_s: 0.0,
         }
     }
 }
@@ -155,6 +176,10 @@ pub struct SlotFollower {
     last_heading_rad: Option<f64>,
     /// The neighbours found this step (index, distance), put in arena order.
     near: Vec<(u32, f64)>,
+    /// The filtered commanded velocity (None: restart from the next one).
+    filtered: Option<(f64, f64)>,
+    /// The step the filter's gain is for, s, and the gain.
+    filter_gain: (f64, f64),
 }
 
 /// Neighbours an avoidance query keeps to sort; a crowd larger than this is
@@ -183,6 +208,8 @@ impl SlotFollower {
             avoid: (0.0, 0.0),
             last_heading_rad: None,
             near: Vec::with_capacity(KEEP_NEAR),
+            filtered: None,
+            filter_gain: (f64::NAN, 1.0),
         }
     }
 
@@ -302,6 +329,7 @@ impl SlotFollower {
         dt: f64,
     ) -> (Command, Option<(f64, f64)>) {
         let Some(t) = estimate else {
+            self.filtered = None;
             let psi_err = self.last_heading_rad.map_or(0.0, |h| ssa(h - own.psi_rad));
             let rudder = autopilot.rudder(own.r_radps, psi_err);
             return (
@@ -313,6 +341,7 @@ impl SlotFollower {
             );
         };
         if lost {
+            self.filtered = None;
             let heading = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
             self.last_heading_rad = Some(heading);
             let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
@@ -326,7 +355,7 @@ impl SlotFollower {
         }
         let slot = self.slot(t, own.psi_rad);
         let e = (slot.0 - own.x_m, slot.1 - own.y_m);
-        let g = &self.gains;
+        let g = self.gains;
         if g.ki_per_s2 > 0.0 && e.0 * e.0 + e.1 * e.1 < g.integrate_within_m * g.integrate_within_m
         {
             let lim = g.integral_limit_mps / g.ki_per_s2;
@@ -339,8 +368,11 @@ impl SlotFollower {
             ax *= self.avoidance.max_mps / am;
             ay *= self.avoidance.max_mps / am;
         }
-        let vx = t.vx_mps + g.kp_per_s * e.0 + g.ki_per_s2 * self.xi.0 + ax;
-        let vy = t.vy_mps + g.kp_per_s * e.1 + g.ki_per_s2 * self.xi.1 + ay;
+        let mut vx = t.vx_mps + g.kp_per_s * e.0 + g.ki_per_s2 * self.xi.0 + ax;
+        let mut vy = t.vy_mps + g.kp_per_s * e.1 + g.ki_per_s2 * self.xi.1 + ay;
+        if g.command_filter_s > 0.0 {
+            (vx, vy) = self.filter((vx, vy), dt);
+        }
         let speed = (vx * vx + vy * vy).sqrt();
         let mut heading = if speed > 1e-6 {
             vy.atan2(vx)
@@ -374,6 +406,22 @@ impl SlotFollower {
             },
             Some(slot),
         )
+    }
+}
+
+impl SlotFollower {
+    /// The commanded velocity `v` through the low-pass filter, stepped by `dt`.
+    #[inline]
+    fn filter(&mut self, v: (f64, f64), dt: f64) -> (f64, f64) {
+        if self.filter_gain.0 != dt {
+            self.filter_gain = (dt, 1.0 - (-dt / self.gains.command_filter_s).exp());
+        }
+        let a = self.filter_gain.1;
+        let f = self
+            .filtered
+            .map_or(v, |(x, y)| (x + a * (v.0 - x), y + a * (v.1 - y)));
+        self.filtered = Some(f);
+        f
     }
 }
 

@@ -14,6 +14,7 @@ use super::range_bearing::FollowParams;
 use super::search::SearchParams;
 use super::slot::SlotFrame;
 use crate::angle::{deg_to_rad, rad_to_deg};
+use crate::model::{FinParams, PropulsionParams};
 use crate::sonar::SonarParams;
 use crate::tracking::TrackerParams;
 
@@ -92,6 +93,12 @@ pub struct FormationSpec {
     /// Every follower's search manoeuvre, with an `fls` sonar.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// Every follower's rudder servo (absent: ideal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub actuators: Option<FinParams>,
+    /// Every follower's propulsion (absent: speed set directly).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propulsion: Option<PropulsionParams>,
 }
 
 fn d_spacing() -> f64 {

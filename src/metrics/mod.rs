@@ -2,9 +2,15 @@
 //!
 //! Every step is counted, whatever the trace records.
 
+mod effort;
 mod separation;
 
+pub use effort::{
+    CommandStats, EffortSpec, EffortStats, EffortSummary, JUMP_MPS, REVERSAL_DEG, StraightLegs,
+};
 pub use separation::{Encounter, Separation, SeparationSummary, Thresholds};
+
+use effort::{EffortAcc, Legs};
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -148,6 +154,12 @@ pub struct Metrics {
     every: u64,
     fleet_series: bool,
     samples: Vec<FleetSample>,
+    /// Each vehicle's control effort (empty unless asked for).
+    effort: Vec<EffortAcc>,
+    /// The straight legs, for the effort.
+    legs: Legs,
+    /// The step, s.
+    dt_s: f64,
 }
 
 /// Fleet samples allocated at the start (more are added as the run goes).
@@ -229,7 +241,38 @@ impl Metrics {
             } else {
                 0
             }),
+            effort: Vec::new(),
+            legs: Legs::new(
+                StraightLegs {
+                    yaw_rate_radps: 0.0,
+                    settle_s: 0.0,
+                },
+                Vec::new(),
+            ),
+            dt_s: 0.0,
         }
+    }
+
+    /// With control-effort statistics for every vehicle (`vehicles`, in arena
+    /// order), stepped every `dt_s`, the straight legs told by `legs` from the
+    /// mission vehicles' yaw rates.
+    pub fn with_effort(mut self, vehicles: Vec<EffortSpec>, dt_s: f64, legs: StraightLegs) -> Self {
+        let missions = self
+            .waypoint_slot
+            .iter()
+            .enumerate()
+            .filter_map(|(i, w)| w.map(|_| i))
+            .collect();
+        self.effort = vehicles.into_iter().map(EffortAcc::new).collect();
+        self.legs = Legs::new(legs, missions);
+        self.dt_s = dt_s;
+        self
+    }
+
+    /// Each vehicle's control effort, in arena order (empty unless asked for
+    /// with [`Metrics::with_effort`]).
+    pub fn effort(&self) -> Vec<EffortSummary> {
+        self.effort.iter().map(|e| e.summary(self.dt_s)).collect()
     }
 
     /// Separation statistics, when kept.
@@ -333,8 +376,33 @@ impl FollowerAcc {
 /// Fleets with at least this many followers update their statistics on all cores.
 const PARALLEL_FROM: usize = 256;
 
+impl Metrics {
+    /// The effort statistics' step: on all cores for large fleets.
+    fn effort_step<S>(&mut self, view: &StepView<'_, S>) {
+        if self.effort.is_empty() {
+            return;
+        }
+        let straight = self.legs.straight(view.t_s, |i| view.poses[i].r_radps);
+        let dt = self.dt_s;
+        let tel = view.telemetry;
+        if self.effort.len() >= PARALLEL_FROM {
+            let min = (self.effort.len() / (2 * rayon::current_num_threads())).max(64);
+            self.effort
+                .par_iter_mut()
+                .zip(tel.par_iter())
+                .with_min_len(min)
+                .for_each(|(e, t)| e.on_step(t, straight, dt));
+        } else {
+            for (e, t) in self.effort.iter_mut().zip(tel) {
+                e.on_step(t, straight, dt);
+            }
+        }
+    }
+}
+
 impl<S: Sync> Observer<S> for Metrics {
     fn on_step(&mut self, view: &StepView<'_, S>) {
+        self.effort_step(view);
         // Each follower's accumulator on its own (on all cores for large fleets),
         // then the fleet's sum in follower order, so the bits do not depend on
         // the thread count.

@@ -5,16 +5,24 @@
 //! thesis, REMUS 100 by default); [`SteeringModel`] is the horizontal-plane
 //! state-space model built from it the way the appendix does, the first
 //! [`Dynamics`]; [`kinematics`] turns body velocities into north/east motion.
+//!
+//! The actuators' physics: a [`Fin`] servo (lag, rate limit, deflection
+//! limit) and [`Surge`], forward speed as a state driven by thrust against
+//! drag and added mass, run with a body's dynamics by [`WithSurge`].
 
 mod dynamics;
+mod fin;
 mod kinematics;
 mod remus;
 mod steering;
+mod surge;
 
 pub use dynamics::{Breach, Dynamics, Input, Pose, State};
+pub use fin::{Fin, FinParams};
 pub use kinematics::kinematics;
 pub use remus::{MassMatrix, SpeedDependence, SteeringParams, THESIS_SPEED_MPS};
 pub use steering::{Envelope, SteadyTurn, SteeringDerivative, SteeringModel};
+pub use surge::{Propelled, PropulsionParams, Surge, SurgeState, WithSurge};
 
 /// The state of one vehicle in the horizontal plane.
 ///

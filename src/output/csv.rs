@@ -9,6 +9,11 @@ use crate::run::{DetectionRow, TraceRow};
 /// Columns of `trace.csv`, in order. Units are in the names; angles in radians.
 pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudder_rad,speed_mps,waypoint,range_m,bearing_rad,contact,step,range_meas_m,bearing_meas_rad,range_est_m,bearing_est_rad,slot_x_m,slot_y_m";
 
+/// Columns appended to `trace.csv` when a vehicle of the run has actuators
+/// with dynamics (a fin servo, propulsion): what the pilot commanded, and the
+/// propeller's thrust.
+pub const COMMAND_COLUMNS: &str = "rudder_cmd_rad,speed_cmd_mps,thrust_n";
+
 /// Columns of `detections.csv`.
 pub const DETECTION_COLUMNS: &str = "t_s,vehicle,range_m,bearing_rad,intensity_db,associated";
 
@@ -25,12 +30,22 @@ fn cell(out: &mut String, v: f64) {
 /// for vehicles with no target; the measured and estimated range and bearing
 /// when there is none). `contact` is a
 /// [`ContactState`](crate::tracking::ContactState) word.
+///
+/// A run with physical actuators (whose rows record the commands) has the
+/// [`COMMAND_COLUMNS`] after those, empty where they do not apply (a thrust
+/// for a vehicle without propulsion); a run of ideal actuators has exactly
+/// [`TRACE_COLUMNS`], as before they existed.
 pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
+    let commands = rows.iter().any(|r| r.telemetry.rudder_cmd_rad.is_finite());
     let mut out = String::with_capacity(rows.len() * 160 + 128);
     out.push_str(TRACE_COLUMNS);
+    if commands {
+        out.push(',');
+        out.push_str(COMMAND_COLUMNS);
+    }
     out.push('\n');
     in_pieces(&mut out, rows, 160, |out, rows| {
-        trace_rows(out, rows, names)
+        trace_rows(out, rows, names, commands)
     });
     out
 }
@@ -61,7 +76,7 @@ fn in_pieces<R: Sync>(
     }
 }
 
-fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String]) {
+fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String], commands: bool) {
     for r in rows {
         let s = &r.state;
         let t = &r.telemetry;
@@ -100,6 +115,11 @@ fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String]) {
         cell(out, t.bearing_est_rad);
         cell(out, t.slot_x_m);
         cell(out, t.slot_y_m);
+        if commands {
+            cell(out, t.rudder_cmd_rad);
+            cell(out, t.speed_cmd_mps);
+            cell(out, t.thrust_n);
+        }
         out.push('\n');
     }
 }

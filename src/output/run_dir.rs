@@ -136,6 +136,11 @@ pub struct Track {
     pub bearing_meas_rad: Option<Vec<f64>>,
     /// Slot `[x_m, y_m]` (columns `slot_x_m`, `slot_y_m`).
     pub slot_m: Option<Vec<[f64; 2]>>,
+    /// Commanded rudder, rad (column `rudder_cmd_rad`, written for runs
+    /// with physical actuators).
+    pub rudder_cmd_rad: Option<Vec<f64>>,
+    /// Commanded speed, m/s (column `speed_cmd_mps`).
+    pub speed_cmd_mps: Option<Vec<f64>>,
 }
 
 /// One sonar detection from `detections.csv`.
@@ -349,7 +354,7 @@ type Trace = (Vec<u64>, Vec<f64>, Vec<Track>, Vec<String>);
 
 /// The optional numeric columns of `trace.csv`, in the order of a row's
 /// values after `x_m, y_m, psi_rad`.
-const OPTIONAL: [&str; 9] = [
+const OPTIONAL: [&str; 11] = [
     "r_radps",
     "rudder_rad",
     "speed_mps",
@@ -359,6 +364,8 @@ const OPTIONAL: [&str; 9] = [
     "bearing_meas_rad",
     "slot_x_m",
     "slot_y_m",
+    "rudder_cmd_rad",
+    "speed_cmd_mps",
 ];
 
 /// Where `trace.csv`'s columns are.
@@ -368,7 +375,7 @@ struct TraceColumns {
     x: usize,
     y: usize,
     psi: usize,
-    optional: [Option<usize>; 9],
+    optional: [Option<usize>; 11],
     contact: Option<usize>,
     step: Option<usize>,
 }
@@ -401,10 +408,15 @@ impl TraceColumns {
     fn has_slot(&self) -> bool {
         self.optional[7].is_some() && self.optional[8].is_some()
     }
+
+    /// Commanded rudder and speed present.
+    fn has_commands(&self) -> (bool, bool) {
+        (self.optional[9].is_some(), self.optional[10].is_some())
+    }
 }
 
 /// One parsed row: its frame, vehicle, values and contact.
-type ParsedRow = (usize, usize, [f64; 12], Contact);
+type ParsedRow = (usize, usize, [f64; 14], Contact);
 
 /// The frames seen so far: step numbers and times, by step (or time).
 #[derive(Default)]
@@ -488,7 +500,7 @@ fn parse_row(
             names.len() - 1
         }
     };
-    let mut vals = [f64::NAN; 12];
+    let mut vals = [f64::NAN; 14];
     vals[0] = number(path, line, "x_m", cell(cols.x))?;
     vals[1] = number(path, line, "y_m", cell(cols.y))?;
     vals[2] = number(path, line, "psi_rad", cell(cols.psi))?;
@@ -515,6 +527,7 @@ fn parse_row(
 fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRow>) -> Vec<Track> {
     let nan = || vec![f64::NAN; n];
     let (has_meas, has_slot) = (cols.has_meas(), cols.has_slot());
+    let (has_rudder_cmd, has_speed_cmd) = cols.has_commands();
     let mut tracks: Vec<Track> = (0..vehicles)
         .map(|_| Track {
             x_m: nan(),
@@ -529,6 +542,8 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
             range_meas_m: has_meas.then(nan),
             bearing_meas_rad: has_meas.then(nan),
             slot_m: has_slot.then(|| vec![[f64::NAN; 2]; n]),
+            rudder_cmd_rad: has_rudder_cmd.then(nan),
+            speed_cmd_mps: has_speed_cmd.then(nan),
         })
         .collect();
     for (f, v, x, c) in rows {
@@ -548,6 +563,12 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
         }
         if let Some(s) = &mut tr.slot_m {
             s[f] = [x[10], x[11]];
+        }
+        if let Some(r) = &mut tr.rudder_cmd_rad {
+            r[f] = x[12];
+        }
+        if let Some(u) = &mut tr.speed_cmd_mps {
+            u[f] = x[13];
         }
     }
     tracks

@@ -4,11 +4,13 @@ use crate::angle::deg_to_rad;
 use crate::control::SlidingModeHeading;
 use crate::formation::{RangeBearingFollower, Search, SlotFollower, SlotFrame};
 use crate::guidance::LosGuidance;
-use crate::metrics::{FollowerSpec, Metrics, Thresholds};
-use crate::model::{SteeringModel, VehicleState};
+use crate::metrics::{EffortSpec, FollowerSpec, Metrics, StraightLegs, Thresholds};
+use crate::model::{Fin, FinParams, SteeringModel, Surge, THESIS_SPEED_MPS, VehicleState};
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
-use crate::sim::{Actuators, Follow, FollowLaw, Mission, Pilot, Role, Settings, Vehicle, World};
+use crate::sim::{
+    Actuators, Follow, FollowLaw, Mission, Pilot, Propulsion, Role, Settings, Vehicle, World,
+};
 use crate::sonar::{Fls, Gate, SonarKind};
 use crate::tracking::{AlphaBeta, Estimators, PassThrough, Tracker};
 
@@ -31,11 +33,14 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
     let mut vehicles = Vec::with_capacity(sc.vehicles.len());
     let mut followers = Vec::new();
     let mut missions = Vec::new();
+    let mut effort = Vec::with_capacity(sc.vehicles.len());
+    let dt_s = sc.simulation.dt_s;
     for (i, (name, v)) in sc.vehicles.iter().enumerate() {
         let at = format!("vehicles.{name}");
         let model =
             SteeringModel::new(v.model).map_err(|m| Invalid::new(format!("{at}.model"), m))?;
-        let vehicle = if let Some(m) = &v.mission {
+        let surge = Surge::new(&v.propulsion.unwrap_or_default(), model.params.mass_kg());
+        let (mut vehicle, law_limit) = if let Some(m) = &v.mission {
             missions.push((i, name.clone(), m.waypoints.len()));
             let autopilot = autopilot(&model, v, &at)?;
             let limit = autopilot.rudder_limit_rad;
@@ -44,15 +49,25 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 autopilot,
                 speed_mps: m.speed_mps,
             });
-            Vehicle::new(name.clone(), model, pilot).with_actuators(Actuators {
-                rudder_limit_rad: limit,
-                ..Actuators::default()
-            })
+            let vehicle = Vehicle::new(name.clone(), model, pilot)
+                .with_actuators(actuators(v, limit, limit, dt_s));
+            (vehicle, limit)
         } else {
-            let (vehicle, spec) = follower(sc, i, name, v, model, &at)?;
+            let (vehicle, spec, limit) = follower(sc, i, name, v, model, &at)?;
             followers.push(spec);
-            vehicle
+            (vehicle, limit)
         };
+        if v.propulsion.is_some() {
+            let u0 = v.start.u_mps.unwrap_or_else(|| cruise_speed(v));
+            vehicle = vehicle.with_propulsion(Propulsion::new(surge, u0));
+        }
+        effort.push(EffortSpec {
+            name: name.clone(),
+            rudder_limit_rad: vehicle.actuators.fin.map_or(law_limit, |f| f.limit_rad()),
+            surge,
+            servo: vehicle.actuators.fin.is_some(),
+            propulsion: vehicle.propulsion.is_some(),
+        });
         let start = VehicleState {
             x_m: v.start.x_m,
             y_m: v.start.y_m,
@@ -84,8 +99,53 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             search_radius_m: sep.search_radius_m,
         }),
         (sc.output.record_every, sc.simulation.max_steps()),
+    )
+    .with_effort(
+        effort,
+        dt_s,
+        StraightLegs {
+            yaw_rate_radps: deg_to_rad(sc.metrics.straight_yaw_rate_degps),
+            settle_s: sc.metrics.straight_settle_s,
+        },
     );
     Ok(Built { world, metrics })
+}
+
+/// The actuators of vehicle `v`, whose control law limits the rudder to
+/// `law_limit_rad`: ideal ones (the appendix's) limited to `ideal_limit_rad`,
+/// or with `[actuators]` a fin servo whose deflection limit (its own, else
+/// the law's, else [`FinParams::DEFAULT_LIMIT_DEG`]) also limits the command.
+fn actuators(v: &VehicleSpec, ideal_limit_rad: f64, law_limit_rad: f64, dt_s: f64) -> Actuators {
+    let Some(f) = &v.actuators else {
+        return Actuators {
+            rudder_limit_rad: ideal_limit_rad,
+            ..Actuators::default()
+        };
+    };
+    let own = f
+        .deflection_limit_deg
+        .map(deg_to_rad)
+        .unwrap_or(if law_limit_rad.is_finite() {
+            law_limit_rad
+        } else {
+            deg_to_rad(FinParams::DEFAULT_LIMIT_DEG)
+        });
+    let limit = own.min(law_limit_rad);
+    Actuators {
+        rudder_limit_rad: limit,
+        fin: Some(Fin::new(f, limit, dt_s)),
+        ..Actuators::default()
+    }
+}
+
+/// The speed a vehicle with propulsion starts at when its start gives none:
+/// its mission's speed, or its follow law's nominal speed within its limits.
+fn cruise_speed(v: &VehicleSpec) -> f64 {
+    match (&v.mission, &v.follow) {
+        (Some(m), _) => m.speed_mps,
+        (None, Some(f)) => f.nominal_speed_mps.clamp(f.min_speed_mps, f.max_speed_mps),
+        (None, None) => THESIS_SPEED_MPS,
+    }
 }
 
 /// The sliding-mode heading autopilot of vehicle `v`, designed from its model.
@@ -98,8 +158,8 @@ fn autopilot(
         .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))
 }
 
-/// Follower `i` (named `name`): its law, sensor, estimator and search, and what
-/// the statistics need to know of it.
+/// Follower `i` (named `name`): its law, sensor, estimator and search, what
+/// the statistics need to know of it, and the rudder limit of its law, rad.
 fn follower(
     sc: &Scenario,
     i: usize,
@@ -107,18 +167,19 @@ fn follower(
     v: &VehicleSpec,
     model: SteeringModel,
     at: &str,
-) -> Result<(Vehicle<SteeringModel>, FollowerSpec), Invalid> {
+) -> Result<(Vehicle<SteeringModel>, FollowerSpec, f64), Invalid> {
     let f = v.follow.as_ref().expect("validated: mission or follow");
     let target = sc
         .vehicles
         .get_index_of(&f.target)
         .expect("validated target");
-    let rb = RangeBearingFollower::new(f, sc.simulation.angle_wrap);
+    let rb = RangeBearingFollower::new(f, sc.simulation.angle_wrap).with_step(sc.simulation.dt_s);
     let (range_cmd, bearing_cmd) = (rb.range_cmd_m(), rb.bearing_cmd_rad());
-    let (law, slot) = match f.frame {
+    let follow_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);
+    let (law, slot, law_limit) = match f.frame {
         SlotFrame::Follower => {
             let slot = rb.slot_geometry();
-            (FollowLaw::RangeBearing(rb), slot)
+            (FollowLaw::RangeBearing(rb), slot, follow_limit)
         }
         SlotFrame::Target => {
             let law = SlotFollower::new(
@@ -130,7 +191,8 @@ fn follower(
             );
             let slot = law.slot_geometry();
             let autopilot = autopilot(&model, v, at)?;
-            (FollowLaw::Slot { law, autopilot }, slot)
+            let limit = follow_limit.min(autopilot.rudder_limit_rad);
+            (FollowLaw::Slot { law, autopilot }, slot, limit)
         }
     };
     let sp = v.sonar.unwrap_or_default();
@@ -164,14 +226,12 @@ fn follower(
         law,
         search,
     });
-    let actuators = Actuators {
-        rudder_limit_rad: f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad),
-        ..Actuators::default()
-    };
+    let ideal_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);
+    let actuators = actuators(v, ideal_limit, law_limit, sc.simulation.dt_s);
     let vehicle = Vehicle::new(name, model, pilot)
         .with_role(Role { target, slot })
         .with_sensor(sensor)
         .with_estimator(estimator)
         .with_actuators(actuators);
-    Ok((vehicle, spec))
+    Ok((vehicle, spec, law_limit))
 }

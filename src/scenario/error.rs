@@ -184,6 +184,22 @@ pub enum ErrorKind {
         /// The other key, relative to the same table.
         other_key: &'static str,
     },
+    /// Zero or positive where a negative number is needed.
+    #[error("must be less than 0, got {value}")]
+    NotNegative {
+        /// The value.
+        value: f64,
+    },
+    /// An added mass that leaves the surge inertia `m - X_udot` not positive.
+    #[error(
+        "leaves m - x_udot_kg = {inertia_kg} kg, which must be positive (m = {mass_kg} kg, the model's W / g)"
+    )]
+    SurgeInertia {
+        /// m - X_udot, kg.
+        inertia_kg: f64,
+        /// m, kg.
+        mass_kg: f64,
+    },
     /// The step is longer than the time limit.
     #[error("is longer than the duration ({dt_s} s > {duration_s} s)")]
     StepLongerThanDuration {
@@ -265,6 +281,11 @@ pub enum ErrorKind {
         "collision avoidance is part of the target-frame slot law: set follow.frame = \"target\""
     )]
     AvoidanceWithoutSlot,
+    /// A start speed on a vehicle whose speed is set directly.
+    #[error(
+        "a start speed is for a vehicle with [propulsion] (speed as a state); this vehicle's speed is set directly"
+    )]
+    SpeedWithoutPropulsion,
     /// A mission with no waypoints.
     #[error("the mission has no waypoints")]
     NoWaypoints,

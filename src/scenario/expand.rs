@@ -59,6 +59,8 @@ impl Scenario {
                 sonar: Some(f.sonar),
                 tracker: f.tracker,
                 search: f.search,
+                actuators: f.actuators,
+                propulsion: f.propulsion,
             };
             self.vehicles.insert(m.name, v);
         }

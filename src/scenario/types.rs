@@ -8,7 +8,7 @@ use crate::control::SlidingModeParams;
 use crate::formation::SearchParams;
 use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
-use crate::model::SteeringParams;
+use crate::model::{FinParams, PropulsionParams, SteeringParams};
 use crate::ocean::Current;
 use crate::sim::Integrator;
 use crate::sonar::SonarParams;
@@ -115,12 +115,20 @@ impl SimulationSpec {
 pub struct MetricsSpec {
     /// A follower has converged once its range is within this of the command, m.
     pub converge_tol_m: f64,
+    /// For the effort on straight legs: a mission vehicle turning faster than
+    /// this is turning, degrees per second.
+    pub straight_yaw_rate_degps: f64,
+    /// A step is on a straight leg once every mission vehicle has not turned
+    /// for this long, s.
+    pub straight_settle_s: f64,
 }
 
 impl Default for MetricsSpec {
     fn default() -> Self {
         MetricsSpec {
             converge_tol_m: 0.1,
+            straight_yaw_rate_degps: 1.0,
+            straight_settle_s: 20.0,
         }
     }
 }
@@ -162,6 +170,12 @@ pub struct StartSpec {
     pub v_mps: f64,
     /// Yaw rate, degrees/s.
     pub r_degps: f64,
+    /// Forward speed through the water, m/s, for a vehicle with propulsion
+    /// (absent: its cruise speed, the mission's speed or the follower's
+    /// nominal speed within its limits). A vehicle whose speed is set
+    /// directly has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub u_mps: Option<f64>,
 }
 
 /// One vehicle: its model, and either a mission or a target to follow.
@@ -192,6 +206,14 @@ pub struct VehicleSpec {
     /// The search manoeuvre of an fls follower.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// The rudder's servo (absent: ideal, the rudder is the saturated command,
+    /// as in the appendix).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub actuators: Option<FinParams>,
+    /// Propulsion: surge as a state driven by thrust (absent: the speed is
+    /// set directly, as in the appendix).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propulsion: Option<PropulsionParams>,
 }
 
 impl Scenario {

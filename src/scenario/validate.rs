@@ -110,6 +110,13 @@ impl Scenario {
         self.check_follow_graph()
     }
 
+    fn check_metrics(&self) -> Result<(), Invalid> {
+        let t = Table("metrics");
+        non_negative(self.metrics.converge_tol_m).map_err(t.at("converge_tol_m"))?;
+        positive(self.metrics.straight_yaw_rate_degps).map_err(t.at("straight_yaw_rate_degps"))?;
+        non_negative(self.metrics.straight_settle_s).map_err(t.at("straight_settle_s"))
+    }
+
     fn check_simulation(&self) -> Result<(), Invalid> {
         let t = Table("simulation");
         let s = &self.simulation;
@@ -127,7 +134,7 @@ impl Scenario {
     fn check_settings(&self) -> Result<(), Invalid> {
         finite(self.current.north).map_err(Table("current").at("north"))?;
         finite(self.current.east).map_err(Table("current").at("east"))?;
-        non_negative(self.metrics.converge_tol_m).map_err(Table("metrics").at("converge_tol_m"))?;
+        self.check_metrics()?;
         let out = Table("output");
         if let Some(t) = self.output.fan_time_s {
             non_negative(t).map_err(out.at("fan_time_s"))?;
@@ -214,6 +221,8 @@ impl VehicleSpec {
     fn validate(&self, t: Table, name: &str, sc: &Scenario) -> Result<(), Invalid> {
         self.check_start(t)?;
         self.check_model(t)?;
+        self.check_actuators(t)?;
+        self.check_propulsion(t)?;
         match (&self.mission, &self.follow) {
             (None, None) => Err(t.at("")(ErrorKind::NoRole)),
             (Some(_), Some(_)) => Err(t.at("follow")(ErrorKind::BothRoles)),
@@ -255,7 +264,74 @@ impl VehicleSpec {
         finite(s.y_m).map_err(t.at("start.y_m"))?;
         finite(s.heading_deg).map_err(t.at("start.heading_deg"))?;
         finite(s.v_mps).map_err(t.at("start.v_mps"))?;
-        finite(s.r_degps).map_err(t.at("start.r_degps"))
+        finite(s.r_degps).map_err(t.at("start.r_degps"))?;
+        if let Some(u) = s.u_mps {
+            non_negative(u).map_err(t.at("start.u_mps"))?;
+        }
+        Ok(())
+    }
+
+    /// The rudder servo: a lag of zero or more, a positive rate limit
+    /// (infinite allowed: none) and a deflection limit of at most 90 degrees.
+    fn check_actuators(&self, t: Table) -> Result<(), Invalid> {
+        let Some(a) = &self.actuators else {
+            return Ok(());
+        };
+        non_negative(a.time_constant_s).map_err(t.at("actuators.time_constant_s"))?;
+        let rate = a.rate_limit_degps;
+        if rate.is_nan() {
+            return Err(t.at("actuators.rate_limit_degps")(ErrorKind::NotFinite {
+                value: rate,
+            }));
+        }
+        if rate <= 0.0 {
+            return Err(t.at("actuators.rate_limit_degps")(ErrorKind::NotPositive {
+                value: rate,
+            }));
+        }
+        if let Some(l) = a.deflection_limit_deg {
+            positive(l)
+                .and_then(|()| at_most(l, 90.0))
+                .map_err(t.at("actuators.deflection_limit_deg"))?;
+        }
+        Ok(())
+    }
+
+    /// Propulsion: a positive surge inertia, a drag that opposes the motion,
+    /// thrust limits in order, a gain of zero or more; the start speed, if
+    /// given, needs propulsion.
+    fn check_propulsion(&self, t: Table) -> Result<(), Invalid> {
+        let Some(p) = &self.propulsion else {
+            if self.start.u_mps.is_some() {
+                return Err(t.at("start.u_mps")(ErrorKind::SpeedWithoutPropulsion));
+            }
+            return Ok(());
+        };
+        finite(p.x_udot_kg).map_err(t.at("propulsion.x_udot_kg"))?;
+        let mass_kg = self.model.mass_kg();
+        let inertia_kg = mass_kg - p.x_udot_kg;
+        if inertia_kg <= 0.0 {
+            return Err(t.at("propulsion.x_udot_kg")(ErrorKind::SurgeInertia {
+                inertia_kg,
+                mass_kg,
+            }));
+        }
+        finite(p.x_uu_kg_per_m).map_err(t.at("propulsion.x_uu_kg_per_m"))?;
+        if p.x_uu_kg_per_m >= 0.0 {
+            return Err(t.at("propulsion.x_uu_kg_per_m")(ErrorKind::NotNegative {
+                value: p.x_uu_kg_per_m,
+            }));
+        }
+        positive(p.max_thrust_n).map_err(t.at("propulsion.max_thrust_n"))?;
+        finite(p.min_thrust_n).map_err(t.at("propulsion.min_thrust_n"))?;
+        if p.min_thrust_n > p.max_thrust_n {
+            return Err(t.at("propulsion.min_thrust_n")(ErrorKind::MinAboveMax {
+                min: p.min_thrust_n,
+                max: p.max_thrust_n,
+                max_key: "max_thrust_n",
+            }));
+        }
+        non_negative(p.speed_gain_n_per_mps).map_err(t.at("propulsion.speed_gain_n_per_mps"))
     }
 
     fn check_model(&self, t: Table) -> Result<(), Invalid> {
@@ -345,6 +421,12 @@ impl VehicleSpec {
         if let Some(l) = f.rudder_limit_deg {
             positive(l).map_err(t.at("follow.rudder_limit_deg"))?;
         }
+        if let Some(b) = f.speed_boundary_m {
+            positive(b).map_err(t.at("follow.speed_boundary_m"))?;
+        }
+        if let Some(b) = f.bearing_filter_s {
+            non_negative(b).map_err(t.at("follow.bearing_filter_s"))?;
+        }
         Ok(())
     }
 
@@ -371,6 +453,7 @@ impl VehicleSpec {
             .map_err(kiv)?;
         non_negative(l.keep_in_view_ahead_s)
             .map_err(t.at("follow.slot_law.keep_in_view_ahead_s"))?;
+        non_negative(l.command_filter_s).map_err(t.at("follow.slot_law.command_filter_s"))?;
         let a = &f.avoidance;
         positive(a.radius_m).map_err(t.at("follow.avoidance.radius_m"))?;
         non_negative(a.gain).map_err(t.at("follow.avoidance.gain"))?;

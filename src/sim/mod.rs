@@ -13,10 +13,13 @@
 //!    guidance and autopilot, a follow law fed by the estimate, or a command
 //!    set from outside) gives the commanded speed and rudder;
 //! 4. **actuate** (`stages::actuate`): the command limited to what the
-//!    actuators deliver;
+//!    actuators deliver; a fin servo moves the rudder toward it over the step
+//!    (lag and rate limit), and propulsion's speed controller turns the
+//!    commanded speed into thrust;
 //! 5. **advance** (`stages::advance`): every state moves through the
 //!    [`Integrator`] under its vehicle's [`Dynamics`](crate::model::Dynamics),
-//!    the input and the current;
+//!    the input and the current; with propulsion, its speed is a state
+//!    advanced with the others ([`WithSurge`](crate::model::WithSurge));
 //! 6. **observe** (`stages::observe`): the [`Observer`]s see every sensor's
 //!    delivery, the step (each start-of-step state with what was computed from
 //!    it, its [`Telemetry`]) and the waypoints reached; then a non-finite state
@@ -31,6 +34,13 @@
 //! the dynamic states (sway, yaw rate, heading) with the derivative of the
 //! *previous* step: a rudder commanded in step i changes the heading from step
 //! i + 2, a one-step lag the thesis's figures contain.
+//!
+//! A world whose vehicles all have ideal actuators (the appendix's: the
+//! rudder is the saturated command and the speed is set directly) runs the
+//! stages without the actuators' dynamics and records no commanded values
+//! ([`Telemetry::rudder_cmd_rad`] and the rest stay NaN): one check a step
+//! chooses between the two forms of the loop, so the thesis's loop pays
+//! nothing for physical actuators.
 //!
 //! The loop touches only preallocated buffers.
 
@@ -49,5 +59,5 @@ pub use error::{SimError, StopReason};
 pub use integrator::{Integrator, Motion};
 pub use observer::{MeasurementView, NoObserver, Observer, StepView, Telemetry};
 pub use pilot::{Follow, FollowLaw, Mission, Pilot};
-pub use vehicle::{Actuators, Role, Vehicle};
+pub use vehicle::{Actuators, Propulsion, Role, Vehicle};
 pub use world::{Settings, VehicleMut, World};

@@ -9,10 +9,22 @@ use crate::tracking::ContactState;
 /// What a vehicle computed in one step, beside its state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Telemetry {
-    /// Rudder applied this step (after the actuators' limits), rad.
+    /// Rudder applied this step (after the actuators' limits; with a fin
+    /// servo, the fin's mean angle over the step), rad.
     pub rudder_rad: f64,
-    /// Forward speed through the water this step, m/s.
+    /// Forward speed through the water this step (with propulsion, the
+    /// speed at the step's start, a state), m/s.
     pub speed_mps: f64,
+    /// The rudder the pilot commanded, before the actuators, rad (NaN in a
+    /// world of ideal actuators, where it is not recorded).
+    pub rudder_cmd_rad: f64,
+    /// The speed the pilot commanded, m/s (NaN in a world of ideal actuators).
+    pub speed_cmd_mps: f64,
+    /// The propeller's thrust over the step, N (NaN without propulsion).
+    pub thrust_n: f64,
+    /// The work the thrust did over the step, J (NaN without propulsion):
+    /// the thrust times the distance run through the water.
+    pub thrust_work_j: f64,
     /// Active waypoint (1-based) for a mission vehicle, 0 otherwise.
     pub waypoint: u32,
     /// True range to the target, m (NaN for a vehicle with no target).
@@ -54,6 +66,10 @@ impl Default for Telemetry {
         Telemetry {
             rudder_rad: 0.0,
             speed_mps: 0.0,
+            rudder_cmd_rad: f64::NAN,
+            speed_cmd_mps: f64::NAN,
+            thrust_n: f64::NAN,
+            thrust_work_j: f64::NAN,
             waypoint: 0,
             range_m: f64::NAN,
             bearing_rad: f64::NAN,

@@ -1,10 +1,11 @@
 //! One vehicle as the world holds it: its dynamics, its pilot, and what a
 //! follower has besides (its target and slot, its sensor, its estimator), with
-//! the actuators' limits.
+//! its actuators (their limits, and a fin servo) and its propulsion (surge as
+//! a state, when its speed is not set directly).
 
 use crate::control::Command;
 use crate::formation::SlotGeometry;
-use crate::model::{Dynamics, Input};
+use crate::model::{Dynamics, Fin, Input, Surge, SurgeState};
 use crate::sensor::{Measurements, Sensors};
 use crate::spatial::VehicleId;
 use crate::tracking::{Estimator, Estimators, NO_ESTIMATE, TargetEstimate};
@@ -23,13 +24,17 @@ pub struct Role {
     pub slot: SlotGeometry,
 }
 
-/// What the actuators can deliver: the command is limited to these.
+/// What the actuators can deliver: the command is limited to these, and
+/// with a fin servo the rudder follows it with a lag and a rate limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuators {
     /// Largest rudder angle, rad (infinite: no limit, as the appendix's follower).
     pub rudder_limit_rad: f64,
     /// Largest forward speed, m/s (infinite: no limit).
     pub max_speed_mps: f64,
+    /// The rudder's servo (None: ideal, the rudder is the saturated command,
+    /// as in the appendix).
+    pub fin: Option<Fin>,
 }
 
 impl Default for Actuators {
@@ -37,24 +42,72 @@ impl Default for Actuators {
         Actuators {
             rudder_limit_rad: f64::INFINITY,
             max_speed_mps: f64::INFINITY,
+            fin: None,
         }
     }
 }
 
 impl Actuators {
-    /// The input delivered for `command`: the rudder saturated at its limit
-    /// (sign kept), the speed clamped to [0, max].
+    /// The input ideal actuators deliver for `command`: the rudder saturated
+    /// at its limit (sign kept), the speed clamped to [0, max].
     #[inline]
     pub fn deliver(&self, command: &Command) -> Input {
-        let d = command.rudder_rad;
         Input {
-            rudder_rad: if d.abs() > self.rudder_limit_rad {
-                self.rudder_limit_rad * d.signum()
-            } else {
-                d
-            },
+            rudder_rad: self.saturate(command.rudder_rad),
             speed_mps: command.speed_mps.clamp(0.0, self.max_speed_mps),
         }
+    }
+
+    /// The rudder `d` saturated at the limit.
+    #[inline]
+    pub fn saturate(&self, d: f64) -> f64 {
+        if d.abs() > self.rudder_limit_rad {
+            self.rudder_limit_rad * d.signum()
+        } else {
+            d
+        }
+    }
+
+    /// Whether the rudder is a servo with dynamics (not the command itself).
+    pub fn is_physical(&self) -> bool {
+        self.fin.is_some()
+    }
+}
+
+/// A vehicle's propulsion: its surge model and speed controller
+/// ([`Surge`]), and its forward speed through the water, a state that the
+/// thrust drives (advanced with the vehicle's other states).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Propulsion {
+    /// The surge model and speed controller.
+    pub surge: Surge,
+    /// The speed now, m/s.
+    pub(super) speed_mps: f64,
+    /// The lagged-Euler memory of the surge (the last step's rate).
+    pub(super) lag: SurgeState,
+    /// The thrust of the step under way, N.
+    pub(super) thrust_n: f64,
+}
+
+impl Propulsion {
+    /// Propulsion by `surge`, the vehicle moving at `speed_mps`.
+    pub fn new(surge: Surge, speed_mps: f64) -> Propulsion {
+        Propulsion {
+            surge,
+            speed_mps,
+            lag: SurgeState::default(),
+            thrust_n: 0.0,
+        }
+    }
+
+    /// The forward speed through the water now, m/s.
+    pub fn speed_mps(&self) -> f64 {
+        self.speed_mps
+    }
+
+    /// The thrust of the last step, N.
+    pub fn thrust_n(&self) -> f64 {
+        self.thrust_n
     }
 }
 
@@ -73,8 +126,11 @@ pub struct Vehicle<D: Dynamics> {
     pub sensor: Option<Sensors>,
     /// Its estimator of its target, fed by the sensor.
     pub estimator: Option<Estimators>,
-    /// Its actuators' limits.
+    /// Its actuators.
     pub actuators: Actuators,
+    /// Its propulsion (None: its speed is the command, set directly, as in
+    /// the appendix).
+    pub propulsion: Option<Propulsion>,
     pub(super) work: Work,
 }
 
@@ -89,6 +145,7 @@ impl<D: Dynamics> Vehicle<D> {
             sensor: None,
             estimator: None,
             actuators: Actuators::default(),
+            propulsion: None,
             work: Work::default(),
         }
     }
@@ -111,10 +168,35 @@ impl<D: Dynamics> Vehicle<D> {
         self
     }
 
-    /// With these actuator limits.
+    /// With these actuators.
     pub fn with_actuators(mut self, actuators: Actuators) -> Self {
         self.actuators = actuators;
         self
+    }
+
+    /// With this propulsion.
+    pub fn with_propulsion(mut self, propulsion: Propulsion) -> Self {
+        self.propulsion = Some(propulsion);
+        self
+    }
+
+    /// Whether an actuator of the vehicle has dynamics: a fin servo or
+    /// propulsion.
+    pub fn is_physical(&self) -> bool {
+        self.actuators.is_physical() || self.propulsion.is_some()
+    }
+
+    /// Whether `state` (with its speed, with propulsion) is one the vehicle
+    /// can be in ([`Dynamics::admits`], and a finite speed).
+    #[inline]
+    pub(super) fn admits(&self, state: &D::State) -> bool {
+        self.dynamics.admits(state) && self.speed_mps().is_none_or(f64::is_finite)
+    }
+
+    /// Its forward speed through the water now, when it is a state (with
+    /// propulsion), m/s.
+    pub fn speed_mps(&self) -> Option<f64> {
+        self.propulsion.as_ref().map(Propulsion::speed_mps)
     }
 
     /// The measurements its sensor delivered in the current step (empty before

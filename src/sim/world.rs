@@ -13,7 +13,7 @@ use super::observer::{Observer, Telemetry};
 use super::pilot::Pilot;
 use super::schedule;
 use super::stages::observe::Missions;
-use super::stages::{actuate, command, estimate, observe, sense};
+use super::stages::{estimate, sense};
 use super::vehicle::Vehicle;
 
 /// The fixed-step clock.
@@ -69,6 +69,9 @@ pub(super) struct Motions<S> {
 pub(super) struct Derived {
     /// Some follower's slot moves with its target's course over ground.
     pub needs_velocity: bool,
+    /// Some vehicle has an actuator with dynamics (a fin servo, propulsion):
+    /// the step runs the actuators' dynamics and records the commands.
+    pub physical: bool,
 }
 
 /// How a world steps: its integrator, its water and its clock.
@@ -97,7 +100,7 @@ pub struct World<D: Dynamics = SteeringModel> {
     pub(super) neighbours: Neighbours,
     pub(super) derived: Derived,
     /// The current step's sense and estimate stages have run.
-    sensed: bool,
+    pub(super) sensed: bool,
 }
 
 impl<D: Dynamics> World<D> {
@@ -129,6 +132,7 @@ impl<D: Dynamics> World<D> {
             neighbours: Neighbours::new(0.0),
             derived: Derived {
                 needs_velocity: false,
+                physical: false,
             },
             sensed: false,
         };
@@ -168,12 +172,18 @@ impl<D: Dynamics> World<D> {
             for (i, v) in self.vehicles.iter().enumerate() {
                 let p = &m.poses[i];
                 let c = self.current.at(p.x_m, p.y_m, t_s);
-                m.velocities[i] =
-                    v.dynamics
-                        .velocity_over_ground(&m.states[i], p, &self.inputs[i], c);
+                let mut input = self.inputs[i];
+                if let Some(u) = v.speed_mps() {
+                    input.speed_mps = u;
+                }
+                m.velocities[i] = v.dynamics.velocity_over_ground(&m.states[i], p, &input, c);
             }
         }
-        self.derived = Derived { needs_velocity };
+        let physical = self.vehicles.iter().any(Vehicle::is_physical);
+        self.derived = Derived {
+            needs_velocity,
+            physical,
+        };
     }
 
     /// The vehicles, in arena order.
@@ -278,7 +288,11 @@ impl<D: Dynamics> World<D> {
             return Ok(Some(StopReason::TimeLimit));
         }
         let t_s = self.time_s();
-        self.run_stages(t_s);
+        if self.derived.physical {
+            self.run_stages::<true>(t_s);
+        } else {
+            self.run_stages::<false>(t_s);
+        }
         // The states now become the step's start (what observers see); the
         // advance writes the new ones.
         let m = &mut self.motion;
@@ -300,54 +314,34 @@ impl<D: Dynamics> World<D> {
         Ok(None)
     }
 
-    /// Stages 1 to 4 of every vehicle (sense and estimate unless a caller has
-    /// run them, then command and actuate) and the record of what was computed.
-    fn run_stages(&mut self, t_s: f64) {
-        let sensed = self.sensed;
-        if !sensed {
-            self.neighbours.rebuild(&self.motion.poses);
-        }
-        let scene = self
-            .neighbours
-            .scene(&self.motion.poses, t_s, self.clock.dt_s);
-        let velocities = &self.motion.velocities;
-        schedule::each3(
-            &mut self.vehicles,
-            &mut self.inputs,
-            &mut self.telemetry,
-            |first, vehicles, inputs, telemetry| {
-                let poses = &scene.poses[first..first + vehicles.len()];
-                let each = vehicles.iter_mut().zip(poses).zip(inputs).zip(telemetry);
-                for (k, (((v, own), input), tel)) in each.enumerate() {
-                    let me = first + k;
-                    if !sensed {
-                        sense::run(me, own, v, &scene);
-                        estimate::run(own, v, &scene);
-                    }
-                    command::run(me, own, v, &scene);
-                    actuate::run(v, input);
-                    observe::record(own, v, input, &scene, velocities, tel);
-                }
-            },
-        );
-    }
-
     /// The error for the first vehicle whose state it does not admit.
     fn divergence(&self) -> SimError {
         let (v, s) = self
             .vehicles
             .iter()
             .zip(&self.motion.states)
-            .find(|(v, s)| !v.dynamics.admits(s))
+            .find(|(v, s)| !v.admits(s))
             .expect("some state is not admitted");
+        let speed = v.speed_mps().filter(|u| !u.is_finite());
+        let breach = v
+            .dynamics
+            .breach(s)
+            .or(speed.map(|value| Breach::NonFinite {
+                quantity: "u_mps",
+                value,
+            }));
+        let mut state = s.components();
+        if let Some(u) = v.speed_mps() {
+            state.push(("u_mps", u));
+        }
         SimError::Diverged {
             t_s: self.time_s(),
             vehicle: v.name.clone(),
-            breach: v.dynamics.breach(s).unwrap_or(Breach::NonFinite {
+            breach: breach.unwrap_or(Breach::NonFinite {
                 quantity: "state",
                 value: f64::NAN,
             }),
-            state: s.components(),
+            state,
         }
     }
 

@@ -12,7 +12,7 @@ pub use decimate::{min_max_decimate, stride_for};
 
 use serde_json::{Value, json};
 
-use super::run_dir::{Contact, RunDir};
+use super::run_dir::{Contact, RunDir, Track};
 use crate::angle::{rad_to_deg, ssa};
 
 const PAGE_JS: &str = include_str!("report.js");
@@ -183,7 +183,7 @@ fn plots(run: &RunDir, budgets: Budgets) -> Vec<Value> {
         r
     };
     let tr = &run.tracks;
-    vec![
+    let mut plots = vec![
         make(
             "range",
             "Range to target",
@@ -209,7 +209,36 @@ fn plots(run: &RunDir, budgets: Budgets) -> Vec<Value> {
         make("slot", "Slot error", "m", &followers, vec![0.0], &|v, f| {
             run.slot_error_m(v, f)
         }),
-    ]
+    ];
+    // With physical actuators, what was commanded, beside what was applied.
+    let commanded = |pick: fn(&Track) -> Option<&Vec<f64>>| tr.iter().all(|t| pick(t).is_some());
+    if commanded(|t| t.speed_cmd_mps.as_ref()) {
+        let speed = make(
+            "speed_cmd",
+            "Speed commanded",
+            "m/s",
+            &all,
+            vec![],
+            &|v, f| tr[v].speed_cmd_mps.as_ref().map_or(f64::NAN, |c| c[f]),
+        );
+        plots.insert(3, speed);
+    }
+    if commanded(|t| t.rudder_cmd_rad.as_ref()) {
+        let at = plots
+            .iter()
+            .position(|p| p["id"] == "rudder")
+            .map_or(0, |i| i + 1);
+        let rudder = make(
+            "rudder_cmd",
+            "Rudder commanded",
+            "deg",
+            &all,
+            vec![0.0],
+            &|v, f| rad_to_deg(tr[v].rudder_cmd_rad.as_ref().map_or(f64::NAN, |c| c[f])),
+        );
+        plots.insert(at, rudder);
+    }
+    plots
 }
 
 #[cfg(test)]

@@ -45,6 +45,17 @@ pub(in crate::sim) fn record<D: Dynamics>(
     tel.bearing_est_rad = est.map_or(f64::NAN, |c| ssa(c.bearing_rad));
 }
 
+/// The record of what vehicle `me` commanded, in a world with physical
+/// actuators: the pilot's rudder and speed before the actuators, and the
+/// step's thrust (NaN without propulsion).
+#[inline]
+pub(in crate::sim) fn record_commands<D: Dynamics>(v: &Vehicle<D>, tel: &mut Telemetry) {
+    let c = &v.work.command;
+    tel.rudder_cmd_rad = c.rudder_rad;
+    tel.speed_cmd_mps = c.speed_mps;
+    tel.thrust_n = v.propulsion.as_ref().map_or(f64::NAN, |p| p.thrust_n);
+}
+
 /// Where the world's missions stand after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(in crate::sim) enum Missions {

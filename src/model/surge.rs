@@ -1,0 +1,327 @@
+//! Surge: forward speed through the water as a state, driven by the
+//! propeller's thrust against drag and added mass (T. Prestero, "Verification
+//! of a six-degree of freedom simulation model for the REMUS autonomous
+//! underwater vehicle", MIT/WHOI, 2001, his surge equation reduced to
+//! straight-line motion):
+//!
+//! ```text
+//! (m - X_udot) du/dt = X_u|u| u |u| + T
+//! m = 30.48 kg (W / g of the steering model),  X_udot = -0.93 kg,  X_u|u| = -1.62 kg/m
+//! ```
+//!
+//! Near a speed u0 the drag's slope gives the time constant
+//! `tau = (m - X_udot) / (2 |X_u|u|| u0)`: 6.46 s at 1.5 m/s. At the thesis's
+//! 1.543 m/s the drag is 3.86 N, Prestero's propeller thrust `X_prop`.
+//!
+//! Surge is decoupled from sway and yaw: Prestero's cross terms
+//! `X_vr v r` and `X_rr r^2` (and the rigid body's `m v r`) are left out, as
+//! the steering model is linearised about straight-line motion at constant
+//! speed; the speed a vehicle loses in a tight turn is not modelled.
+//!
+//! The speed controller turns a commanded speed `u_c` into thrust: the steady
+//! drag at `u_c` fed forward plus proportional feedback, within the thrust
+//! limits,
+//!
+//! ```text
+//! T = clamp(-X_u|u| u_c |u_c| + k_u (u_c - u), T_min, T_max)
+//! ```
+//!
+//! whose small-signal closed loop has the time constant
+//! `(m - X_udot) / (k_u + 2 |X_u|u|| u)` (1.26 s at 1.543 m/s with the default
+//! `k_u` = 20 N s/m). The default largest thrust, 10 N, is about the drag at
+//! REMUS 100's top speed of 2.5 m/s (Fossen's remus100: 2.5 m/s at 1525 rpm),
+//! which it then tops out near; the smallest, 0 N, means the propeller does
+//! not brake (the vehicle slows by drag alone).
+//!
+//! [`WithSurge`] runs a vehicle's [`Dynamics`] with surge as a second state:
+//! the integrator advances both together, and the body sees the surge speed
+//! as its input speed (so `speed_dependence = "scaled"` uses the actual
+//! speed). A vehicle whose speed is set directly (the appendix) has no surge
+//! state and pays nothing for it.
+
+use serde::{Deserialize, Serialize};
+
+use super::dynamics::{Breach, Dynamics, Input, Pose, State};
+
+/// Propulsion as a scenario gives it (`[vehicles.NAME.propulsion]`): surge
+/// coefficients, thrust limits and the speed controller's gain. The mass is
+/// the steering model's, W / g.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PropulsionParams {
+    /// Added mass in surge X_udot, kg (Prestero: -0.93).
+    pub x_udot_kg: f64,
+    /// Quadratic surge drag X_u|u|, kg/m (Prestero: -1.62).
+    pub x_uu_kg_per_m: f64,
+    /// Largest thrust, N (10: about the drag at 2.5 m/s).
+    pub max_thrust_n: f64,
+    /// Smallest thrust, N (0: no braking; negative: the propeller reverses).
+    pub min_thrust_n: f64,
+    /// Speed controller's proportional gain k_u, N per m/s (20).
+    pub speed_gain_n_per_mps: f64,
+}
+
+impl Default for PropulsionParams {
+    fn default() -> Self {
+        PropulsionParams {
+            x_udot_kg: -0.93,
+            x_uu_kg_per_m: -1.62,
+            max_thrust_n: 10.0,
+            min_thrust_n: 0.0,
+            speed_gain_n_per_mps: 20.0,
+        }
+    }
+}
+
+/// A vehicle's surge model and speed controller, built from
+/// [`PropulsionParams`] and the vehicle's mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surge {
+    /// m - X_udot, kg.
+    inertia_kg: f64,
+    /// 1 / (m - X_udot), 1/kg.
+    inv_inertia: f64,
+    /// X_u|u|, kg/m.
+    x_uu: f64,
+    /// Thrust limits (min, max), N.
+    thrust_n: (f64, f64),
+    /// k_u, N s/m.
+    gain: f64,
+}
+
+impl Surge {
+    /// The surge model of a vehicle of mass `mass_kg`.
+    pub fn new(p: &PropulsionParams, mass_kg: f64) -> Surge {
+        let inertia_kg = mass_kg - p.x_udot_kg;
+        Surge {
+            inertia_kg,
+            inv_inertia: 1.0 / inertia_kg,
+            x_uu: p.x_uu_kg_per_m,
+            thrust_n: (p.min_thrust_n, p.max_thrust_n),
+            gain: p.speed_gain_n_per_mps,
+        }
+    }
+
+    /// m - X_udot, kg: the mass the thrust accelerates.
+    pub fn inertia_kg(&self) -> f64 {
+        self.inertia_kg
+    }
+
+    /// The drag at speed `u_mps`, N (positive against the motion):
+    /// `-X_u|u| u |u|`.
+    #[inline]
+    pub fn drag_n(&self, u_mps: f64) -> f64 {
+        -self.x_uu * u_mps * u_mps.abs()
+    }
+
+    /// du/dt under thrust `thrust_n` at speed `u_mps`, m/s^2.
+    #[inline]
+    pub fn accel(&self, thrust_n: f64, u_mps: f64) -> f64 {
+        (thrust_n - self.drag_n(u_mps)) * self.inv_inertia
+    }
+
+    /// The speed controller's thrust for commanded speed `command_mps` at
+    /// speed `u_mps`, N.
+    #[inline]
+    pub fn thrust(&self, command_mps: f64, u_mps: f64) -> f64 {
+        (self.drag_n(command_mps) + self.gain * (command_mps - u_mps))
+            .clamp(self.thrust_n.0, self.thrust_n.1)
+    }
+
+    /// The thrust limits (min, max), N.
+    pub fn thrust_limits_n(&self) -> (f64, f64) {
+        self.thrust_n
+    }
+
+    /// The open-loop time constant near `u_mps`, s:
+    /// `(m - X_udot) / (2 |X_u|u|| u)` (infinite at rest or with no drag).
+    pub fn time_constant_s(&self, u_mps: f64) -> f64 {
+        self.inertia_kg / (2.0 * self.x_uu.abs() * u_mps.abs())
+    }
+
+    /// The speed at which the largest thrust balances the drag, m/s.
+    pub fn top_speed_mps(&self) -> f64 {
+        (self.thrust_n.1.max(0.0) / -self.x_uu).sqrt()
+    }
+}
+
+/// The surge part of a state: forward speed through the water and the
+/// distance run through the water since the step began (its rate is the
+/// speed; the thrust's work over a step is the thrust times it).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurgeState {
+    /// Forward speed through the water u, m/s.
+    pub u_mps: f64,
+    /// Distance through the water since the step's start, m.
+    pub run_m: f64,
+}
+
+/// A body's state with its surge, as [`WithSurge`] integrates it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Propelled<S> {
+    /// The body's state.
+    pub body: S,
+    /// The surge.
+    pub surge: SurgeState,
+}
+
+impl<S: State> std::ops::Add for Propelled<S> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Propelled {
+            body: self.body + o.body,
+            surge: SurgeState {
+                u_mps: self.surge.u_mps + o.surge.u_mps,
+                run_m: self.surge.run_m + o.surge.run_m,
+            },
+        }
+    }
+}
+
+impl<S: State> std::ops::Mul<f64> for Propelled<S> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, h: f64) -> Self {
+        Propelled {
+            body: self.body * h,
+            surge: SurgeState {
+                u_mps: self.surge.u_mps * h,
+                run_m: self.surge.run_m * h,
+            },
+        }
+    }
+}
+
+impl<S: State> std::ops::Div<f64> for Propelled<S> {
+    type Output = Self;
+    #[inline]
+    fn div(self, n: f64) -> Self {
+        Propelled {
+            body: self.body / n,
+            surge: SurgeState {
+                u_mps: self.surge.u_mps / n,
+                run_m: self.surge.run_m / n,
+            },
+        }
+    }
+}
+
+impl<S: State> State for Propelled<S> {
+    #[inline]
+    fn pose(&self) -> Pose {
+        self.body.pose()
+    }
+
+    /// The body's lag; the speed (a velocity) from `before`, the distance run
+    /// (a position) from `now`.
+    #[inline]
+    fn lagged(now: &Self, before: &Self) -> Self {
+        Propelled {
+            body: S::lagged(&now.body, &before.body),
+            surge: SurgeState {
+                u_mps: before.surge.u_mps,
+                run_m: now.surge.run_m,
+            },
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.body.is_finite() && self.surge.u_mps.is_finite() && self.surge.run_m.is_finite()
+    }
+
+    fn components(&self) -> Vec<(&'static str, f64)> {
+        let mut c = self.body.components();
+        c.push(("u_mps", self.surge.u_mps));
+        c
+    }
+}
+
+/// A body's dynamics `D` with surge as a state, under a thrust held over the
+/// step: `d/dt [body, u, run] = [f_body(body, rudder, u), du/dt, u]`.
+#[derive(Debug, Clone, Copy)]
+pub struct WithSurge<'a, D> {
+    /// The body.
+    pub body: &'a D,
+    /// Its surge model.
+    pub surge: &'a Surge,
+    /// The thrust over the step, N.
+    pub thrust_n: f64,
+}
+
+impl<D: Dynamics> Dynamics for WithSurge<'_, D> {
+    type State = Propelled<D::State>;
+
+    #[inline]
+    fn derivative(
+        &self,
+        s: &Self::State,
+        pose: &Pose,
+        input: &Input,
+        current_mps: (f64, f64),
+    ) -> Self::State {
+        let u = s.surge.u_mps;
+        let body_input = Input {
+            rudder_rad: input.rudder_rad,
+            speed_mps: u,
+        };
+        Propelled {
+            body: self
+                .body
+                .derivative(&s.body, pose, &body_input, current_mps),
+            surge: SurgeState {
+                u_mps: self.surge.accel(self.thrust_n, u),
+                run_m: u,
+            },
+        }
+    }
+
+    #[inline]
+    fn admits(&self, s: &Self::State) -> bool {
+        self.body.admits(&s.body) && s.surge.u_mps.is_finite()
+    }
+
+    fn breach(&self, s: &Self::State) -> Option<Breach> {
+        self.body.breach(&s.body).or_else(|| {
+            (!s.surge.u_mps.is_finite()).then_some(Breach::NonFinite {
+                quantity: "u_mps",
+                value: s.surge.u_mps,
+            })
+        })
+    }
+
+    #[inline]
+    fn velocity_over_ground(
+        &self,
+        s: &Self::State,
+        pose: &Pose,
+        input: &Input,
+        current_mps: (f64, f64),
+    ) -> (f64, f64) {
+        let body_input = Input {
+            rudder_rad: input.rudder_rad,
+            speed_mps: s.surge.u_mps,
+        };
+        self.body
+            .velocity_over_ground(&s.body, pose, &body_input, current_mps)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prestero_s_drag_balances_his_thrust_at_the_thesis_speed() {
+        let s = Surge::new(&PropulsionParams::default(), 299.0 / 9.81);
+        // X_prop = 3.86 N (Prestero 2001) at 1.543 m/s.
+        assert!((s.drag_n(1.543) - 3.857).abs() < 1e-3);
+        // (30.48 + 0.93) / (2 * 1.62 * 1.5) = 6.46 s.
+        assert!((s.time_constant_s(1.5) - 6.4645).abs() < 1e-3);
+        // The controller asks for the drag at the commanded speed when there.
+        assert!((s.thrust(1.543, 1.543) - s.drag_n(1.543)).abs() < 1e-15);
+        assert_eq!(s.thrust(5.0, 0.0), 10.0);
+        assert_eq!(s.thrust(0.0, 2.0), 0.0);
+        assert!((s.top_speed_mps() - (10.0f64 / 1.62).sqrt()).abs() < 1e-15);
+    }
+}
