@@ -1,11 +1,14 @@
 //! Heading control (thesis Ch. IV.C): pole placement, the sliding surface derived
 //! from it, and the sliding-mode heading controller that turns a heading error
-//! into a rudder angle.
+//! into a rudder angle; a second-order reference model that smooths a noisy
+//! commanded angle.
 
 mod pole_placement;
+mod reference;
 mod sliding;
 
 pub use pole_placement::{ControlDesignError, ackermann};
+pub use reference::AngleReference;
 pub use sliding::{SlidingModeHeading, SlidingModeParams, sliding_surface};
 
 /// What a pilot asks of its vehicle's actuators in one step (the actuate stage

@@ -144,7 +144,19 @@ impl SlidingModeHeading {
     /// Rudder `delta = -k2 r - eta tanh(sigma/phi)`, saturated at the limit.
     #[inline]
     pub fn rudder(&self, r: f64, psi_err: f64) -> f64 {
-        let sigma = self.sigma(r, psi_err);
+        self.rudder_from(self.sigma(r, psi_err), r)
+    }
+
+    /// [`rudder`](Self::rudder) with the commanded yaw rate `r_com` of a
+    /// heading that moves (a reference model's rate) in place of the
+    /// design's: `sigma = S2 (r_com - r) + S3 psi_err`.
+    #[inline]
+    pub fn rudder_tracking(&self, r: f64, r_com: f64, psi_err: f64) -> f64 {
+        self.rudder_from(self.s[1] * (r_com - r) + self.s[2] * psi_err, r)
+    }
+
+    #[inline]
+    fn rudder_from(&self, sigma: f64, r: f64) -> f64 {
         let d = -self.k[1] * r - self.eta * tanh_exact(sigma * self.inv_phi);
         if d.abs() > self.rudder_limit_rad {
             self.rudder_limit_rad * d.signum()

@@ -27,19 +27,19 @@
 //!   constant `tau_u` the pair `tau_u e'' + e' + e / phi_R = 0` is damped
 //!   (zeta >= 0.7) for `phi_R >= 2 tau_u`.
 //! - **A low-pass filter on the bearing error** (`follow.bearing_filter_s` =
-//!   `tau_b`): `b <- b + (1 - exp(-dt / tau_b)) ssa(B_err - b)` fed to Eq. 49
-//!   in place of the raw error, so that the jumps of a sonar track's bearing at
-//!   each ping (noise and 1 degree beams, times `k_b` = 5) do not reach the
-//!   rudder at full scale. The yaw-rate term, from the follower's own gyro, is
-//!   not filtered. The filter restarts from the raw error when the contact
-//!   comes back.
+//!   `T_b`): the error passes a critically damped second-order filter of time
+//!   constant `T_b` ([`AngleReference`]) before Eq. 49, so that the jumps of a
+//!   sonar track's bearing at each ping (noise and 1 degree beams, times `k_b`
+//!   = 5) do not reach the rudder at full scale. The yaw-rate term, from the
+//!   follower's own gyro, is not filtered. The filter restarts from the raw
+//!   error when the contact comes back.
 
 use serde::{Deserialize, Serialize};
 
 use super::SlotGeometry;
 use super::slot::{AvoidanceParams, SlotFrame, SlotLawParams};
-use crate::angle::{AngleWrap, deg_to_rad, ssa};
-use crate::control::Command;
+use crate::angle::{AngleWrap, deg_to_rad};
+use crate::control::{AngleReference, Command};
 use crate::model::{Pose, THESIS_SPEED_MPS};
 use crate::sensor::Contact;
 
@@ -172,10 +172,8 @@ pub struct RangeBearingFollower {
     inv_speed_boundary: f64,
     /// The bearing filter's time constant, s (0: none).
     bearing_filter_s: f64,
-    /// Its gain per step, `1 - exp(-dt / tau_b)` (1: no filtering).
-    bearing_alpha: f64,
-    /// The filtered bearing error, rad (None: restart from the next one).
-    bearing_filtered: Option<f64>,
+    /// The bearing filter, once the step is known.
+    bearing_filter: Option<AngleReference>,
 }
 
 impl RangeBearingFollower {
@@ -196,15 +194,14 @@ impl RangeBearingFollower {
             last_speed_mps: p.nominal_speed_mps.clamp(p.min_speed_mps, p.max_speed_mps),
             inv_speed_boundary: p.speed_boundary_m.map_or(0.0, |b| 1.0 / b),
             bearing_filter_s: p.bearing_filter_s.unwrap_or(0.0),
-            bearing_alpha: 1.0,
-            bearing_filtered: None,
+            bearing_filter: None,
         }
     }
 
-    /// The law stepped every `dt_s` (the bearing filter's gain per step).
+    /// The law stepped every `dt_s` (for its bearing filter).
     pub fn with_step(mut self, dt_s: f64) -> Self {
         if self.bearing_filter_s > 0.0 {
-            self.bearing_alpha = 1.0 - (-dt_s / self.bearing_filter_s).exp();
+            self.bearing_filter = Some(AngleReference::new(self.bearing_filter_s, dt_s));
         }
         self
     }
@@ -246,7 +243,9 @@ impl RangeBearingFollower {
         contact: Option<&Contact>,
     ) -> Command {
         let Some(c) = contact else {
-            self.bearing_filtered = None;
+            if let Some(f) = &mut self.bearing_filter {
+                f.reset();
+            }
             return Command {
                 rudder_rad: self.saturate(self.yaw_rate_gain * own.r_radps),
                 speed_mps: self.last_speed_mps,
@@ -281,12 +280,8 @@ impl RangeBearingFollower {
         }
         self.last_speed_mps = u;
         let mut b_err = self.bearing_error(c.bearing_rad);
-        if self.bearing_alpha < 1.0 {
-            let b = self
-                .bearing_filtered
-                .map_or(b_err, |b| ssa(b + self.bearing_alpha * ssa(b_err - b)));
-            self.bearing_filtered = Some(b);
-            b_err = b;
+        if let Some(f) = &mut self.bearing_filter {
+            b_err = f.step(b_err).0;
         }
         let rudder = -self.bearing_gain * b_err + self.yaw_rate_gain * own.r_radps;
         Command {

@@ -53,17 +53,18 @@
 //! preset uses 5 s, which keeps every target in the fan; 3 s is not always
 //! enough (docs/fleets.md).
 //!
-//! Filtering the command (`command_filter_s` = `tau_c`, optional): with a
+//! Smoothing the heading (`heading_reference_s` = `T`, optional): with a
 //! sonar, `v_t` and the slot (which turns with the target's estimated course)
 //! carry the track's noise, which jumps at each ping; the heading autopilot,
 //! whose boundary layer saturates the rudder for heading errors of about two
-//! degrees, turns that into full-scale rudder. A first-order low-pass filter
-//! on the commanded velocity, `v_f <- v_f + (1 - exp(-dt / tau_c)) (v_cmd - v_f)`,
-//! before it becomes a heading and a speed, takes the noise out: with
-//! `tau_c` = 2 s it passes the slot's own dynamics (poles near -0.02 and
-//! -0.13 1/s) and a turn's (0.14 rad/s) with little lag, and attenuates the
-//! ping-rate jumps (6.8 Hz) about 85-fold. It restarts from the raw command
-//! whenever the law comes back from having no estimate or being lost.
+//! degrees, turns that into full-scale rudder, and through a fin servo's rate
+//! limit into a limit cycle. The commanded heading (after the keep-in-view
+//! limits) then passes a critically damped second-order reference model of
+//! time constant `T` ([`AngleReference`]), whose rate is the autopilot's
+//! commanded yaw rate: the heading turns as the model does, and noise faster
+//! than `T` is rolled off as `1 / (T s)^2` before it reaches the rudder. The
+//! model restarts from the raw heading whenever the law comes back from
+//! having no estimate or being lost.
 //!
 //! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
 //! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for
@@ -74,7 +75,7 @@ use serde::{Deserialize, Serialize};
 
 use super::SlotGeometry;
 use crate::angle::{deg_to_rad, ssa};
-use crate::control::{Command, SlidingModeHeading};
+use crate::control::{AngleReference, Command, SlidingModeHeading};
 use crate::model::Pose;
 use crate::spatial::{Scene, VehicleId};
 use crate::tracking::Estimate;
@@ -113,10 +114,10 @@ pub struct SlotLawParams {
     /// far ahead, both vehicles moving on at their present velocities, so a
     /// target that is about to sweep across the bow is turned toward in time.
     pub keep_in_view_ahead_s: f64,
-    /// Time constant of a low-pass filter on the commanded velocity, s (0 =
-    /// none).
+    /// Time constant of the second-order reference model the commanded
+    /// heading passes through, s (0 = none).
     #[serde(skip_serializing_if = "is_zero")]
-    pub command_filter_s: f64,
+    pub heading_reference_s: f64,
 }
 
 fn is_zero(x: &f64) -> bool {
@@ -133,7 +134,7 @@ impl Default for SlotLawParams {
             integrate_within_m: 2.0,
             keep_in_view_deg: 0.0,
             keep_in_view_ahead_s: 0.0,
-            command_filter_s: 0.0,
+            heading_reference_s: 0.0,
         }
     }
 }
@@ -176,10 +177,8 @@ pub struct SlotFollower {
     last_heading_rad: Option<f64>,
     /// The neighbours found this step (index, distance), put in arena order.
     near: Vec<(u32, f64)>,
-    /// The filtered commanded velocity (None: restart from the next one).
-    filtered: Option<(f64, f64)>,
-    /// The step the filter's gain is for, s, and the gain.
-    filter_gain: (f64, f64),
+    /// The heading's reference model, with the step it was made for, s.
+    reference: Option<(f64, AngleReference)>,
 }
 
 /// Neighbours an avoidance query keeps to sort; a crowd larger than this is
@@ -208,8 +207,7 @@ impl SlotFollower {
             avoid: (0.0, 0.0),
             last_heading_rad: None,
             near: Vec::with_capacity(KEEP_NEAR),
-            filtered: None,
-            filter_gain: (f64::NAN, 1.0),
+            reference: None,
         }
     }
 
@@ -329,7 +327,7 @@ impl SlotFollower {
         dt: f64,
     ) -> (Command, Option<(f64, f64)>) {
         let Some(t) = estimate else {
-            self.filtered = None;
+            self.reset_reference();
             let psi_err = self.last_heading_rad.map_or(0.0, |h| ssa(h - own.psi_rad));
             let rudder = autopilot.rudder(own.r_radps, psi_err);
             return (
@@ -341,7 +339,7 @@ impl SlotFollower {
             );
         };
         if lost {
-            self.filtered = None;
+            self.reset_reference();
             let heading = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
             self.last_heading_rad = Some(heading);
             let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
@@ -353,9 +351,9 @@ impl SlotFollower {
                 None,
             );
         }
+        let g = self.gains;
         let slot = self.slot(t, own.psi_rad);
         let e = (slot.0 - own.x_m, slot.1 - own.y_m);
-        let g = self.gains;
         if g.ki_per_s2 > 0.0 && e.0 * e.0 + e.1 * e.1 < g.integrate_within_m * g.integrate_within_m
         {
             let lim = g.integral_limit_mps / g.ki_per_s2;
@@ -368,11 +366,8 @@ impl SlotFollower {
             ax *= self.avoidance.max_mps / am;
             ay *= self.avoidance.max_mps / am;
         }
-        let mut vx = t.vx_mps + g.kp_per_s * e.0 + g.ki_per_s2 * self.xi.0 + ax;
-        let mut vy = t.vy_mps + g.kp_per_s * e.1 + g.ki_per_s2 * self.xi.1 + ay;
-        if g.command_filter_s > 0.0 {
-            (vx, vy) = self.filter((vx, vy), dt);
-        }
+        let vx = t.vx_mps + g.kp_per_s * e.0 + g.ki_per_s2 * self.xi.0 + ax;
+        let vy = t.vy_mps + g.kp_per_s * e.1 + g.ki_per_s2 * self.xi.1 + ay;
         let speed = (vx * vx + vy * vy).sqrt();
         let mut heading = if speed > 1e-6 {
             vy.atan2(vx)
@@ -396,9 +391,15 @@ impl SlotFollower {
                 heading = clamp_about(heading, ahead, limit);
             }
         }
-        self.last_heading_rad = Some(heading);
-        let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
         let speed = speed.clamp(self.min_speed_mps, self.max_speed_mps);
+        let rudder = if g.heading_reference_s > 0.0 {
+            let (h, rate) = self.reference(g.heading_reference_s, dt).step(heading);
+            self.last_heading_rad = Some(h);
+            autopilot.rudder_tracking(own.r_radps, rate, ssa(h - own.psi_rad))
+        } else {
+            self.last_heading_rad = Some(heading);
+            autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad))
+        };
         (
             Command {
                 rudder_rad: rudder,
@@ -410,18 +411,21 @@ impl SlotFollower {
 }
 
 impl SlotFollower {
-    /// The commanded velocity `v` through the low-pass filter, stepped by `dt`.
+    /// The heading's reference model of time constant `t_s`, for steps of `dt`.
     #[inline]
-    fn filter(&mut self, v: (f64, f64), dt: f64) -> (f64, f64) {
-        if self.filter_gain.0 != dt {
-            self.filter_gain = (dt, 1.0 - (-dt / self.gains.command_filter_s).exp());
+    fn reference(&mut self, t_s: f64, dt: f64) -> &mut AngleReference {
+        if self.reference.is_none_or(|(h, _)| h != dt) {
+            self.reference = Some((dt, AngleReference::new(t_s, dt)));
         }
-        let a = self.filter_gain.1;
-        let f = self
-            .filtered
-            .map_or(v, |(x, y)| (x + a * (v.0 - x), y + a * (v.1 - y)));
-        self.filtered = Some(f);
-        f
+        &mut self.reference.as_mut().expect("made above").1
+    }
+
+    /// Restarts the heading's reference model at the next command.
+    #[inline]
+    fn reset_reference(&mut self) {
+        if let Some((_, r)) = &mut self.reference {
+            r.reset();
+        }
     }
 }
 

@@ -14,6 +14,7 @@ use super::range_bearing::FollowParams;
 use super::search::SearchParams;
 use super::slot::SlotFrame;
 use crate::angle::{deg_to_rad, rad_to_deg};
+use crate::control::SlidingModeParams;
 use crate::model::{FinParams, PropulsionParams};
 use crate::sonar::SonarParams;
 use crate::tracking::TrackerParams;
@@ -93,6 +94,10 @@ pub struct FormationSpec {
     /// Every follower's search manoeuvre, with an `fls` sonar.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// Every follower's heading autopilot (target-frame followers; absent:
+    /// the thesis's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub autopilot: Option<SlidingModeParams>,
     /// Every follower's rudder servo (absent: ideal).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuators: Option<FinParams>,

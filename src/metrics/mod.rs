@@ -56,6 +56,8 @@ struct FollowerAcc {
     max_abs_bearing_err: f64,
     sum_slot_err2: f64,
     max_slot_err: f64,
+    n_straight: u64,
+    sum_slot_err2_straight: f64,
     steps: u64,
     steps_in_contact: u64,
     sonar: Option<SonarAcc>,
@@ -113,6 +115,9 @@ pub struct RangeBearingStats {
     pub slot_error_rms_m: f64,
     /// Largest distance from the slot, m.
     pub slot_error_max_m: f64,
+    /// RMS distance from the slot on the straight legs (as the effort
+    /// statistics tell them), m; absent when none were counted.
+    pub slot_error_rms_straight_m: Option<f64>,
 }
 
 /// The fleet's formation error and separation at one recorded step.
@@ -223,6 +228,8 @@ impl Metrics {
                     max_abs_bearing_err: 0.0,
                     sum_slot_err2: 0.0,
                     max_slot_err: 0.0,
+                    n_straight: 0,
+                    sum_slot_err2_straight: 0.0,
                     steps: 0,
                     steps_in_contact: 0,
                 })
@@ -308,6 +315,8 @@ impl Metrics {
                         bearing_max_abs_error_deg: rad_to_deg(f.max_abs_bearing_err),
                         slot_error_rms_m: (f.sum_slot_err2 / n).sqrt(),
                         slot_error_max_m: f.max_slot_err,
+                        slot_error_rms_straight_m: (f.n_straight > 0)
+                            .then(|| (f.sum_slot_err2_straight / f.n_straight as f64).sqrt()),
                     }
                 });
                 FollowerSummary {
@@ -335,7 +344,7 @@ impl Metrics {
 impl FollowerAcc {
     /// One step of this follower; returns its distance from its slot (NaN for none).
     #[inline(always)]
-    fn on_step<S>(&mut self, view: &StepView<'_, S>, tol_m: f64) -> f64 {
+    fn on_step<S>(&mut self, view: &StepView<'_, S>, tol_m: f64, straight: bool) -> f64 {
         let f = self;
         let own = &view.poses[f.spec.vehicle];
         let slot_err = view.telemetry[f.spec.vehicle].slot_error_m(own.x_m, own.y_m);
@@ -367,6 +376,10 @@ impl FollowerAcc {
             if slot_err.is_finite() {
                 f.sum_slot_err2 += slot_err * slot_err;
                 f.max_slot_err = f.max_slot_err.max(slot_err);
+                if straight {
+                    f.n_straight += 1;
+                    f.sum_slot_err2_straight += slot_err * slot_err;
+                }
             }
         }
         slot_err
@@ -377,12 +390,12 @@ impl FollowerAcc {
 const PARALLEL_FROM: usize = 256;
 
 impl Metrics {
-    /// The effort statistics' step: on all cores for large fleets.
-    fn effort_step<S>(&mut self, view: &StepView<'_, S>) {
+    /// The effort statistics' step, on a straight leg or not: on all cores
+    /// for large fleets.
+    fn effort_step<S>(&mut self, view: &StepView<'_, S>, straight: bool) {
         if self.effort.is_empty() {
             return;
         }
-        let straight = self.legs.straight(view.t_s, |i| view.poses[i].r_radps);
         let dt = self.dt_s;
         let tel = view.telemetry;
         if self.effort.len() >= PARALLEL_FROM {
@@ -402,7 +415,8 @@ impl Metrics {
 
 impl<S: Sync> Observer<S> for Metrics {
     fn on_step(&mut self, view: &StepView<'_, S>) {
-        self.effort_step(view);
+        let straight = self.legs.straight(view.t_s, |i| view.poses[i].r_radps);
+        self.effort_step(view, straight);
         // Each follower's accumulator on its own (on all cores for large fleets),
         // then the fleet's sum in follower order, so the bits do not depend on
         // the thread count.
@@ -425,7 +439,7 @@ impl<S: Sync> Observer<S> for Metrics {
                         .par_iter_mut()
                         .zip(slot_err.par_iter_mut())
                         .with_min_len(min)
-                        .for_each(|(f, e)| *e = f.on_step(view, tol))
+                        .for_each(|(f, e)| *e = f.on_step(view, tol, straight))
                 },
                 || {
                     if let Some(sep) = &mut self.separation {
@@ -439,7 +453,7 @@ impl<S: Sync> Observer<S> for Metrics {
             }
         } else {
             for f in &mut self.followers {
-                add(f.on_step(view, tol));
+                add(f.on_step(view, tol, straight));
             }
             if let Some(sep) = &mut self.separation {
                 sep.on_step(view);

@@ -30,8 +30,11 @@
 //! `(m - X_udot) / (k_u + 2 |X_u|u|| u)` (1.26 s at 1.543 m/s with the default
 //! `k_u` = 20 N s/m). The default largest thrust, 10 N, is about the drag at
 //! REMUS 100's top speed of 2.5 m/s (Fossen's remus100: 2.5 m/s at 1525 rpm),
-//! which it then tops out near; the smallest, 0 N, means the propeller does
-//! not brake (the vehicle slows by drag alone).
+//! which it then tops out near; the smallest, -10 N, lets the propeller
+//! reverse to brake (Fossen's remus100 models reverse thrust; the magnitude
+//! is an assumption). Without braking (`min_thrust_n = 0`) a vehicle slows by
+//! drag alone, at 0.12 m/s^2 from 1.5 m/s, too slowly for the inner vehicles
+//! of a formation's turn.
 //!
 //! [`WithSurge`] runs a vehicle's [`Dynamics`] with surge as a second state:
 //! the integrator advances both together, and the body sees the surge speed
@@ -55,7 +58,8 @@ pub struct PropulsionParams {
     pub x_uu_kg_per_m: f64,
     /// Largest thrust, N (10: about the drag at 2.5 m/s).
     pub max_thrust_n: f64,
-    /// Smallest thrust, N (0: no braking; negative: the propeller reverses).
+    /// Smallest thrust, N (-10: the propeller reverses to brake with the
+    /// largest thrust's magnitude; 0: no braking).
     pub min_thrust_n: f64,
     /// Speed controller's proportional gain k_u, N per m/s (20).
     pub speed_gain_n_per_mps: f64,
@@ -67,7 +71,7 @@ impl Default for PropulsionParams {
             x_udot_kg: -0.93,
             x_uu_kg_per_m: -1.62,
             max_thrust_n: 10.0,
-            min_thrust_n: 0.0,
+            min_thrust_n: -10.0,
             speed_gain_n_per_mps: 20.0,
         }
     }
@@ -321,7 +325,7 @@ mod tests {
         // The controller asks for the drag at the commanded speed when there.
         assert!((s.thrust(1.543, 1.543) - s.drag_n(1.543)).abs() < 1e-15);
         assert_eq!(s.thrust(5.0, 0.0), 10.0);
-        assert_eq!(s.thrust(0.0, 2.0), 0.0);
+        assert_eq!(s.thrust(0.0, 2.0), -10.0);
         assert!((s.top_speed_mps() - (10.0f64 / 1.62).sqrt()).abs() < 1e-15);
     }
 }

@@ -53,7 +53,7 @@ impl Scenario {
                     ..StartSpec::default()
                 },
                 model: Default::default(),
-                autopilot: None,
+                autopilot: f.autopilot,
                 mission: None,
                 follow: Some(m.follow),
                 sonar: Some(f.sonar),

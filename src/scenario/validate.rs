@@ -453,7 +453,7 @@ impl VehicleSpec {
             .map_err(kiv)?;
         non_negative(l.keep_in_view_ahead_s)
             .map_err(t.at("follow.slot_law.keep_in_view_ahead_s"))?;
-        non_negative(l.command_filter_s).map_err(t.at("follow.slot_law.command_filter_s"))?;
+        non_negative(l.heading_reference_s).map_err(t.at("follow.slot_law.heading_reference_s"))?;
         let a = &f.avoidance;
         positive(a.radius_m).map_err(t.at("follow.avoidance.radius_m"))?;
         non_negative(a.gain).map_err(t.at("follow.avoidance.gain"))?;
