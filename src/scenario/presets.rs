@@ -29,6 +29,11 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/thesis-corrected.toml"),
     },
     Preset {
+        name: "thesis-physical",
+        summary: "thesis-corrected with fin servos, surge dynamics from thrust and a continuous speed law (docs/actuators.md)",
+        toml: include_str!("../../scenarios/thesis-physical.toml"),
+    },
+    Preset {
         name: "thesis-sonar",
         summary: "the thesis mission with a realistic FLS and a Kalman tracker (docs/sonar.md), seeded",
         toml: include_str!("../../scenarios/thesis-sonar.toml"),
@@ -42,6 +47,11 @@ pub const PRESETS: &[Preset] = &[
         name: "wedge-5",
         summary: "a leader and four followers in a wedge on the thesis mission",
         toml: include_str!("../../scenarios/wedge-5.toml"),
+    },
+    Preset {
+        name: "wedge-5-physical",
+        summary: "wedge-5 with fin servos, surge dynamics from thrust and a smoothed slot law (docs/actuators.md)",
+        toml: include_str!("../../scenarios/wedge-5-physical.toml"),
     },
     Preset {
         name: "chain-10",
