@@ -5,6 +5,7 @@
 //! The report and MCAP writers ([`viewers`]) read a finished run directory
 //! through [`run_dir`], never the simulation.
 
+mod actuator_plots;
 mod atomic;
 mod csv;
 pub mod html;

@@ -65,6 +65,14 @@ pub struct Series {
     pub range: Vec<f64>,
     /// Bearing to target, rad.
     pub bearing: Vec<f64>,
+    /// Rudder applied, rad.
+    pub rudder: Vec<f64>,
+    /// Rudder commanded, rad (NaN where not recorded: ideal actuators).
+    pub rudder_cmd: Vec<f64>,
+    /// Forward speed through the water, m/s.
+    pub speed: Vec<f64>,
+    /// Speed commanded, m/s (NaN where not recorded).
+    pub speed_cmd: Vec<f64>,
 }
 
 /// Splits trace rows into per-vehicle series.
@@ -84,6 +92,10 @@ pub fn series(rows: &[TraceRow], names: &[String]) -> Vec<Series> {
         s.psi.push(r.state.psi_rad);
         s.range.push(r.telemetry.range_m);
         s.bearing.push(r.telemetry.bearing_rad);
+        s.rudder.push(r.telemetry.rudder_rad);
+        s.rudder_cmd.push(r.telemetry.rudder_cmd_rad);
+        s.speed.push(r.telemetry.speed_mps);
+        s.speed_cmd.push(r.telemetry.speed_cmd_mps);
     }
     out
 }
@@ -162,6 +174,16 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
         both("slot_errors", (1000, 450), &|r| slot_errors(r, p), &|r| {
             slot_errors(r, p)
         })?;
+    }
+    // Physical actuators: commanded against applied.
+    if super::actuator_plots::recorded(p) {
+        let turn = turn_window(p);
+        both(
+            "actuators",
+            (1000, 1000),
+            &|r| super::actuator_plots::draw(r, p, turn),
+            &|r| super::actuator_plots::draw(r, p, turn),
+        )?;
     }
     // Close-ups with a current: a straight leg and a turn.
     if p.current != (0.0, 0.0) {
@@ -520,7 +542,7 @@ where
     Ok(())
 }
 
-fn time_axis(p: &PlotInput<'_>) -> (f64, f64) {
+pub(crate) fn time_axis(p: &PlotInput<'_>) -> (f64, f64) {
     let t1 = p
         .series
         .iter()
