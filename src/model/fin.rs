@@ -195,6 +195,36 @@ mod tests {
     }
 
     #[test]
+    fn a_full_scale_step_slews_at_the_rate_limit_then_lags() {
+        // By hand: a 9 degree step, R = 30 deg/s, T = 0.1 s. The fin slews
+        // while the error exceeds R T = 3 degrees, reaching 6 degrees at
+        // t1 = 6 / 30 = 0.2 s; then delta = 9 - 3 exp(-(t - 0.2) / 0.1).
+        let want = |t: f64| {
+            if t <= 0.2 {
+                30.0 * t
+            } else {
+                9.0 - 3.0 * (-(t - 0.2) / 0.1).exp()
+            }
+        };
+        for dt in [0.0625, 0.01, 0.05] {
+            let mut f = fin(0.1, 30.0, dt);
+            let mut last = 0.0;
+            for k in 1..=60 {
+                f.step(deg_to_rad(20.0)); // beyond the limit: the step is to 9
+                let t = k as f64 * dt;
+                let d = f.angle_rad().to_degrees();
+                assert!((d - want(t)).abs() < 1e-12, "{dt} {t}: {d} {}", want(t));
+                // Never faster than the rate limit, never past the limit.
+                assert!((d - last) / dt <= 30.0 + 1e-9 && d <= 9.0 + 1e-12);
+                last = d;
+            }
+        }
+        // 95 % of the step (8.55 degrees) at t1 + T ln(3 / 0.45) = 0.390 s.
+        let t95 = 0.2 + 0.1 * (3.0f64 / 0.45).ln();
+        assert!((want(t95) - 8.55).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_mean_over_a_step_is_the_integral_of_the_angle() {
         // Against a fine sub-division of the same step.
         let mut coarse = fin(0.1, 30.0, 0.25);

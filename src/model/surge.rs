@@ -320,8 +320,8 @@ mod tests {
         let s = Surge::new(&PropulsionParams::default(), 299.0 / 9.81);
         // X_prop = 3.86 N (Prestero 2001) at 1.543 m/s.
         assert!((s.drag_n(1.543) - 3.857).abs() < 1e-3);
-        // (30.48 + 0.93) / (2 * 1.62 * 1.5) = 6.46 s.
-        assert!((s.time_constant_s(1.5) - 6.4645).abs() < 1e-3);
+        // (30.48 + 0.93) / (2 * 1.62 * 1.5) = 6.463 s.
+        assert!((s.time_constant_s(1.5) - 6.4628).abs() < 1e-3);
         // The controller asks for the drag at the commanded speed when there.
         assert!((s.thrust(1.543, 1.543) - s.drag_n(1.543)).abs() < 1e-15);
         assert_eq!(s.thrust(5.0, 0.0), 10.0);
