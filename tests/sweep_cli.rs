@@ -777,3 +777,52 @@ fn sweep_traces_are_run_directories_that_report_reads() {
         assert!(run.join("report.html").is_file());
     }
 }
+
+/// The actuators' parameters are keys a sweep varies, and the control effort
+/// is among the columns of runs.csv: a fin servo ten times slower needs a
+/// larger rudder to steer the same mission.
+#[test]
+fn sweep_varies_the_actuators_and_tabulates_the_effort() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("a");
+    ok(&[
+        "sweep",
+        "thesis-physical",
+        "--out",
+        path(&out),
+        "--vary",
+        "vehicles.follower.actuators.rate_limit_degps=3,30",
+        "--no-plots",
+    ]);
+    let csv = read(&out.join("runs.csv"));
+    let lines: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    let col = |name: &str| {
+        lines[0]
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    let value = |row: usize, name: &str| -> f64 { lines[row][col(name)].parse().unwrap() };
+    for c in [
+        "effort.follower.all.rudder_rms_deg",
+        "effort.follower.all.rudder_mean_abs_deg",
+        "effort.follower.all.fin_travel_degps",
+        "effort.follower.all.rudder_at_limit_percent",
+        "effort.follower.all.rudder_reversals_per_s",
+        "effort.follower.all.speed_change_max_mps",
+        "effort.follower.all.propulsive_energy_j",
+        "effort.follower.straight.rudder_reversals_per_s",
+        "effort.follower.all.command.rudder_rms_deg",
+    ] {
+        assert!(value(1, c).is_finite() && value(2, c).is_finite(), "{c}");
+    }
+    let rate = "vehicles.follower.actuators.rate_limit_degps";
+    assert_eq!((value(1, rate), value(2, rate)), (3.0, 30.0));
+    let rms = "effort.follower.all.rudder_rms_deg";
+    assert!(
+        value(1, rms) > value(2, rms),
+        "{} {}",
+        value(1, rms),
+        value(2, rms)
+    );
+}

@@ -18,7 +18,7 @@
 //! - `speed_change_mean_mps2`, `speed_change_max_mps`, `speed_jumps_per_s`:
 //!   the speed's total change per second, its largest change in one step,
 //!   and the steps whose speed differs from the last step's by more than
-//!   [`JUMP_MPS`] per second;
+//!   [`JUMP_MPS`], per second;
 //! - `propulsive_energy_j` and `propulsive_power_w`: with propulsion, the
 //!   thrust's work (thrust times the distance run through the water, each
 //!   step, in magnitude); for a vehicle whose speed is set directly, the work
