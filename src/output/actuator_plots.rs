@@ -7,7 +7,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plots::{PlotInput, color, legend, mesh, panel, swatch, time_axis};
+use super::plots::{
+    Colours, Frame, Ink, Legend, Mark, PANEL, PlotInput, chart_with_legend, mesh, time_axis,
+};
 use crate::angle::rad_to_deg;
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;
@@ -28,6 +30,7 @@ pub(crate) fn recorded(p: &PlotInput<'_>) -> bool {
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &PlotInput<'_>,
+    c: &Colours,
     turn: Option<(f64, f64)>,
 ) -> PlotResult
 where
@@ -38,12 +41,12 @@ where
     let (middle, bottom) = rest.split_vertically(h / 3);
     let all = time_axis(p);
     let title = format!("{}: rudder commanded (light) and applied", p.title);
-    rudder(&top, p, all, &title)?;
+    rudder(&top, p, c, all, &title)?;
     if let Some((a, b)) = turn {
         let title = format!("close-up of a turn, t = {a:.0}-{b:.0} s");
-        rudder(&middle, p, (a, b), &title)?;
+        rudder(&middle, p, c, (a, b), &title)?;
     }
-    speed(&bottom, p, all)
+    speed(&bottom, p, c, all)
 }
 
 /// Samples of series `v` of vehicle `i` within `(t0, t1)`.
@@ -65,88 +68,111 @@ fn within<'a>(
 fn rudder<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &PlotInput<'_>,
+    c: &Colours,
     window: (f64, f64),
     title: &str,
 ) -> PlotResult
 where
     DB::ErrorType: 'static,
 {
+    let deg =
+        |i: usize, v: &[f64]| -> Vec<(f64, f64)> { within(p, i, v, window, rad_to_deg).collect() };
     let n = p.series.len().min(DRAWN);
-    let lim = (0..n)
-        .flat_map(|i| {
-            let s = &p.series[i];
-            within(p, i, &s.rudder, window, rad_to_deg).chain(within(
-                p,
-                i,
-                &s.rudder_cmd,
-                window,
-                rad_to_deg,
-            ))
-        })
+    let applied: Vec<_> = (0..n).map(|i| deg(i, &p.series[i].rudder)).collect();
+    let commanded: Vec<_> = (0..n).map(|i| deg(i, &p.series[i].rudder_cmd)).collect();
+    let lim = applied
+        .iter()
+        .chain(&commanded)
+        .flatten()
         .fold(1.0f64, |m, (_, d)| m.max(d.abs()));
-    let mut chart = panel(area, title, window.0..window.1, -lim * 1.1..lim * 1.1)?;
-    mesh(&mut chart, "time (s)", "rudder (deg)", 14)?;
-    for i in 0..n {
-        let s = &p.series[i];
-        let c = color(i);
-        let light = c.mix(0.35);
-        chart.draw_series(LineSeries::new(
-            within(p, i, &s.rudder_cmd, window, rad_to_deg),
-            light.stroke_width(1),
-        ))?;
-        chart
-            .draw_series(LineSeries::new(
-                within(p, i, &s.rudder, window, rad_to_deg),
-                c.stroke_width(2),
-            ))?
-            .label(s.name.clone())
-            .legend(swatch(c, 3));
-    }
-    legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
-    Ok(())
+    traces(
+        area,
+        p,
+        c,
+        window,
+        title,
+        "rudder (deg)",
+        -lim * 1.1..lim * 1.1,
+        &applied,
+        &commanded,
+    )
 }
 
 fn speed<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &PlotInput<'_>,
+    c: &Colours,
     window: (f64, f64),
 ) -> PlotResult
 where
     DB::ErrorType: 'static,
 {
     let n = p.series.len().min(DRAWN);
-    let (lo, hi) = (0..n)
-        .flat_map(|i| {
-            let s = &p.series[i];
-            within(p, i, &s.speed, window, |x| x).chain(within(p, i, &s.speed_cmd, window, |x| x))
-        })
+    let of = |i: usize, v: &[f64]| -> Vec<(f64, f64)> { within(p, i, v, window, |x| x).collect() };
+    let applied: Vec<_> = (0..n).map(|i| of(i, &p.series[i].speed)).collect();
+    let commanded: Vec<_> = (0..n).map(|i| of(i, &p.series[i].speed_cmd)).collect();
+    let (lo, hi) = applied
+        .iter()
+        .chain(&commanded)
+        .flatten()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, u)| {
-            (a.min(u), b.max(u))
+            (a.min(*u), b.max(*u))
         });
     let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 2.0) };
     let pad = 0.1 * (hi - lo).max(0.1);
-    let mut chart = panel(
+    let title = "speed commanded (light) and through the water";
+    traces(
         area,
-        "speed commanded (light) and through the water",
-        window.0..window.1,
+        p,
+        c,
+        window,
+        title,
+        "speed (m/s)",
         (lo - pad)..(hi + pad),
-    )?;
-    mesh(&mut chart, "time (s)", "speed (m/s)", 14)?;
-    for i in 0..n {
-        let s = &p.series[i];
-        let c = color(i);
-        chart.draw_series(LineSeries::new(
-            within(p, i, &s.speed_cmd, window, |x| x),
-            c.mix(0.35).stroke_width(1),
-        ))?;
-        chart
-            .draw_series(LineSeries::new(
-                within(p, i, &s.speed, window, |x| x),
-                c.stroke_width(2),
-            ))?
-            .label(s.name.clone())
-            .legend(swatch(c, 3));
+        &applied,
+        &commanded,
+    )
+}
+
+/// A panel of each drawn vehicle's applied series (solid, in its colour)
+/// over its commanded one (light).
+#[allow(clippy::too_many_arguments)]
+fn traces<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &PlotInput<'_>,
+    c: &Colours,
+    window: (f64, f64),
+    title: &str,
+    y_desc: &str,
+    y: std::ops::Range<f64>,
+    applied: &[Vec<(f64, f64)>],
+    commanded: &[Vec<(f64, f64)>],
+) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    let mut legend = Legend::new(14);
+    for i in 0..applied.len() {
+        legend.add(p.series[i].name.clone(), Mark::Line(c.of[i], 3));
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
+    let ink = |f: &Frame, ink: &mut Ink| {
+        for s in applied.iter().chain(commanded) {
+            f.line(ink, s.iter().copied(), true);
+        }
+    };
+    let (mut chart, spot) =
+        chart_with_legend(area, &PANEL, title, window.0..window.1, y, &legend, &ink)?;
+    mesh(&mut chart, "time (s)", y_desc, 14)?;
+    for (i, (a, m)) in applied.iter().zip(commanded).enumerate() {
+        let col = c.of[i];
+        chart.draw_series(LineSeries::new(
+            m.iter().copied(),
+            col.mix(0.35).stroke_width(1),
+        ))?;
+        chart.draw_series(LineSeries::new(a.iter().copied(), col.stroke_width(2)))?;
+    }
+    if let Some(spot) = spot {
+        spot.draw(&legend)?;
+    }
     Ok(())
 }
