@@ -2308,6 +2308,7 @@ mod tests {
             followers,
             separation: None,
             final_states: Vec::new(),
+            effort: Vec::new(),
             timing: None,
         }
     }
@@ -2323,6 +2324,10 @@ mod tests {
             psi: vec![0.0; 100],
             range: vec![f64::NAN; 100],
             bearing: vec![f64::NAN; 100],
+            rudder: vec![0.0; 100],
+            rudder_cmd: vec![0.0; 100],
+            speed: vec![1.5; 100],
+            speed_cmd: vec![1.5; 100],
         };
         let follower = Series {
             name: "follower".into(),
