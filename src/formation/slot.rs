@@ -53,6 +53,19 @@
 //! preset uses 5 s, which keeps every target in the fan; 3 s is not always
 //! enough (docs/fleets.md).
 //!
+//! Smoothing the heading (`heading_reference_s` = `T`, optional): with a
+//! sonar, `v_t` and the slot (which turns with the target's estimated course)
+//! carry the track's noise, which jumps at each ping; the heading autopilot,
+//! whose boundary layer saturates the rudder for heading errors of about two
+//! degrees, turns that into full-scale rudder, and through a fin servo's rate
+//! limit into a limit cycle. The commanded heading (after the keep-in-view
+//! limits) then passes a critically damped second-order reference model of
+//! time constant `T` ([`AngleReference`]), whose rate is the autopilot's
+//! commanded yaw rate: the heading turns as the model does, and noise faster
+//! than `T` is rolled off as `1 / (T s)^2` before it reaches the rudder. The
+//! model restarts from the raw heading whenever the law comes back from
+//! having no estimate or being lost.
+//!
 //! `v_avoid` (optional) is a repulsive potential-field term (Khatib, "Real-time
 //! obstacle avoidance for manipulators and mobile robots", IJRR 5(1), 1986): for
 //! each neighbour at distance d < d0, `k_rep (1/d - 1/d0) / d^2` along the line
@@ -62,7 +75,7 @@ use serde::{Deserialize, Serialize};
 
 use super::SlotGeometry;
 use crate::angle::{deg_to_rad, ssa};
-use crate::control::{Command, SlidingModeHeading};
+use crate::control::{AngleReference, Command, SlidingModeHeading};
 use crate::model::Pose;
 use crate::spatial::{Scene, VehicleId};
 use crate::tracking::Estimate;
@@ -101,6 +114,14 @@ pub struct SlotLawParams {
     /// far ahead, both vehicles moving on at their present velocities, so a
     /// target that is about to sweep across the bow is turned toward in time.
     pub keep_in_view_ahead_s: f64,
+    /// Time constant of the second-order reference model the commanded
+    /// heading passes through, s (0 = none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub heading_reference_s: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for SlotLawParams {
@@ -113,6 +134,7 @@ impl Default for SlotLawParams {
             integrate_within_m: 2.0,
             keep_in_view_deg: 0.0,
             keep_in_view_ahead_s: 0.0,
+            heading_reference_s: 0.0,
         }
     }
 }
@@ -155,6 +177,8 @@ pub struct SlotFollower {
     last_heading_rad: Option<f64>,
     /// The neighbours found this step (index, distance), put in arena order.
     near: Vec<(u32, f64)>,
+    /// The heading's reference model, with the step it was made for, s.
+    reference: Option<(f64, AngleReference)>,
 }
 
 /// Neighbours an avoidance query keeps to sort; a crowd larger than this is
@@ -183,6 +207,7 @@ impl SlotFollower {
             avoid: (0.0, 0.0),
             last_heading_rad: None,
             near: Vec::with_capacity(KEEP_NEAR),
+            reference: None,
         }
     }
 
@@ -302,6 +327,7 @@ impl SlotFollower {
         dt: f64,
     ) -> (Command, Option<(f64, f64)>) {
         let Some(t) = estimate else {
+            self.reset_reference();
             let psi_err = self.last_heading_rad.map_or(0.0, |h| ssa(h - own.psi_rad));
             let rudder = autopilot.rudder(own.r_radps, psi_err);
             return (
@@ -313,6 +339,7 @@ impl SlotFollower {
             );
         };
         if lost {
+            self.reset_reference();
             let heading = (t.y_m - own.y_m).atan2(t.x_m - own.x_m);
             self.last_heading_rad = Some(heading);
             let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
@@ -324,9 +351,9 @@ impl SlotFollower {
                 None,
             );
         }
+        let g = self.gains;
         let slot = self.slot(t, own.psi_rad);
         let e = (slot.0 - own.x_m, slot.1 - own.y_m);
-        let g = &self.gains;
         if g.ki_per_s2 > 0.0 && e.0 * e.0 + e.1 * e.1 < g.integrate_within_m * g.integrate_within_m
         {
             let lim = g.integral_limit_mps / g.ki_per_s2;
@@ -364,9 +391,15 @@ impl SlotFollower {
                 heading = clamp_about(heading, ahead, limit);
             }
         }
-        self.last_heading_rad = Some(heading);
-        let rudder = autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad));
         let speed = speed.clamp(self.min_speed_mps, self.max_speed_mps);
+        let rudder = if g.heading_reference_s > 0.0 {
+            let (h, rate) = self.reference(g.heading_reference_s, dt).step(heading);
+            self.last_heading_rad = Some(h);
+            autopilot.rudder_tracking(own.r_radps, rate, ssa(h - own.psi_rad))
+        } else {
+            self.last_heading_rad = Some(heading);
+            autopilot.rudder(own.r_radps, ssa(heading - own.psi_rad))
+        };
         (
             Command {
                 rudder_rad: rudder,
@@ -374,6 +407,25 @@ impl SlotFollower {
             },
             Some(slot),
         )
+    }
+}
+
+impl SlotFollower {
+    /// The heading's reference model of time constant `t_s`, for steps of `dt`.
+    #[inline]
+    fn reference(&mut self, t_s: f64, dt: f64) -> &mut AngleReference {
+        if self.reference.is_none_or(|(h, _)| h != dt) {
+            self.reference = Some((dt, AngleReference::new(t_s, dt)));
+        }
+        &mut self.reference.as_mut().expect("made above").1
+    }
+
+    /// Restarts the heading's reference model at the next command.
+    #[inline]
+    fn reset_reference(&mut self) {
+        if let Some((_, r)) = &mut self.reference {
+            r.reset();
+        }
     }
 }
 

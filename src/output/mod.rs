@@ -5,6 +5,7 @@
 //! The report and MCAP writers ([`viewers`]) read a finished run directory
 //! through [`run_dir`], never the simulation.
 
+mod actuator_plots;
 mod atomic;
 mod csv;
 pub mod html;
@@ -19,4 +20,6 @@ pub mod sweep_plots;
 pub mod viewers;
 
 pub use atomic::{OutputDir, write_atomic};
-pub use csv::{DETECTION_COLUMNS, TRACE_COLUMNS, write_detections_csv, write_trace_csv};
+pub use csv::{
+    COMMAND_COLUMNS, DETECTION_COLUMNS, TRACE_COLUMNS, write_detections_csv, write_trace_csv,
+};

@@ -234,6 +234,14 @@ pub struct Series {
     pub range: Vec<f64>,
     /// Bearing to target, rad.
     pub bearing: Vec<f64>,
+    /// Rudder applied, rad.
+    pub rudder: Vec<f64>,
+    /// Rudder commanded, rad (NaN where not recorded: ideal actuators).
+    pub rudder_cmd: Vec<f64>,
+    /// Forward speed through the water, m/s.
+    pub speed: Vec<f64>,
+    /// Speed commanded, m/s (NaN where not recorded).
+    pub speed_cmd: Vec<f64>,
 }
 
 /// Splits trace rows into per-vehicle series.
@@ -253,6 +261,10 @@ pub fn series(rows: &[TraceRow], names: &[String]) -> Vec<Series> {
         s.psi.push(r.state.psi_rad);
         s.range.push(r.telemetry.range_m);
         s.bearing.push(r.telemetry.bearing_rad);
+        s.rudder.push(r.telemetry.rudder_rad);
+        s.rudder_cmd.push(r.telemetry.rudder_cmd_rad);
+        s.speed.push(r.telemetry.speed_mps);
+        s.speed_cmd.push(r.telemetry.speed_cmd_mps);
     }
     out
 }
@@ -357,6 +369,16 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
         both("slot_errors", (1000, 450), &|r| slot_errors(r, p), &|r| {
             slot_errors(r, p)
         })?;
+    }
+    // Physical actuators: commanded against applied.
+    if super::actuator_plots::recorded(p) {
+        let turn = turn_window(p);
+        both(
+            "actuators",
+            (1000, 1000),
+            &|r| super::actuator_plots::draw(r, p, c, turn),
+            &|r| super::actuator_plots::draw(r, p, c, turn),
+        )?;
     }
     // Close-ups with a current: a straight leg and a turn.
     if p.current != (0.0, 0.0) {
@@ -1531,7 +1553,7 @@ where
 // ---------------------------------------------------------------------------
 // Range and bearing.
 
-fn time_axis(p: &PlotInput<'_>) -> (f64, f64) {
+pub(crate) fn time_axis(p: &PlotInput<'_>) -> (f64, f64) {
     let t1 = p
         .series
         .iter()
@@ -2286,6 +2308,7 @@ mod tests {
             followers,
             separation: None,
             final_states: Vec::new(),
+            effort: Vec::new(),
             timing: None,
         }
     }
@@ -2301,6 +2324,10 @@ mod tests {
             psi: vec![0.0; 100],
             range: vec![f64::NAN; 100],
             bearing: vec![f64::NAN; 100],
+            rudder: vec![0.0; 100],
+            rudder_cmd: vec![0.0; 100],
+            speed: vec![1.5; 100],
+            speed_cmd: vec![1.5; 100],
         };
         let follower = Series {
             name: "follower".into(),

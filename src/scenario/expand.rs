@@ -53,12 +53,14 @@ impl Scenario {
                     ..StartSpec::default()
                 },
                 model: Default::default(),
-                autopilot: None,
+                autopilot: f.autopilot,
                 mission: None,
                 follow: Some(m.follow),
                 sonar: Some(f.sonar),
                 tracker: f.tracker,
                 search: f.search,
+                actuators: f.actuators,
+                propulsion: f.propulsion,
             };
             self.vehicles.insert(m.name, v);
         }
