@@ -1,10 +1,13 @@
 //! Heading control (thesis Ch. IV.C): pole placement, the sliding surface derived
 //! from it, and the sliding-mode heading controller that turns a heading error
-//! into a rudder angle.
+//! into a rudder angle; and its vertical counterpart, the sliding-mode depth
+//! autopilot ([`SlidingModeDepth`]).
 
+mod depth;
 mod pole_placement;
 mod sliding;
 
+pub use depth::{DepthParams, SlidingModeDepth, ackermann4, sliding_surface4};
 pub use pole_placement::{ControlDesignError, ackermann};
 pub use sliding::{SlidingModeHeading, SlidingModeParams, sliding_surface};
 
@@ -16,4 +19,7 @@ pub struct Command {
     pub rudder_rad: f64,
     /// Forward speed through the water, m/s.
     pub speed_mps: f64,
+    /// Stern-plane angle, rad (positive pitches the nose down; 0 without a
+    /// vertical plane).
+    pub stern_rad: f64,
 }

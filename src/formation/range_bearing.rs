@@ -201,6 +201,7 @@ impl RangeBearingFollower {
             return Command {
                 rudder_rad: self.saturate(self.yaw_rate_gain * own.r_radps),
                 speed_mps: self.last_speed_mps,
+                stern_rad: 0.0,
             };
         };
         let (cos_psi, sin_psi) = match self.speed_heading {
@@ -231,6 +232,7 @@ impl RangeBearingFollower {
         Command {
             rudder_rad: self.saturate(rudder),
             speed_mps: u,
+            stern_rad: 0.0,
         }
     }
 

@@ -117,6 +117,7 @@ impl Search {
                 return Command {
                     rudder_rad: d.clamp(-self.rudder_limit_rad, self.rudder_limit_rad),
                     speed_mps: self.p.speed_mps,
+                    stern_rad: 0.0,
                 };
             }
         }
@@ -127,6 +128,7 @@ impl Search {
         Command {
             rudder_rad: -turn * self.rudder_limit_rad,
             speed_mps: self.p.speed_mps,
+            stern_rad: 0.0,
         }
     }
 }

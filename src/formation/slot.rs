@@ -308,6 +308,7 @@ impl SlotFollower {
                 Command {
                     rudder_rad: rudder,
                     speed_mps: self.min_speed_mps,
+                    stern_rad: 0.0,
                 },
                 None,
             );
@@ -320,6 +321,7 @@ impl SlotFollower {
                 Command {
                     rudder_rad: rudder,
                     speed_mps: self.max_speed_mps,
+                    stern_rad: 0.0,
                 },
                 None,
             );
@@ -371,6 +373,7 @@ impl SlotFollower {
             Command {
                 rudder_rad: rudder,
                 speed_mps: speed,
+                stern_rad: 0.0,
             },
             Some(slot),
         )

@@ -12,7 +12,8 @@ use std::ops::{Add, Div, Mul};
 
 /// Where a vehicle is and how it turns, as sensors, pilots and observers see it:
 /// position (X north, Y east, m), heading clockwise from north (rad, not
-/// wrapped) with its cosine and sine, and yaw rate (rad/s). Derived from the
+/// wrapped) with its cosine and sine, and yaw rate (rad/s); with a vertical
+/// plane, depth, pitch, heave and pitch rate (zero without). Derived from the
 /// state once per step ([`State::pose`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -28,6 +29,14 @@ pub struct Pose {
     pub sin_psi: f64,
     /// Yaw rate, rad/s.
     pub r_radps: f64,
+    /// Depth, m, positive down (0 for a model without a vertical plane).
+    pub z_m: f64,
+    /// Pitch, rad, positive nose up.
+    pub theta_rad: f64,
+    /// Heave velocity, m/s, positive down.
+    pub w_mps: f64,
+    /// Pitch rate, rad/s.
+    pub q_radps: f64,
 }
 
 impl Default for Pose {
@@ -39,6 +48,10 @@ impl Default for Pose {
             cos_psi: 1.0,
             sin_psi: 0.0,
             r_radps: 0.0,
+            z_m: 0.0,
+            theta_rad: 0.0,
+            w_mps: 0.0,
+            q_radps: 0.0,
         }
     }
 }
@@ -52,7 +65,8 @@ impl Pose {
 }
 
 /// What the actuators deliver to the hull over one step (held constant over
-/// it): the rudder angle and the forward speed through the water.
+/// it): the rudder angle, the forward speed through the water, and the stern
+/// planes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Input {
     /// Rudder angle, rad (what it does is the model's: for REMUS, B2 < 0, a
@@ -60,6 +74,8 @@ pub struct Input {
     pub rudder_rad: f64,
     /// Forward speed through the water U, m/s.
     pub speed_mps: f64,
+    /// Stern-plane angle, rad (a model without a vertical plane ignores it).
+    pub stern_rad: f64,
 }
 
 /// A model's state vector: the vector space the integrator works in, and the

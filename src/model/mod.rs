@@ -5,16 +5,22 @@
 //! thesis, REMUS 100 by default); [`SteeringModel`] is the horizontal-plane
 //! state-space model built from it the way the appendix does, the first
 //! [`Dynamics`]; [`kinematics`] turns body velocities into north/east motion.
+//! [`VerticalModel`] is the vertical plane (heave, pitch, depth), and
+//! [`Remus3d`] the vehicle in both planes.
 
+mod depth;
 mod dynamics;
 mod kinematics;
 mod remus;
 mod steering;
+mod vertical;
 
+pub use depth::{DepthState, Remus3d};
 pub use dynamics::{Breach, Dynamics, Input, Pose, State};
 pub use kinematics::kinematics;
 pub use remus::{MassMatrix, SpeedDependence, SteeringParams, THESIS_SPEED_MPS};
 pub use steering::{Envelope, SteadyTurn, SteeringDerivative, SteeringModel};
+pub use vertical::{SteadyDive, VerticalModel, VerticalParams};
 
 /// The state of one vehicle in the horizontal plane.
 ///
@@ -45,6 +51,7 @@ impl State for VehicleState {
             cos_psi,
             sin_psi,
             r_radps: self.r_radps,
+            ..Pose::default()
         }
     }
 

@@ -96,6 +96,29 @@ impl SteeringParams {
         speed_dependence: SpeedDependence::Fixed,
     };
 
+    /// Prestero's REMUS 100 horizontal plane (Prestero 2001, MIT/WHOI MS
+    /// thesis; the same values as public code built on it), linearised at
+    /// U = 1.543 m/s as the thesis set is: `Y_v = Y_uv U` (Y_uv -28.6),
+    /// `Y_r = Y_ur U` (5.22), `N_v = N_uv U` (-24.0), `N_r = N_ur U` (-2.0),
+    /// `Y_delta = Y_uudr U^2` (9.64), `N_delta = N_uudr U^2` (-6.15), no divisor;
+    /// the added masses are the thesis's (his).
+    pub const PRESTERO: SteeringParams = SteeringParams::prestero_at(THESIS_SPEED_MPS);
+
+    /// Prestero's horizontal set linearised at `u` m/s.
+    pub const fn prestero_at(u: f64) -> SteeringParams {
+        SteeringParams {
+            speed_mps: u,
+            y_v: -2.86e1 * u,
+            y_r: 5.22 * u,
+            n_v: -2.40e1 * u,
+            n_r: -2.0 * u,
+            y_delta: 9.64 * u * u,
+            n_delta: -6.15 * u * u,
+            delta_divisor: 1.0,
+            ..SteeringParams::REMUS100
+        }
+    }
+
     /// Mass m = W / g, kg.
     pub fn mass_kg(&self) -> f64 {
         self.weight_n / self.gravity_mps2

@@ -170,6 +170,7 @@ mod tests {
         let input = Input {
             rudder_rad: 0.1,
             speed_mps: 1.543,
+            stern_rad: 0.0,
         };
         let n = (t_end / dt).round() as usize;
         for i in 0..n {

@@ -117,6 +117,7 @@ impl Mission {
         out.command = Command {
             rudder_rad: rudder,
             speed_mps: self.speed_mps,
+            stern_rad: 0.0,
         };
     }
 }

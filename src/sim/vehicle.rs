@@ -43,7 +43,8 @@ impl Default for Actuators {
 
 impl Actuators {
     /// The input delivered for `command`: the rudder saturated at its limit
-    /// (sign kept), the speed clamped to [0, max].
+    /// (sign kept), the speed clamped to [0, max], the stern planes as
+    /// commanded (the depth autopilot limits them).
     #[inline]
     pub fn deliver(&self, command: &Command) -> Input {
         let d = command.rudder_rad;
@@ -54,6 +55,7 @@ impl Actuators {
                 d
             },
             speed_mps: command.speed_mps.clamp(0.0, self.max_speed_mps),
+            stern_rad: command.stern_rad,
         }
     }
 }
