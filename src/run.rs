@@ -3,8 +3,9 @@
 
 use serde::Serialize;
 
+use crate::metrics::DepthStats;
 use crate::metrics::{FleetSample, FollowerSummary, Metrics, SeparationSummary, WaypointLog};
-use crate::model::{Dynamics, VehicleState};
+use crate::model::{DepthState, Dynamics, VehicleState};
 use crate::scenario::{self, Invalid, Scenario};
 use crate::sensor::{Detection, Sensors};
 use crate::sim::{MeasurementView, Observer, SimError, StepView, StopReason, Telemetry, World};
@@ -167,6 +168,9 @@ pub struct Summary {
     pub separation: Option<SeparationSummary>,
     /// Final states.
     pub final_states: Vec<FinalState>,
+    /// Depth keeping per vehicle (absent without a vertical plane).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth: Option<Vec<crate::metrics::DepthSummary>>,
     /// Wall-clock figures (absent when the caller had no clock).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub timing: Option<Timing>,
@@ -181,6 +185,35 @@ pub struct RunOutput {
     pub fleet: Vec<FleetSample>,
     /// Summary figures.
     pub summary: Summary,
+    /// The vertical plane of each trace row, aligned with `trace.rows`
+    /// (empty without a vertical plane).
+    pub vertical: Vec<VerticalRow>,
+}
+
+/// A trace row's vertical plane: what a [`DepthState`] has beyond the
+/// horizontal [`VehicleState`] (the stern planes and the commanded depth are
+/// in the row's telemetry).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct VerticalRow {
+    /// Depth, m, positive down.
+    pub z_m: f64,
+    /// Pitch, rad, positive nose up.
+    pub theta_rad: f64,
+    /// Heave, m/s.
+    pub w_mps: f64,
+    /// Pitch rate, rad/s.
+    pub q_radps: f64,
+}
+
+/// The horizontal part of a state in both planes.
+fn flat(s: &DepthState) -> VehicleState {
+    VehicleState {
+        x_m: s.x_m,
+        y_m: s.y_m,
+        psi_rad: s.psi_rad,
+        v_mps: s.v_mps,
+        r_radps: s.r_radps,
+    }
 }
 
 /// Why a run failed.
@@ -197,6 +230,9 @@ pub enum RunError {
 /// Builds and runs a validated scenario, recording every `record_every`-th step
 /// (the scenario's `output.record_every` unless given).
 pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunError> {
+    if sc.has_depth() {
+        return run_depth(sc, record_every);
+    }
     let built = scenario::build(sc).map_err(RunError::Build)?;
     let (mut world, metrics) = (built.world, built.metrics);
     let every = record_every.unwrap_or(sc.output.record_every);
@@ -206,18 +242,69 @@ pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunErr
     let stop = on_pool(|| world.run(&mut obs))?;
     let (trace, metrics) = obs;
     Ok(RunOutput {
-        summary: summarize(sc, &world, stop, &metrics),
+        summary: summarize(sc, &world, stop, &metrics, |s| *s),
         fleet: metrics.samples().to_vec(),
         trace,
+        vertical: Vec::new(),
+    })
+}
+
+/// [`run`] for a scenario with a vertical plane: the world in both planes,
+/// its trace split into the horizontal rows and their vertical parts.
+fn run_depth(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunError> {
+    let built = scenario::build_depth(sc).map_err(RunError::Build)?;
+    let (mut world, metrics) = (built.world, built.metrics);
+    let n = world.vehicles().len();
+    let every = record_every.unwrap_or(sc.output.record_every);
+    let mut trace = TraceRecorder::<DepthState>::new(every, world.max_steps(), n);
+    trace.reserve_detections(&world);
+    let mut obs = (trace, (metrics, DepthStats::new(n)));
+    let stop = on_pool(|| world.run(&mut obs))?;
+    let (deep, (metrics, stats)) = obs;
+    let mut summary = summarize(sc, &world, stop, &metrics, flat);
+    summary.depth = Some(stats.summary(&summary.vehicles));
+    let vertical = deep
+        .rows
+        .iter()
+        .map(|r| VerticalRow {
+            z_m: r.state.z_m,
+            theta_rad: r.state.theta_rad,
+            w_mps: r.state.w_mps,
+            q_radps: r.state.q_radps,
+        })
+        .collect();
+    let trace = TraceRecorder {
+        every: deep.every,
+        rows: deep
+            .rows
+            .iter()
+            .map(|r| TraceRow {
+                step: r.step,
+                t_s: r.t_s,
+                vehicle: r.vehicle,
+                state: flat(&r.state),
+                telemetry: r.telemetry,
+            })
+            .collect(),
+        detections: deep.detections,
+    };
+    Ok(RunOutput {
+        summary,
+        fleet: metrics.samples().to_vec(),
+        trace,
+        vertical,
     })
 }
 
 /// Builds and runs a scenario keeping only the statistics (for sweeps and benches).
 pub fn run_metrics_only(sc: &Scenario) -> Result<Summary, RunError> {
+    if sc.has_depth() {
+        return run_depth(sc, Some(u64::MAX)).map(|r| r.summary);
+    }
     let built = scenario::build(sc).map_err(RunError::Build)?;
     let (mut world, mut metrics) = (built.world, built.metrics);
     let stop = on_pool(|| world.run(&mut metrics))?;
-    Ok(summarize(sc, &world, stop, &metrics))
+    Ok(summarize(sc, &world, stop, &metrics, |s| *s))
 }
 
 /// Runs `f` on a thread of rayon's pool (inline when already on one), so that
@@ -228,7 +315,13 @@ fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     rayon::scope(|_| f())
 }
 
-fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) -> Summary {
+fn summarize<D: Dynamics>(
+    sc: &Scenario,
+    world: &World<D>,
+    stop: StopReason,
+    metrics: &Metrics,
+    flat: impl Fn(&D::State) -> VehicleState,
+) -> Summary {
     let steps = world.steps();
     let names: Vec<String> = world.vehicles().iter().map(|v| v.name.clone()).collect();
     Summary {
@@ -248,9 +341,10 @@ fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) 
             .zip(world.states())
             .map(|(v, s)| FinalState {
                 name: v.name.clone(),
-                state: *s,
+                state: flat(s),
             })
             .collect(),
+        depth: None,
         timing: None,
     }
 }

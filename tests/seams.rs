@@ -134,6 +134,7 @@ impl State for NomotoState {
             cos_psi: self.psi.cos(),
             sin_psi: self.psi.sin(),
             r_radps: self.r,
+            ..Pose::default()
         }
     }
     fn lagged(now: &Self, before: &Self) -> Self {
@@ -200,6 +201,7 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
             guidance: LosGuidance::new(&mission, [0.0, 0.0], Default::default()),
             autopilot,
             speed_mps: 1.5,
+            depth: None,
         }),
     );
     let follow: shoal::formation::FollowParams =
@@ -211,6 +213,7 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
             target: 0,
             law: FollowLaw::RangeBearing(RangeBearingFollower::new(&follow, Default::default())),
             search: None,
+            depth: None,
         }),
     )
     .with_role(Role {

@@ -2,8 +2,10 @@
 //!
 //! Every step is counted, whatever the trace records.
 
+mod depth;
 mod separation;
 
+pub use depth::{DepthStats, DepthSummary};
 pub use separation::{Encounter, Separation, SeparationSummary, Thresholds};
 
 use rayon::prelude::*;

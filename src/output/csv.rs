@@ -4,10 +4,13 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use crate::run::{DetectionRow, TraceRow};
+use crate::run::{DetectionRow, TraceRow, VerticalRow};
 
 /// Columns of `trace.csv`, in order. Units are in the names; angles in radians.
 pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudder_rad,speed_mps,waypoint,range_m,bearing_rad,contact,step,range_meas_m,bearing_meas_rad,range_est_m,bearing_est_rad,slot_x_m,slot_y_m";
+
+/// The columns a run with a vertical plane adds to `trace.csv`, after the others.
+pub const VERTICAL_COLUMNS: &str = "z_m,theta_rad,w_mps,q_radps,stern_rad,depth_cmd_m";
 
 /// Columns of `detections.csv`.
 pub const DETECTION_COLUMNS: &str = "t_s,vehicle,range_m,bearing_rad,intensity_db,associated";
@@ -32,6 +35,32 @@ pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
     in_pieces(&mut out, rows, 160, |out, rows| {
         trace_rows(out, rows, names)
     });
+    out
+}
+
+/// Renders the trace of a run with a vertical plane: the columns of
+/// [`write_trace_csv`], then [`VERTICAL_COLUMNS`] (`vertical[k]` is row k's).
+pub fn write_trace_csv_vertical(
+    rows: &[TraceRow],
+    vertical: &[VerticalRow],
+    names: &[String],
+) -> String {
+    assert_eq!(rows.len(), vertical.len(), "a vertical row per trace row");
+    let mut out = String::with_capacity(rows.len() * 240 + 192);
+    out.push_str(TRACE_COLUMNS);
+    out.push(',');
+    out.push_str(VERTICAL_COLUMNS);
+    out.push('\n');
+    for (r, v) in rows.iter().zip(vertical) {
+        trace_rows(&mut out, std::slice::from_ref(r), names);
+        out.pop();
+        let t = &r.telemetry;
+        let _ = writeln!(
+            out,
+            ",{},{},{},{},{},{}",
+            v.z_m, v.theta_rad, v.w_mps, v.q_radps, t.stern_rad, t.depth_cmd_m
+        );
+    }
     out
 }
 

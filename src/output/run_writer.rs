@@ -43,6 +43,7 @@ pub use target::{MARKER, MARKER_FORMAT, Refusal, check_target, is_marked};
 use std::io;
 use std::path::{Path, PathBuf};
 
+use super::csv::write_trace_csv_vertical;
 use super::run_dir::RunDirError;
 use super::viewers::{self, ViewerError, Viewers};
 use super::{OutputDir, write_detections_csv, write_trace_csv};
@@ -225,10 +226,12 @@ impl Staged<'_> {
 fn write_data(run: &RunOutput, sc: &Scenario, put: &Staged) -> Result<Vec<String>, WriteError> {
     let names = &run.summary.vehicles;
     let mut files = Vec::new();
-    put.file(
-        "trace.csv",
-        write_trace_csv(&run.trace.rows, names).as_bytes(),
-    )?;
+    let trace = if run.vertical.is_empty() {
+        write_trace_csv(&run.trace.rows, names)
+    } else {
+        write_trace_csv_vertical(&run.trace.rows, &run.vertical, names)
+    };
+    put.file("trace.csv", trace.as_bytes())?;
     files.push("trace.csv".to_string());
     if has_fls(sc) {
         let csv = write_detections_csv(&run.trace.detections, names);

@@ -43,6 +43,7 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
                 autopilot,
                 speed_mps: m.speed_mps,
+                depth: None,
             });
             Vehicle::new(name.clone(), model, pilot).with_actuators(Actuators {
                 rudder_limit_rad: limit,
@@ -163,6 +164,7 @@ fn follower(
         target,
         law,
         search,
+        depth: None,
     });
     let actuators = Actuators {
         rudder_limit_rad: f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad),

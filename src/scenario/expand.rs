@@ -35,6 +35,13 @@ impl Scenario {
             )
         })?;
         let start = leader.start;
+        // With a vertical plane, the followers keep the leader's depth.
+        let depth = leader.depth.clone().map(|d| super::DepthSpec {
+            legs_m: None,
+            below_target_m: Some(0.0),
+            hold_m: None,
+            ..d
+        });
         let (s, c) = crate::angle::deg_to_rad(start.heading_deg).sin_cos();
         for m in f.expand() {
             if self.vehicles.contains_key(&m.name) {
@@ -59,6 +66,7 @@ impl Scenario {
                 sonar: Some(f.sonar),
                 tracker: f.tracker,
                 search: f.search,
+                depth: depth.clone(),
             };
             self.vehicles.insert(m.name, v);
         }

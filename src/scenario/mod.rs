@@ -26,6 +26,7 @@
 //! [`MAX_VEHICLES`] vehicles, formation included.
 
 mod build;
+mod depth;
 mod error;
 mod expand;
 mod load;
@@ -38,6 +39,7 @@ mod types;
 mod validate;
 
 pub use build::{Built, build};
+pub use depth::{BuiltDepth, DepthSpec, VerticalSet, build_depth};
 pub use error::{
     Bounds, ErrorKind, Invalid, NameProblem, Origin, OverrideError, OverrideErrorKind,
     ScenarioError,

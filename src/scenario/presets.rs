@@ -34,6 +34,11 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/thesis-sonar.toml"),
     },
     Preset {
+        name: "thesis-depth",
+        summary: "the thesis mission with a depth change on each leg, the follower 2 m above its leader",
+        toml: include_str!("../../scenarios/thesis-depth.toml"),
+    },
+    Preset {
         name: "lost-contact",
         summary: "the leader starts behind the follower, out of its sonar's view: search, acquire, follow",
         toml: include_str!("../../scenarios/lost-contact.toml"),

@@ -192,6 +192,9 @@ pub struct VehicleSpec {
     /// The search manoeuvre of an fls follower.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// Its vertical plane (with one, every vehicle has one: `scenario::depth`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<super::DepthSpec>,
 }
 
 impl Scenario {

@@ -107,6 +107,7 @@ impl Scenario {
             check_vehicle_name(name).map_err(root.at(&at))?;
             v.validate(Table(&at), name, self)?;
         }
+        self.check_depth()?;
         self.check_follow_graph()
     }
 

@@ -37,6 +37,10 @@ pub struct Telemetry {
     pub slot_x_m: f64,
     /// Where the follower should be, east, m (NaN for none).
     pub slot_y_m: f64,
+    /// Stern planes applied this step, rad (0 without a vertical plane).
+    pub stern_rad: f64,
+    /// Depth commanded this step, m (0 without a vertical plane).
+    pub depth_cmd_m: f64,
 }
 
 impl Telemetry {
@@ -65,6 +69,8 @@ impl Default for Telemetry {
             target_in_fov: false,
             slot_x_m: f64::NAN,
             slot_y_m: f64::NAN,
+            stern_rad: 0.0,
+            depth_cmd_m: 0.0,
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::control::{Command, SlidingModeHeading};
 use crate::formation::{Phase, RangeBearingFollower, Search, SlotFollower, SpeedHeading};
-use crate::guidance::LosGuidance;
+use crate::guidance::{DepthPilot, LosGuidance};
 use crate::model::Pose;
 use crate::spatial::{Scene, VehicleId};
 use crate::tracking::{ContactState, TargetEstimate};
@@ -34,6 +34,8 @@ pub struct Mission {
     pub autopilot: SlidingModeHeading,
     /// Forward speed, m/s.
     pub speed_mps: f64,
+    /// The depth it holds (None: no vertical plane).
+    pub depth: Option<DepthPilot>,
 }
 
 /// A follower: its law, fed by its estimate, and the search it flies when
@@ -46,6 +48,8 @@ pub struct Follow {
     pub law: FollowLaw,
     /// The search with no track (None: the law's own behaviour without a contact).
     pub search: Option<Search>,
+    /// The depth it holds (None: no vertical plane).
+    pub depth: Option<DepthPilot>,
 }
 
 /// How a follower turns its estimate into a command.
@@ -119,6 +123,12 @@ impl Mission {
             speed_mps: self.speed_mps,
             stern_rad: 0.0,
         };
+        if let Some(d) = &self.depth {
+            let leg = (out.waypoint as usize).saturating_sub(1);
+            let z_cmd = d.depth_cmd_m(leg, None);
+            out.command.stern_rad = d.stern_rad(own, z_cmd);
+            out.depth_cmd_m = z_cmd;
+        }
     }
 }
 
@@ -126,6 +136,24 @@ impl Follow {
     /// The law's command from the estimate, or the search's with no track.
     #[inline]
     fn command(
+        &mut self,
+        me: VehicleId,
+        own: &Pose,
+        est: &TargetEstimate,
+        scene: &Scene<'_>,
+        out: &mut Work,
+    ) {
+        self.horizontal(me, own, est, scene, out);
+        if let Some(d) = &self.depth {
+            let z_cmd = d.depth_cmd_m(0, Some(&scene.poses[self.target]));
+            out.command.stern_rad = d.stern_rad(own, z_cmd);
+            out.depth_cmd_m = z_cmd;
+        }
+    }
+
+    /// The law's rudder and speed from the estimate, or the search's.
+    #[inline]
+    fn horizontal(
         &mut self,
         me: VehicleId,
         own: &Pose,

@@ -95,6 +95,20 @@ impl<D: Dynamics> Vehicle<D> {
         }
     }
 
+    /// The same vehicle with other dynamics.
+    pub fn with_dynamics<E: Dynamics>(self, dynamics: E) -> Vehicle<E> {
+        Vehicle {
+            name: self.name,
+            dynamics,
+            pilot: self.pilot,
+            role: self.role,
+            sensor: self.sensor,
+            estimator: self.estimator,
+            actuators: self.actuators,
+            work: self.work,
+        }
+    }
+
     /// With a target and slot.
     pub fn with_role(mut self, role: Role) -> Self {
         self.role = Some(role);

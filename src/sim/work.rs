@@ -21,4 +21,6 @@ pub(super) struct Work {
     pub waypoint: u32,
     /// A mission's waypoint test this step.
     pub progress: Option<Progress>,
+    /// The depth commanded this step, m (0 without a vertical plane).
+    pub depth_cmd_m: f64,
 }

@@ -176,6 +176,12 @@ impl<D: Dynamics> World<D> {
         self.derived = Derived { needs_velocity };
     }
 
+    /// The vehicles and their states, taking the world apart (to build
+    /// another from them).
+    pub fn into_vehicles(self) -> Vec<(Vehicle<D>, D::State)> {
+        self.vehicles.into_iter().zip(self.motion.states).collect()
+    }
+
     /// The vehicles, in arena order.
     pub fn vehicles(&self) -> &[Vehicle<D>] {
         &self.vehicles

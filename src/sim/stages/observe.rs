@@ -27,6 +27,8 @@ pub(in crate::sim) fn record<D: Dynamics>(
     let w = &v.work;
     tel.rudder_rad = input.rudder_rad;
     tel.speed_mps = input.speed_mps;
+    tel.stern_rad = input.stern_rad;
+    tel.depth_cmd_m = w.depth_cmd_m;
     tel.waypoint = w.waypoint;
     tel.contact = w.contact;
     if let (Some(role), Some(truth)) = (&v.role, &w.truth) {

@@ -1,0 +1,269 @@
+//! The vertical plane in a scenario: a vehicle's `[vehicles.NAME.depth]`
+//! table, its validation, and the build of a world in both planes
+//! ([`Remus3d`]). A scenario with no `depth` table is the horizontal-plane
+//! world it always was; with one, every vehicle needs one.
+//!
+//! ```toml
+//! [vehicles.leader.depth]
+//! coefficients = "prestero"     # or "thesis-mirrored" (the steering set by the hull's symmetry)
+//! start_m = 5.0                 # depth at t = 0, m
+//! legs_m = [5.0, 10.0, 5.0]     # a mission: the depth on the way to each waypoint
+//! # below_target_m = -2.0       # a follower: this much deeper than its target (negative: above)
+//! # hold_m = 10.0               # a follower: an absolute depth (default: its start depth)
+//! [vehicles.leader.depth.autopilot]   # the sliding-mode depth autopilot (control::DepthParams)
+//! [vehicles.leader.depth.model]       # every vertical coefficient (model::VerticalParams), Prestero's where left out
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::{DepthParams, SlidingModeDepth};
+use crate::guidance::{DepthPilot, DepthTarget};
+use crate::model::{DepthState, Remus3d, VerticalModel, VerticalParams};
+use crate::ocean::CurrentField;
+use crate::sim::{Pilot, Settings, World};
+
+use super::build::build;
+use super::error::Invalid;
+use super::validate::Table;
+use super::{Scenario, VehicleSpec};
+
+/// Which vertical coefficients a vehicle has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VerticalSet {
+    /// Prestero 2001 ([`VerticalParams::PRESTERO`]).
+    #[default]
+    Prestero,
+    /// The vehicle's own steering coefficients mirrored by the hull's
+    /// symmetry ([`VerticalParams::mirrored`]), with Prestero's zG.
+    ThesisMirrored,
+}
+
+/// A vehicle's vertical plane, as a scenario gives it.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepthSpec {
+    /// The coefficient set (when `model` is not given).
+    #[serde(default)]
+    pub coefficients: VerticalSet,
+    /// Every coefficient, Prestero's where left out (instead of a set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<VerticalParams>,
+    /// Depth at t = 0, m (positive down).
+    #[serde(default)]
+    pub start_m: f64,
+    /// A mission's depth on the way to each waypoint, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub legs_m: Option<Vec<f64>>,
+    /// A follower's depth relative to its target's, m (positive: deeper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub below_target_m: Option<f64>,
+    /// A follower's absolute depth, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_m: Option<f64>,
+    /// The depth autopilot.
+    #[serde(default)]
+    pub autopilot: DepthParams,
+}
+
+impl DepthSpec {
+    /// The vertical coefficients of a vehicle whose spec is `v`.
+    pub fn params(&self, v: &VehicleSpec) -> VerticalParams {
+        match (self.model, self.coefficients) {
+            (Some(p), _) => p,
+            (None, VerticalSet::Prestero) => VerticalParams::PRESTERO,
+            (None, VerticalSet::ThesisMirrored) => {
+                VerticalParams::mirrored(&v.model, VerticalParams::PRESTERO.zg_m)
+            }
+        }
+    }
+
+    /// What depth the vehicle is commanded to.
+    fn target(&self) -> DepthTarget {
+        match (&self.legs_m, self.below_target_m, self.hold_m) {
+            (Some(legs), _, _) => DepthTarget::Legs(legs.clone()),
+            (None, Some(dz), _) => DepthTarget::BelowTarget(dz),
+            (None, None, Some(z)) => DepthTarget::Absolute(z),
+            (None, None, None) => DepthTarget::Absolute(self.start_m),
+        }
+    }
+}
+
+impl Scenario {
+    /// Whether the scenario has a vertical plane (some vehicle has a `depth` table).
+    pub fn has_depth(&self) -> bool {
+        self.vehicles.values().any(|v| v.depth.is_some())
+    }
+
+    /// The vertical plane's checks: every vehicle has a `depth` table when one
+    /// has, and each is sound.
+    pub(super) fn check_depth(&self) -> Result<(), Invalid> {
+        if !self.has_depth() {
+            return Ok(());
+        }
+        for (name, v) in &self.vehicles {
+            let at = format!("vehicles.{name}");
+            let Some(d) = &v.depth else {
+                return Err(Invalid::new(
+                    format!("{at}.depth"),
+                    "missing: in a scenario with a vertical plane every vehicle needs a depth table",
+                ));
+            };
+            check(Table(&format!("{at}.depth")), d, v)?;
+        }
+        Ok(())
+    }
+}
+
+fn check(t: Table, d: &DepthSpec, v: &VehicleSpec) -> Result<(), Invalid> {
+    let bad = |key: &str, m: String| Invalid::new(t.path(key), m);
+    let depth = |key: &str, z: f64| {
+        if z.is_finite() && z >= 0.0 {
+            Ok(())
+        } else {
+            Err(bad(
+                key,
+                format!("must be a depth, 0 or more metres (z down), got {z}"),
+            ))
+        }
+    };
+    if d.model.is_some() && d.coefficients != VerticalSet::Prestero {
+        return Err(bad(
+            "model",
+            "give either coefficients or a model table, not both".into(),
+        ));
+    }
+    if let Err((field, m)) = d.params(v).validate() {
+        return Err(bad(&format!("model.{field}"), m));
+    }
+    depth("start_m", d.start_m)?;
+    match (&v.mission, &d.legs_m) {
+        (Some(m), Some(legs)) => {
+            if legs.len() != m.waypoints.len() {
+                return Err(bad(
+                    "legs_m",
+                    format!(
+                        "needs one depth per waypoint: {} waypoints, {} depths",
+                        m.waypoints.len(),
+                        legs.len()
+                    ),
+                ));
+            }
+            for z in legs {
+                depth("legs_m", *z)?;
+            }
+        }
+        (None, Some(_)) => return Err(bad("legs_m", "only a mission vehicle has legs".into())),
+        _ => {}
+    }
+    for (key, given) in [
+        ("below_target_m", d.below_target_m.is_some()),
+        ("hold_m", d.hold_m.is_some()),
+    ] {
+        if given && v.follow.is_none() {
+            return Err(bad(
+                key,
+                "only a follower holds a depth from its target or a fixed one".into(),
+            ));
+        }
+    }
+    if d.below_target_m.is_some() && d.hold_m.is_some() {
+        return Err(bad(
+            "hold_m",
+            "give below_target_m or hold_m, not both".into(),
+        ));
+    }
+    if let Some(dz) = d.below_target_m.filter(|z| !z.is_finite()) {
+        return Err(bad(
+            "below_target_m",
+            format!("must be a finite number, got {dz}"),
+        ));
+    }
+    if let Some(z) = d.hold_m {
+        depth("hold_m", z)?;
+    }
+    let a = &d.autopilot;
+    let zeros = a.poles.iter().filter(|p| **p == 0.0).count();
+    if zeros != 1 || a.poles.iter().any(|p| !p.is_finite() || *p > 0.0) {
+        return Err(bad(
+            "autopilot.poles",
+            format!(
+                "needs four real poles, one of them 0 and the others negative, got {:?}",
+                a.poles
+            ),
+        ));
+    }
+    for (key, x, max) in [
+        ("autopilot.eta", a.eta, f64::INFINITY),
+        ("autopilot.phi", a.phi, f64::INFINITY),
+        ("autopilot.stern_limit_deg", a.stern_limit_deg, 90.0),
+        ("autopilot.pitch_limit_deg", a.pitch_limit_deg, 89.0),
+    ] {
+        if !(x.is_finite() && x > 0.0 && x <= max) {
+            return Err(bad(
+                key,
+                format!("must be above 0 and at most {max}, got {x}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A scenario with a vertical plane ready to run.
+#[derive(Debug)]
+pub struct BuiltDepth {
+    /// The world at t = 0.
+    pub world: World<Remus3d>,
+    /// Its statistics, empty.
+    pub metrics: crate::metrics::Metrics,
+}
+
+/// Builds the world in both planes: the horizontal world as [`build`] makes
+/// it, each vehicle given its vertical plane, its depth autopilot (designed
+/// from its vertical model) and its start depth.
+pub fn build_depth(sc: &Scenario) -> Result<BuiltDepth, Invalid> {
+    let flat = build(sc)?;
+    let mut vehicles = Vec::with_capacity(sc.vehicles.len());
+    for ((vehicle, s), (name, v)) in flat.world.into_vehicles().into_iter().zip(&sc.vehicles) {
+        let at = format!("vehicles.{name}.depth");
+        let d = v.depth.clone().unwrap_or_default();
+        let vertical =
+            VerticalModel::new(d.params(v)).map_err(|m| Invalid::new(format!("{at}.model"), m))?;
+        let autopilot = SlidingModeDepth::design(&vertical.a, &vertical.b, &d.autopilot)
+            .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))?;
+        let pilot = DepthPilot {
+            target: d.target(),
+            autopilot,
+        };
+        let steering = vehicle.dynamics.clone();
+        let mut vehicle = vehicle.with_dynamics(Remus3d { steering, vertical });
+        match &mut vehicle.pilot {
+            Pilot::Mission(m) => m.depth = Some(pilot),
+            Pilot::Follow(f) => f.depth = Some(pilot),
+            Pilot::Outside(_) => {}
+        }
+        let start = DepthState {
+            x_m: s.x_m,
+            y_m: s.y_m,
+            z_m: d.start_m,
+            psi_rad: s.psi_rad,
+            v_mps: s.v_mps,
+            r_radps: s.r_radps,
+            ..DepthState::default()
+        };
+        vehicles.push((vehicle, start));
+    }
+    let world = World::new(
+        vehicles,
+        Settings {
+            integrator: sc.simulation.integrator,
+            current: CurrentField::Uniform(sc.current),
+            dt_s: sc.simulation.dt_s,
+            max_steps: sc.simulation.max_steps(),
+        },
+    );
+    Ok(BuiltDepth {
+        world,
+        metrics: flat.metrics,
+    })
+}
