@@ -7,6 +7,7 @@
 
 mod atomic;
 mod csv;
+pub mod depth_plots;
 pub mod html;
 pub mod mcap;
 pub mod parquet;

@@ -85,6 +85,11 @@ pub fn write_plots(
     r: &RunOutput,
 ) -> Result<Vec<String>, Box<dyn Error>> {
     let mut written = plots::write_all(dir, &plot_input(sc, r))?;
+    written.extend(super::super::depth_plots::write_depth_plots(
+        dir,
+        sc.name(),
+        r,
+    )?);
     let sonar = sonar_plot_inputs(sc, r);
     if !sonar.is_empty() {
         written.extend(sonar_plots::write_sonar(
