@@ -203,6 +203,8 @@ pub struct VerticalRow {
     pub w_mps: f64,
     /// Pitch rate, rad/s.
     pub q_radps: f64,
+    /// Altitude over the seabed, m (NaN without a seabed).
+    pub altitude_m: f64,
 }
 
 /// The horizontal part of a state in both planes.
@@ -258,7 +260,8 @@ fn run_depth(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunE
     let every = record_every.unwrap_or(sc.output.record_every);
     let mut trace = TraceRecorder::<DepthState>::new(every, world.max_steps(), n);
     trace.reserve_detections(&world);
-    let mut obs = (trace, (metrics, DepthStats::new(n)));
+    let seabed = sc.seabed();
+    let mut obs = (trace, (metrics, DepthStats::new(n, seabed.clone())));
     let stop = on_pool(|| world.run(&mut obs))?;
     let (deep, (metrics, stats)) = obs;
     let mut summary = summarize(sc, &world, stop, &metrics, flat);
@@ -271,6 +274,9 @@ fn run_depth(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunE
             theta_rad: r.state.theta_rad,
             w_mps: r.state.w_mps,
             q_radps: r.state.q_radps,
+            altitude_m: seabed.as_ref().map_or(f64::NAN, |b| {
+                b.altitude_m(r.state.x_m, r.state.y_m, r.state.z_m)
+            }),
         })
         .collect();
     let trace = TraceRecorder {

@@ -294,7 +294,16 @@ pub fn model(args: &ScenarioArgs) -> Result<(), Failure> {
         }
         let limit = autopilot.map_or(deg_to_rad(9.0), |a| a.rudder_limit_rad);
         print_turn(&m, limit);
+        if let Some(d) = &spec.depth {
+            super::model_depth::print_vehicle(d, &spec.model).map_err(|e| {
+                bad_input(format!(
+                    "{}: key 'vehicles.{name}.depth': {e}",
+                    loaded.source
+                ))
+            })?;
+        }
     }
+    super::model_depth::print_sets();
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 #[macro_use]
 mod out;
 mod commands;
+mod model_depth;
 mod report;
 mod signals;
 mod summary;

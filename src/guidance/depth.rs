@@ -1,10 +1,11 @@
 //! What depth a vehicle holds, and the stern planes that hold it: a mission's
 //! depth per leg, a follower's offset from its target's depth or an absolute
-//! depth, turned into a stern-plane angle by the sliding-mode depth autopilot
+//! depth, or an altitude over the seabed, turned into a stern-plane angle by the sliding-mode depth autopilot
 //! ([`SlidingModeDepth`]).
 
 use crate::control::SlidingModeDepth;
 use crate::model::Pose;
+use crate::ocean::Seabed;
 
 /// The depth a vehicle is commanded to.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,6 +17,14 @@ pub enum DepthTarget {
     Absolute(f64),
     /// This much deeper than the followed vehicle, m (negative: above it).
     BelowTarget(f64),
+    /// This high over the seabed under the vehicle, m: the commanded depth is
+    /// `d(x, y) - altitude`.
+    Altitude {
+        /// Altitude, m.
+        altitude_m: f64,
+        /// The seabed.
+        seabed: Seabed,
+    },
 }
 
 /// A vehicle's depth pilot.
@@ -28,12 +37,15 @@ pub struct DepthPilot {
 }
 
 impl DepthPilot {
-    /// The commanded depth, m, with `leg` the active waypoint (0-based, a
-    /// mission's) and `target` the followed vehicle's pose (a follower's: its
-    /// depth as a geometric sensor reports it).
+    /// The commanded depth, m, at `own`, with `leg` the active waypoint
+    /// (0-based, a mission's) and `target` the followed vehicle's pose (a
+    /// follower's: its true depth, as an acoustic modem would report it).
     #[inline]
-    pub fn depth_cmd_m(&self, leg: usize, target: Option<&Pose>) -> f64 {
+    pub fn depth_cmd_m(&self, leg: usize, own: &Pose, target: Option<&Pose>) -> f64 {
         match &self.target {
+            DepthTarget::Altitude { altitude_m, seabed } => {
+                seabed.depth_at(own.x_m, own.y_m) - altitude_m
+            }
             DepthTarget::Legs(d) => d[leg.min(d.len() - 1)],
             DepthTarget::Absolute(z) => *z,
             DepthTarget::BelowTarget(dz) => target.map_or(0.0, |t| t.z_m) + dz,

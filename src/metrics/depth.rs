@@ -1,8 +1,11 @@
-//! Depth keeping: each vehicle's error from its commanded depth, at every step.
+//! Depth keeping: each vehicle's error from its commanded depth, at every step;
+//! with a seabed, its altitude over it and its contacts with the bottom (an
+//! altitude of zero or less: the event of hitting it).
 
 use serde::Serialize;
 
 use crate::model::DepthState;
+use crate::ocean::Seabed;
 use crate::sim::{Observer, StepView};
 
 /// One vehicle's depth keeping over a run.
@@ -24,6 +27,16 @@ pub struct DepthSummary {
     pub max_abs_stern_deg: f64,
     /// Mean |stern plane|, degrees.
     pub mean_abs_stern_deg: f64,
+    /// The lowest altitude over the seabed, m (with a seabed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_altitude_m: Option<f64>,
+    /// The time of the first contact with the bottom, s (with a seabed, when
+    /// the vehicle hit it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bottom_hit_s: Option<f64>,
+    /// Steps spent on or below the bottom (with a seabed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bottom_steps: Option<u64>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -35,6 +48,9 @@ struct Acc {
     pitch: f64,
     stern_max: f64,
     stern_sum: f64,
+    altitude: f64,
+    hit_s: Option<f64>,
+    bottom_steps: u64,
 }
 
 /// The observer gathering [`DepthSummary`]s (allocates only when made).
@@ -42,11 +58,12 @@ struct Acc {
 pub struct DepthStats {
     acc: Vec<Acc>,
     steps: u64,
+    seabed: Option<Seabed>,
 }
 
 impl DepthStats {
-    /// Statistics for `n` vehicles.
-    pub fn new(n: usize) -> Self {
+    /// Statistics for `n` vehicles over `seabed` (if any).
+    pub fn new(n: usize, seabed: Option<Seabed>) -> Self {
         let acc = Acc {
             sq: 0.0,
             max_abs: 0.0,
@@ -55,10 +72,14 @@ impl DepthStats {
             pitch: 0.0,
             stern_max: 0.0,
             stern_sum: 0.0,
+            altitude: f64::INFINITY,
+            hit_s: None,
+            bottom_steps: 0,
         };
         DepthStats {
             acc: vec![acc; n],
             steps: 0,
+            seabed,
         }
     }
 
@@ -77,6 +98,9 @@ impl DepthStats {
                 max_abs_pitch_deg: a.pitch.to_degrees(),
                 max_abs_stern_deg: a.stern_max.to_degrees(),
                 mean_abs_stern_deg: (a.stern_sum / n).to_degrees(),
+                min_altitude_m: self.seabed.as_ref().map(|_| a.altitude),
+                bottom_hit_s: a.hit_s,
+                bottom_steps: self.seabed.as_ref().map(|_| a.bottom_steps),
             })
             .collect()
     }
@@ -94,6 +118,14 @@ impl Observer<DepthState> for DepthStats {
             a.pitch = a.pitch.max(s.theta_rad.abs());
             a.stern_max = a.stern_max.max(t.stern_rad.abs());
             a.stern_sum += t.stern_rad.abs();
+            if let Some(b) = &self.seabed {
+                let h = b.altitude_m(s.x_m, s.y_m, s.z_m);
+                a.altitude = a.altitude.min(h);
+                if h <= 0.0 {
+                    a.bottom_steps += 1;
+                    a.hit_s.get_or_insert(view.t_s);
+                }
+            }
         }
     }
 }

@@ -60,6 +60,12 @@ pub struct SonarSummary {
     pub other_vehicle_detections: u64,
     /// Associations of a detection that was not the target.
     pub false_associations: u64,
+    /// Echoes of the seabed (absent when the fan never met one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bottom_detections: Option<u64>,
+    /// Associations of a bottom echo, of the false ones (absent when none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bottom_associations: Option<u64>,
     /// Share of steps with the target inside the fan, percent.
     pub target_in_fov_percent: f64,
     /// First confirmed track on the target, s.
@@ -110,6 +116,8 @@ impl SonarAcc {
                 false_detections: 0,
                 other_vehicle_detections: 0,
                 false_associations: 0,
+                bottom_detections: None,
+                bottom_associations: None,
                 target_in_fov_percent: 0.0,
                 first_track_at_s: None,
                 track_losses: Vec::with_capacity(16),
@@ -135,14 +143,18 @@ impl SonarAcc {
         s.detections += m.detections.len() as u64;
         // Counted without branches (the origins come in no order a branch
         // predictor could learn): each is clutter, the target or another vehicle.
-        let (mut clutter, mut target) = (0u64, 0u64);
+        let (mut clutter, mut target, mut bottom) = (0u64, 0u64, 0u64);
         for o in &m.origins {
             clutter += matches!(o, Origin::Clutter) as u64;
             target += matches!(o, Origin::Vehicle(v) if *v == self.target) as u64;
+            bottom += matches!(o, Origin::Bottom) as u64;
         }
         s.false_detections += clutter;
         s.target_detections += target;
-        s.other_vehicle_detections += m.origins.len() as u64 - clutter - target;
+        s.other_vehicle_detections += m.origins.len() as u64 - clutter - target - bottom;
+        if bottom > 0 {
+            *s.bottom_detections.get_or_insert(0) += bottom;
+        }
         let seen = target > 0;
         if p.target_in_fov && !seen {
             s.missed_detections += 1;
@@ -151,6 +163,9 @@ impl SonarAcc {
             && m.origins[k] != Origin::Vehicle(self.target)
         {
             s.false_associations += 1;
+            if m.origins[k] == Origin::Bottom {
+                *s.bottom_associations.get_or_insert(0) += 1;
+            }
         }
     }
 

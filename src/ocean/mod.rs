@@ -1,7 +1,11 @@
-//! The ocean: currents.
+//! The ocean: currents, and the seabed ([`seabed`]).
 //!
 //! The thesis adds a constant current (Uc north, Vc east) to the kinematics of
 //! every vehicle; it does not enter the dynamics, which are relative to the water.
+
+pub mod seabed;
+
+pub use seabed::{Seabed, SeabedGrid};
 
 use serde::{Deserialize, Serialize};
 

@@ -39,7 +39,8 @@ pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
 }
 
 /// Renders the trace of a run with a vertical plane: the columns of
-/// [`write_trace_csv`], then [`VERTICAL_COLUMNS`] (`vertical[k]` is row k's).
+/// [`write_trace_csv`], then [`VERTICAL_COLUMNS`] (`vertical[k]` is row k's),
+/// then `altitude_m` when the run has a seabed (its altitudes are numbers).
 pub fn write_trace_csv_vertical(
     rows: &[TraceRow],
     vertical: &[VerticalRow],
@@ -50,16 +51,24 @@ pub fn write_trace_csv_vertical(
     out.push_str(TRACE_COLUMNS);
     out.push(',');
     out.push_str(VERTICAL_COLUMNS);
+    let seabed = vertical.first().is_some_and(|v| !v.altitude_m.is_nan());
+    if seabed {
+        out.push_str(",altitude_m");
+    }
     out.push('\n');
     for (r, v) in rows.iter().zip(vertical) {
         trace_rows(&mut out, std::slice::from_ref(r), names);
         out.pop();
         let t = &r.telemetry;
-        let _ = writeln!(
+        let _ = write!(
             out,
             ",{},{},{},{},{},{}",
             v.z_m, v.theta_rad, v.w_mps, v.q_radps, t.stern_rad, t.depth_cmd_m
         );
+        if seabed {
+            let _ = write!(out, ",{}", v.altitude_m);
+        }
+        out.push('\n');
     }
     out
 }

@@ -10,16 +10,21 @@
 //! legs_m = [5.0, 10.0, 5.0]     # a mission: the depth on the way to each waypoint
 //! # below_target_m = -2.0       # a follower: this much deeper than its target (negative: above)
 //! # hold_m = 10.0               # a follower: an absolute depth (default: its start depth)
+//! # altitude_m = 8.0            # any vehicle: this high over the seabed (instead of the above)
 //! [vehicles.leader.depth.autopilot]   # the sliding-mode depth autopilot (control::DepthParams)
 //! [vehicles.leader.depth.model]       # every vertical coefficient (model::VerticalParams), Prestero's where left out
+//!
+//! [seabed]                      # optional: the bottom, for altitude and bottom contacts
+//! depth_m = 40.0                # a flat bottom, m; or a grid:
+//! # grid = { x0_m = 0.0, y0_m = 0.0, dx_m = 100.0, dy_m = 100.0, depths_m = [[30.0, 30.0], [50.0, 50.0]] }
 //! ```
 
 use serde::{Deserialize, Serialize};
 
 use crate::control::{DepthParams, SlidingModeDepth};
 use crate::guidance::{DepthPilot, DepthTarget};
-use crate::model::{DepthState, Remus3d, VerticalModel, VerticalParams};
-use crate::ocean::CurrentField;
+use crate::model::{DepthState, Remus3d, SteeringParams, VerticalModel, VerticalParams};
+use crate::ocean::{CurrentField, Seabed, SeabedGrid};
 use crate::sim::{Pilot, Settings, World};
 
 use super::build::build;
@@ -61,25 +66,35 @@ pub struct DepthSpec {
     /// A follower's absolute depth, m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold_m: Option<f64>,
+    /// An altitude over the seabed to hold, m (a scenario with a seabed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub altitude_m: Option<f64>,
     /// The depth autopilot.
     #[serde(default)]
     pub autopilot: DepthParams,
 }
 
 impl DepthSpec {
-    /// The vertical coefficients of a vehicle whose spec is `v`.
-    pub fn params(&self, v: &VehicleSpec) -> VerticalParams {
+    /// The vertical coefficients of a vehicle whose steering coefficients
+    /// are `steering`.
+    pub fn params(&self, steering: &SteeringParams) -> VerticalParams {
         match (self.model, self.coefficients) {
             (Some(p), _) => p,
             (None, VerticalSet::Prestero) => VerticalParams::PRESTERO,
             (None, VerticalSet::ThesisMirrored) => {
-                VerticalParams::mirrored(&v.model, VerticalParams::PRESTERO.zg_m)
+                VerticalParams::mirrored(steering, VerticalParams::PRESTERO.zg_m)
             }
         }
     }
 
-    /// What depth the vehicle is commanded to.
-    fn target(&self) -> DepthTarget {
+    /// What depth the vehicle is commanded to, over `seabed`.
+    fn target(&self, seabed: Option<&Seabed>) -> DepthTarget {
+        if let (Some(h), Some(b)) = (self.altitude_m, seabed) {
+            return DepthTarget::Altitude {
+                altitude_m: h,
+                seabed: b.clone(),
+            };
+        }
         match (&self.legs_m, self.below_target_m, self.hold_m) {
             (Some(legs), _, _) => DepthTarget::Legs(legs.clone()),
             (None, Some(dz), _) => DepthTarget::BelowTarget(dz),
@@ -89,7 +104,55 @@ impl DepthSpec {
     }
 }
 
+/// The seabed, as a scenario gives it: a constant depth or a grid.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeabedSpec {
+    /// A flat bottom at this depth, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_m: Option<f64>,
+    /// A bathymetry grid ([`SeabedGrid`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<SeabedGrid>,
+}
+
+impl SeabedSpec {
+    /// The seabed (after validation: exactly one of the two is given).
+    pub fn seabed(&self) -> Seabed {
+        match (&self.grid, self.depth_m) {
+            (Some(g), _) => Seabed::Grid(g.clone()),
+            (None, d) => Seabed::Flat(d.unwrap_or(f64::INFINITY)),
+        }
+    }
+
+    fn check(&self) -> Result<(), Invalid> {
+        match (&self.grid, self.depth_m) {
+            (Some(_), Some(_)) => Err(Invalid::new(
+                "seabed.grid",
+                "give depth_m or grid, not both",
+            )),
+            (None, None) => Err(Invalid::new(
+                "seabed",
+                "needs depth_m (a flat bottom) or grid",
+            )),
+            (None, Some(d)) if !(d.is_finite() && d > 0.0) => Err(Invalid::new(
+                "seabed.depth_m",
+                format!("must be a positive depth, m (z down), got {d}"),
+            )),
+            (Some(g), None) => g
+                .validate()
+                .map_err(|(k, m)| Invalid::new(format!("seabed.grid.{k}"), m)),
+            _ => Ok(()),
+        }
+    }
+}
+
 impl Scenario {
+    /// The seabed, if the scenario has one.
+    pub fn seabed(&self) -> Option<Seabed> {
+        self.seabed.as_ref().map(SeabedSpec::seabed)
+    }
+
     /// Whether the scenario has a vertical plane (some vehicle has a `depth` table).
     pub fn has_depth(&self) -> bool {
         self.vehicles.values().any(|v| v.depth.is_some())
@@ -98,6 +161,15 @@ impl Scenario {
     /// The vertical plane's checks: every vehicle has a `depth` table when one
     /// has, and each is sound.
     pub(super) fn check_depth(&self) -> Result<(), Invalid> {
+        if let Some(b) = &self.seabed {
+            if !self.has_depth() {
+                return Err(Invalid::new(
+                    "seabed",
+                    "a seabed needs a vertical plane: give the vehicles depth tables",
+                ));
+            }
+            b.check()?;
+        }
         if !self.has_depth() {
             return Ok(());
         }
@@ -110,6 +182,29 @@ impl Scenario {
                 ));
             };
             check(Table(&format!("{at}.depth")), d, v)?;
+            if let Some(h) = d.altitude_m {
+                let key = format!("{at}.depth.altitude_m");
+                if self.seabed.is_none() {
+                    return Err(Invalid::new(key, "an altitude needs a [seabed]"));
+                }
+                if !(h.is_finite() && h > 0.0) {
+                    return Err(Invalid::new(
+                        key,
+                        format!("must be positive metres, got {h}"),
+                    ));
+                }
+                let given = [
+                    d.legs_m.is_some(),
+                    d.below_target_m.is_some(),
+                    d.hold_m.is_some(),
+                ];
+                if given.iter().any(|g| *g) {
+                    return Err(Invalid::new(
+                        key,
+                        "give an altitude or a depth (legs_m, below_target_m, hold_m), not both",
+                    ));
+                }
+            }
         }
         Ok(())
     }
@@ -133,7 +228,7 @@ fn check(t: Table, d: &DepthSpec, v: &VehicleSpec) -> Result<(), Invalid> {
             "give either coefficients or a model table, not both".into(),
         ));
     }
-    if let Err((field, m)) = d.params(v).validate() {
+    if let Err((field, m)) = d.params(&v.model).validate() {
         return Err(bad(&format!("model.{field}"), m));
     }
     depth("start_m", d.start_m)?;
@@ -223,18 +318,28 @@ pub struct BuiltDepth {
 /// from its vertical model) and its start depth.
 pub fn build_depth(sc: &Scenario) -> Result<BuiltDepth, Invalid> {
     let flat = build(sc)?;
+    let seabed = sc.seabed();
     let mut vehicles = Vec::with_capacity(sc.vehicles.len());
-    for ((vehicle, s), (name, v)) in flat.world.into_vehicles().into_iter().zip(&sc.vehicles) {
+    for ((mut vehicle, s), (name, v)) in flat.world.into_vehicles().into_iter().zip(&sc.vehicles) {
         let at = format!("vehicles.{name}.depth");
         let d = v.depth.clone().unwrap_or_default();
-        let vertical =
-            VerticalModel::new(d.params(v)).map_err(|m| Invalid::new(format!("{at}.model"), m))?;
+        let vertical = VerticalModel::new(d.params(&v.model))
+            .map_err(|m| Invalid::new(format!("{at}.model"), m))?;
         let autopilot = SlidingModeDepth::design(&vertical.a, &vertical.b, &d.autopilot)
             .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))?;
         let pilot = DepthPilot {
-            target: d.target(),
+            target: d.target(seabed.as_ref()),
             autopilot,
         };
+        if let (Some(b), Some(crate::sensor::Sensors::Fls(fls))) = (&seabed, &mut vehicle.sensor) {
+            let per_m2 = v.sonar.unwrap_or_default().bottom_echoes_per_m2;
+            if per_m2 > 0.0 {
+                fls.bottom = Some(crate::sonar::bottom::Bottom {
+                    seabed: b.clone(),
+                    echoes_per_m2: per_m2,
+                });
+            }
+        }
         let steering = vehicle.dynamics.clone();
         let mut vehicle = vehicle.with_dynamics(Remus3d { steering, vertical });
         match &mut vehicle.pilot {

@@ -40,6 +40,7 @@ impl Scenario {
             legs_m: None,
             below_target_m: Some(0.0),
             hold_m: None,
+            altitude_m: None,
             ..d
         });
         let (s, c) = crate::angle::deg_to_rad(start.heading_deg).sin_cos();

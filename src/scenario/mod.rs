@@ -39,7 +39,7 @@ mod types;
 mod validate;
 
 pub use build::{Built, build};
-pub use depth::{BuiltDepth, DepthSpec, VerticalSet, build_depth};
+pub use depth::{BuiltDepth, DepthSpec, SeabedSpec, VerticalSet, build_depth};
 pub use error::{
     Bounds, ErrorKind, Invalid, NameProblem, Origin, OverrideError, OverrideErrorKind,
     ScenarioError,

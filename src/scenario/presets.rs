@@ -39,6 +39,11 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/thesis-depth.toml"),
     },
     Preset {
+        name: "dive-wedge",
+        summary: "wedge-5 descending 40 m at 10 m altitude over a sloping seabed",
+        toml: include_str!("../../scenarios/dive-wedge.toml"),
+    },
+    Preset {
         name: "lost-contact",
         summary: "the leader starts behind the follower, out of its sonar's view: search, acquire, follow",
         toml: include_str!("../../scenarios/lost-contact.toml"),

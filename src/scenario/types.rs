@@ -45,6 +45,9 @@ pub struct Scenario {
     /// A formation template, expanded into followers when the scenario is loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formation: Option<FormationSpec>,
+    /// The seabed (with a vertical plane only: `scenario::depth`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seabed: Option<super::SeabedSpec>,
 }
 
 /// Separation safety: thresholds for the closest-approach statistics and events.

@@ -441,6 +441,18 @@ fn check_sonar(t: Table, s: &SonarParams) -> Result<(), Invalid> {
         .map_err(t.at("sonar.fov_deg"))?;
     positive(s.max_range_m).map_err(t.at("sonar.max_range_m"))?;
     non_negative(s.min_range_m).map_err(t.at("sonar.min_range_m"))?;
+    positive(s.vertical_fov_deg)
+        .and_then(|()| at_most(s.vertical_fov_deg, 180.0))
+        .map_err(t.at("sonar.vertical_fov_deg"))?;
+    finite(s.tilt_deg).map_err(t.at("sonar.tilt_deg"))?;
+    if s.tilt_deg.abs() > 90.0 {
+        return Err(t.at("sonar.tilt_deg")(ErrorKind::OutOfRange {
+            value: s.tilt_deg,
+            min: -90.0,
+            max: 90.0,
+            bounds: Bounds::Closed,
+        }));
+    }
     if s.min_range_m >= s.max_range_m {
         return Err(t.at("sonar.min_range_m")(ErrorKind::NotBelow {
             value: s.min_range_m,
@@ -489,5 +501,8 @@ fn check_fls(t: Table, s: &SonarParams, f: &FollowParams) -> Result<(), Invalid>
     }
     non_negative(s.clutter_per_ping)
         .and_then(|()| at_most(s.clutter_per_ping, 200.0))
-        .map_err(at("sonar.clutter_per_ping"))
+        .map_err(at("sonar.clutter_per_ping"))?;
+    non_negative(s.bottom_echoes_per_m2)
+        .and_then(|()| at_most(s.bottom_echoes_per_m2, 0.01))
+        .map_err(at("sonar.bottom_echoes_per_m2"))
 }

@@ -23,6 +23,10 @@ pub struct Contact {
     pub dx_m: f64,
     /// Target minus observer, east, m.
     pub dy_m: f64,
+    /// Target minus observer, down, m (0 in the horizontal plane). The range
+    /// and bearing above are horizontal, the follow laws' geometry; a sonar's
+    /// fan takes the slant range and the elevation from this.
+    pub dz_m: f64,
 }
 
 impl Contact {
@@ -36,6 +40,7 @@ impl Contact {
             bearing_rad: crate::angle::atan2(dy, dx) - own.psi_rad,
             dx_m: dx,
             dy_m: dy,
+            dz_m: target.z_m - own.z_m,
         }
     }
 }
@@ -66,6 +71,8 @@ pub struct Detection {
 pub enum Origin {
     /// A false detection.
     Clutter,
+    /// An echo of the seabed.
+    Bottom,
     /// The vehicle with this arena index.
     Vehicle(u32),
 }

@@ -125,7 +125,7 @@ impl Mission {
         };
         if let Some(d) = &self.depth {
             let leg = (out.waypoint as usize).saturating_sub(1);
-            let z_cmd = d.depth_cmd_m(leg, None);
+            let z_cmd = d.depth_cmd_m(leg, own, None);
             out.command.stern_rad = d.stern_rad(own, z_cmd);
             out.depth_cmd_m = z_cmd;
         }
@@ -145,7 +145,7 @@ impl Follow {
     ) {
         self.horizontal(me, own, est, scene, out);
         if let Some(d) = &self.depth {
-            let z_cmd = d.depth_cmd_m(0, Some(&scene.poses[self.target]));
+            let z_cmd = d.depth_cmd_m(0, own, Some(&scene.poses[self.target]));
             out.command.stern_rad = d.stern_rad(own, z_cmd);
             out.depth_cmd_m = z_cmd;
         }

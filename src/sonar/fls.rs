@@ -12,7 +12,8 @@
 //! 5. clutter: a Poisson number of false detections (mean `clutter_per_ping`),
 //!    uniform over beams and range cells, with levels DT + an exponential of
 //!    mean 3 dB (the tail of the noise above the threshold);
-//! 6. the detections are sorted by bearing then range, as a sonar image is read,
+//! 6. with a seabed, bottom echoes where the fan meets it ([`super::bottom`]);
+//! 7. the detections are sorted by bearing then range, as a sonar image is read,
 //!    so their order says nothing of their origin.
 //!
 //! What made each detection ([`Origin`]) is kept beside them for statistics and
@@ -25,9 +26,11 @@ use crate::model::Pose;
 use crate::sensor::{Contact, Detection, Look, Measurements, Origin, Sensor};
 
 use super::SonarParams;
+use super::aperture::Aperture;
+use super::bottom::Bottom;
 use super::equation::SonarEquation;
 use super::fan::Fan;
-use super::noise::{Normals, exponential, poisson_below, sensor_rng, uniform};
+use super::noise::{Normals, exponential, poisson, poisson_below, sensor_rng, uniform};
 use super::ping::{PingClock, effective_rate_hz};
 
 /// A target inside the fan: its offset along (`ahead`) and across (`right`) the
@@ -110,22 +113,41 @@ thread_local! {
 /// The targets offered to a ping (see [`Fls::ping`]).
 pub struct Offers<'a> {
     fan: &'a Fan,
+    aperture: &'a Aperture,
+    pitch_rad: f64,
     candidates: &'a mut Vec<Candidate>,
 }
 
 impl Offers<'_> {
     /// Offers target `id` at offset (`dx`, `dy`) (north, east, m) from a sonar
-    /// with heading (cos, sin) `trig`; kept if inside the fan.
+    /// with heading (cos, sin) `trig`, level with it; kept if inside the fan.
     #[inline]
     pub fn offer(&mut self, id: usize, dx: f64, dy: f64, trig: (f64, f64)) {
+        self.offer_at(id, dx, dy, 0.0, trig);
+    }
+
+    /// Offers target `id` at offset (`dx`, `dy`, `dz`) (north, east, down, m);
+    /// kept if inside the fan: the slant range within its limits, the
+    /// horizontal bearing within its width and the elevation within its
+    /// vertical aperture ([`Aperture`]). The detection's range is the slant
+    /// range (what the sonar measures), its bearing the horizontal one.
+    #[inline]
+    pub fn offer_at(&mut self, id: usize, dx: f64, dy: f64, dz: f64, trig: (f64, f64)) {
         // `Fan::contains`'s test, evaluated without branches on its outcome
         // (whether a neighbour is inside the fan is a coin toss a branch
         // predictor loses): the candidate is written in any case and kept if
         // inside.
         let f = self.fan;
         let r2 = dx * dx + dy * dy;
+        // The slant range's square (r2 itself, bit for bit, when level).
+        let s2 = r2 + dz * dz;
         let ahead = dx * trig.0 + dy * trig.1;
-        let ring = (r2 <= f.max_range_m * f.max_range_m) & (r2 >= f.min_range_m * f.min_range_m);
+        let ring = (s2 <= f.max_range_m * f.max_range_m) & (s2 >= f.min_range_m * f.min_range_m);
+        let tall = if dz == 0.0 && self.pitch_rad == 0.0 {
+            self.aperture.level_sees()
+        } else {
+            self.aperture.sees(r2.sqrt(), -dz, self.pitch_rad)
+        };
         // Its cone test `ahead >= cos(fov / 2) sqrt(r2)` without the root:
         // for a field of view up to 180 degrees, on the squares, unless they
         // are within a relative 1e-9 of each other (rounding then might
@@ -144,11 +166,11 @@ impl Offers<'_> {
             id: id as u32,
             beam: 0,
             bearing_rad: f64::NAN,
-            range_m: r2,
+            range_m: s2,
             ahead,
             right: -dx * trig.1 + dy * trig.0,
         });
-        self.candidates.truncate(n + (ring & cone) as usize);
+        self.candidates.truncate(n + (ring & cone & tall) as usize);
     }
 }
 
@@ -158,6 +180,16 @@ impl Offers<'_> {
 pub struct Fls {
     /// Beams and cells.
     pub fan: Fan,
+    /// The vertical aperture.
+    pub aperture: Aperture,
+    /// The sonar's pitch at the ping being sent, rad (its vehicle's; set by
+    /// [`Sensor::sense`], 0 for [`Fls::ping_offsets`]).
+    pub pitch_rad: f64,
+    /// The seabed it sees (None: no bottom echoes).
+    pub bottom: Option<Bottom>,
+    /// Its altitude over the seabed at the ping being sent, m (set by
+    /// [`Sensor::sense`] with a seabed).
+    pub altitude_m: f64,
     /// The sonar equation.
     pub equation: SonarEquation,
     range_sigma_m: f64,
@@ -184,6 +216,10 @@ impl Fls {
         let rate_hz = effective_rate_hz(p.ping_rate_hz, p.max_range_m, p.sound_speed_mps, dt_s);
         Fls {
             fan,
+            aperture: Aperture::new(p),
+            pitch_rad: 0.0,
+            bottom: None,
+            altitude_m: f64::INFINITY,
             equation: SonarEquation::new(p),
             range_sigma_m: p.range_sigma_m,
             bearing_sigma_rad: deg_to_rad(p.bearing_sigma_deg),
@@ -209,9 +245,14 @@ impl Fls {
     }
 
     /// Detections a ping may hold: a target per beam and four times the mean
-    /// clutter (more is possible and only grows the lists).
+    /// clutter and the most bottom echoes (more is possible and only grows
+    /// the lists).
     pub fn detections_capacity(&self) -> usize {
-        self.fan.beams as usize + (4.0 * self.clutter_per_ping) as usize + 16
+        let f = &self.fan;
+        let bottom = self.bottom.as_ref().map_or(0.0, |b| {
+            4.0 * b.echoes_per_m2 * f.half_fov_rad * f.max_range_m * f.max_range_m
+        });
+        f.beams as usize + (4.0 * self.clutter_per_ping + bottom) as usize + 16
     }
 
     /// Standard deviations of a detection's range (m) and bearing (rad) about
@@ -249,6 +290,8 @@ impl Fls {
             s.image_order.reserve(cap);
             targets(&mut Offers {
                 fan: &self.fan,
+                aperture: &self.aperture,
+                pitch_rad: self.pitch_rad,
                 candidates: &mut s.candidates,
             });
             self.fire_at(s, out);
@@ -356,6 +399,9 @@ impl Fls {
                 Origin::Clutter,
             );
         }
+        if self.bottom.is_some() {
+            self.bottom_echoes(s);
+        }
         // By bearing then range: the beam and cell centres grow with their
         // indices, so the indices order them; ties by intensity, then in the
         // order found (as a stable sort of the detections would leave them).
@@ -377,6 +423,47 @@ impl Fls {
         }
         if tie {
             sort_ties_by_intensity(&s.image_order, out);
+        }
+    }
+}
+
+impl Fls {
+    /// The bottom's echoes of this ping ([`Bottom`]): a Poisson number over
+    /// the lit band, uniform over its area and across the beams.
+    #[cold]
+    fn bottom_echoes(&mut self, s: &mut Scratch) {
+        let Some(bottom) = &self.bottom else { return };
+        let fan = self.fan;
+        let Some(band) = Bottom::band(
+            self.altitude_m,
+            self.pitch_rad,
+            self.aperture.half_rad,
+            self.aperture.tilt_rad,
+            (fan.min_range_m, fan.max_range_m),
+        ) else {
+            return;
+        };
+        let k = poisson(
+            &mut self.rng,
+            bottom.mean_echoes(&band, 2.0 * fan.half_fov_rad),
+        );
+        let (n2, f2) = (band.near_m * band.near_m, band.far_m * band.far_m);
+        for _ in 0..k {
+            let beam = ((uniform(&mut self.rng) * fan.beams as f64) as u32).min(fan.beams - 1);
+            let r = (n2 + uniform(&mut self.rng) * (f2 - n2)).sqrt();
+            let level = self.equation.threshold_db + exponential(&mut self.rng, 3.0);
+            let Some(cell) = fan.cell_of(r) else { continue };
+            push_image(
+                &mut s.image,
+                &mut s.image_order,
+                image_key(beam, cell),
+                Detection {
+                    range_m: fan.cell_centre(cell),
+                    bearing_rad: fan.beam_centre(beam),
+                    intensity_db: level,
+                },
+                Origin::Bottom,
+            );
         }
     }
 }
@@ -408,12 +495,19 @@ impl Sensor for Fls {
         if !self.due(t_s) {
             return;
         }
-        let trig = look.own().trig();
+        let own = look.own();
+        let trig = own.trig();
+        let (z, poses) = (own.z_m, look.scene.poses);
+        self.pitch_rad = own.theta_rad;
+        if let Some(b) = &self.bottom {
+            self.altitude_m = b.seabed.altitude_m(own.x_m, own.y_m, z);
+        }
         let area = self.fan.bounding_box(trig);
         self.ping(
             |offers| {
-                look.scene
-                    .around(look.me, area, |j, dx, dy| offers.offer(j, dx, dy, trig))
+                look.scene.around(look.me, area, |j, dx, dy| {
+                    offers.offer_at(j, dx, dy, poses[j].z_m - z, trig)
+                })
             },
             out,
         );
@@ -429,10 +523,16 @@ impl Sensor for Fls {
     #[inline]
     fn in_view(&self, truth: &Contact, own: &Pose) -> bool {
         let fan = &self.fan;
-        truth.range_m >= fan.min_range_m
-            && truth.range_m <= fan.max_range_m
-            && truth.dx_m * own.cos_psi + truth.dy_m * own.sin_psi
-                >= fan.cos_half_fov * truth.range_m
+        let (h, dz) = (truth.range_m, truth.dz_m);
+        let slant = if dz == 0.0 {
+            h
+        } else {
+            (h * h + dz * dz).sqrt()
+        };
+        slant >= fan.min_range_m
+            && slant <= fan.max_range_m
+            && truth.dx_m * own.cos_psi + truth.dy_m * own.sin_psi >= fan.cos_half_fov * h
+            && self.aperture.sees(h, -dz, own.theta_rad)
     }
 
     /// Sizes the ping buffers for up to `others` targets (the world's other
@@ -454,6 +554,8 @@ mod tests {
         let mut candidates = Vec::with_capacity(points.len());
         let mut offers = Offers {
             fan,
+            aperture: &Aperture::new(&SonarParams::default()),
+            pitch_rad: 0.0,
             candidates: &mut candidates,
         };
         for (id, &(dx, dy)) in points.iter().enumerate() {

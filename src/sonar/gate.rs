@@ -1,11 +1,15 @@
 //! The thesis's sonar as its appendix uses it: the true range and bearing of
 //! the target, reported when the target is inside the fan (120 degrees, 110 m),
-//! nothing outside; or, ideal, always (an acoustic-modem oracle).
+//! nothing outside; or, ideal, always (an acoustic-modem oracle). With a
+//! vertical plane the fan also has a vertical aperture ([`Aperture`]) and its
+//! range limits are on the slant range; the fix reports the horizontal
+//! geometry, which the follow laws use.
 
 use crate::angle::deg_to_rad;
 use crate::model::Pose;
 use crate::sensor::{Contact, Fix, Look, Measurements, Sensor};
 
+use super::aperture::Aperture;
 use super::{SonarKind, SonarParams};
 
 /// A geometric sonar.
@@ -21,6 +25,8 @@ pub enum Gate {
         min_range_m: f64,
         /// Maximum range, m.
         max_range_m: f64,
+        /// The vertical aperture.
+        aperture: Aperture,
     },
 }
 
@@ -33,6 +39,7 @@ impl Gate {
                 cos_half_fov: (deg_to_rad(p.fov_deg) / 2.0).cos(),
                 min_range_m: p.min_range_m,
                 max_range_m: p.max_range_m,
+                aperture: Aperture::new(p),
             },
         }
     }
@@ -53,6 +60,7 @@ impl Gate {
                 cos_half_fov,
                 min_range_m,
                 max_range_m,
+                ..
             } => {
                 range_m >= min_range_m
                     && range_m <= max_range_m
@@ -92,7 +100,25 @@ impl Sensor for Gate {
     #[inline]
     fn in_view(&self, truth: &Contact, own: &Pose) -> bool {
         let ahead = truth.dx_m * own.cos_psi + truth.dy_m * own.sin_psi;
-        self.sees_ahead(truth.range_m, ahead)
+        match self {
+            Gate::Ideal => true,
+            Gate::Fan {
+                cos_half_fov,
+                min_range_m,
+                max_range_m,
+                aperture,
+            } => {
+                let (h, dz) = (truth.range_m, truth.dz_m);
+                let inside = if dz == 0.0 {
+                    self.sees_ahead(h, ahead)
+                } else {
+                    // The slant range against the limits, the horizontal cone.
+                    let slant = (h * h + dz * dz).sqrt();
+                    slant >= *min_range_m && slant <= *max_range_m && ahead >= cos_half_fov * h
+                };
+                inside && aperture.sees(h, -dz, own.theta_rad)
+            }
+        }
     }
 }
 

@@ -11,6 +11,8 @@
 //! detection probability from the active sonar equation ([`equation`]), noise and
 //! clutter ([`noise`]), occlusion, and unlabeled detections ([`fls`]).
 
+pub mod aperture;
+pub mod bottom;
 pub mod equation;
 pub mod fan;
 pub mod fls;
@@ -26,7 +28,8 @@ use serde::{Deserialize, Serialize};
 
 /// Sonar parameters as a scenario gives them.
 ///
-/// `kind`, `fov_deg`, `min_range_m` and `max_range_m` apply to every kind; the
+/// `kind`, `fov_deg`, `min_range_m`, `max_range_m`, `vertical_fov_deg` and
+/// `tilt_deg` apply to every kind; the
 /// rest only to `kind = "fls"` (defaults: a 400 kHz, 120 degree, 110 m, 1 degree
 /// beam FLS after the thesis; docs/sonar.md gives each term's source).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -40,6 +43,12 @@ pub struct SonarParams {
     pub max_range_m: f64,
     /// Minimum range, m (a blanking distance; thesis: none).
     pub min_range_m: f64,
+    /// Full vertical beam width, degrees (20, an M900 / Oculus class fan; 10
+    /// for an M450 class): a target outside it is not seen ([`aperture`]).
+    pub vertical_fov_deg: f64,
+    /// Tilt of the fan's axis below the vehicle's axis, degrees (3: a few
+    /// degrees down, as FLS are mounted).
+    pub tilt_deg: f64,
     /// Number of beams across the field of view (fls; 120 = 1 degree bins).
     pub beams: u32,
     /// Range cell, m (fls; 0.025, the cell of a 400 kHz FLS with ~30 kHz bandwidth).
@@ -73,6 +82,9 @@ pub struct SonarParams {
     pub absorption_db_per_km: Option<f64>,
     /// Mean number of false detections (clutter) per ping in the fan (fls; 2).
     pub clutter_per_ping: f64,
+    /// Bottom echoes per square metre of seabed the fan lights, per ping
+    /// (fls over a seabed; 5e-4: about 5 echoes a ping at 10 m altitude).
+    pub bottom_echoes_per_m2: f64,
 }
 
 impl Default for SonarParams {
@@ -82,6 +94,8 @@ impl Default for SonarParams {
             fov_deg: 120.0,
             max_range_m: 110.0,
             min_range_m: 0.0,
+            vertical_fov_deg: 20.0,
+            tilt_deg: 3.0,
             beams: 120,
             range_resolution_m: 0.025,
             ping_rate_hz: 0.0,
@@ -97,6 +111,7 @@ impl Default for SonarParams {
             fluctuation_db: 5.6,
             absorption_db_per_km: None,
             clutter_per_ping: 2.0,
+            bottom_echoes_per_m2: 5e-4,
         }
     }
 }
@@ -107,11 +122,13 @@ impl Serialize for SonarParams {
     fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
         let fls = self.kind == SonarKind::Fls;
-        let mut st = ser.serialize_struct("SonarParams", if fls { 19 } else { 4 })?;
+        let mut st = ser.serialize_struct("SonarParams", if fls { 22 } else { 6 })?;
         st.serialize_field("kind", &self.kind)?;
         st.serialize_field("fov_deg", &self.fov_deg)?;
         st.serialize_field("max_range_m", &self.max_range_m)?;
         st.serialize_field("min_range_m", &self.min_range_m)?;
+        st.serialize_field("vertical_fov_deg", &self.vertical_fov_deg)?;
+        st.serialize_field("tilt_deg", &self.tilt_deg)?;
         if fls {
             st.serialize_field("beams", &self.beams)?;
             st.serialize_field("range_resolution_m", &self.range_resolution_m)?;
@@ -130,6 +147,7 @@ impl Serialize for SonarParams {
                 st.serialize_field("absorption_db_per_km", &a)?;
             }
             st.serialize_field("clutter_per_ping", &self.clutter_per_ping)?;
+            st.serialize_field("bottom_echoes_per_m2", &self.bottom_echoes_per_m2)?;
         }
         st.end()
     }
@@ -157,7 +175,7 @@ mod tests {
     fn serialised_tables_round_trip_with_the_keys_of_their_kind() {
         let gate = SonarParams::default();
         let text = toml::to_string(&gate).unwrap();
-        assert_eq!(text.lines().count(), 4, "{text}");
+        assert_eq!(text.lines().count(), 6, "{text}");
         assert_eq!(toml::from_str::<SonarParams>(&text).unwrap(), gate);
         let fls = SonarParams {
             kind: SonarKind::Fls,

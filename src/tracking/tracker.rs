@@ -156,6 +156,7 @@ impl Estimate {
             bearing_rad: dy.atan2(dx) - own.psi_rad,
             dx_m: dx,
             dy_m: dy,
+            dz_m: 0.0,
         }
     }
 
