@@ -244,7 +244,7 @@ pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunErr
     let stop = on_pool(|| world.run(&mut obs))?;
     let (trace, metrics) = obs;
     Ok(RunOutput {
-        summary: summarize(sc, &world, stop, &metrics, |s| *s),
+        summary: summarize(sc, &world, stop, &metrics),
         fleet: metrics.samples().to_vec(),
         trace,
         vertical: Vec::new(),
@@ -264,7 +264,7 @@ fn run_depth(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunE
     let mut obs = (trace, (metrics, DepthStats::new(n, seabed.clone())));
     let stop = on_pool(|| world.run(&mut obs))?;
     let (deep, (metrics, stats)) = obs;
-    let mut summary = summarize(sc, &world, stop, &metrics, flat);
+    let mut summary = summarize_any(sc, &world, stop, &metrics, flat);
     summary.depth = Some(stats.summary(&summary.vehicles));
     let vertical = deep
         .rows
@@ -310,7 +310,7 @@ pub fn run_metrics_only(sc: &Scenario) -> Result<Summary, RunError> {
     let built = scenario::build(sc).map_err(RunError::Build)?;
     let (mut world, mut metrics) = (built.world, built.metrics);
     let stop = on_pool(|| world.run(&mut metrics))?;
-    Ok(summarize(sc, &world, stop, &metrics, |s| *s))
+    Ok(summarize(sc, &world, stop, &metrics))
 }
 
 /// Runs `f` on a thread of rayon's pool (inline when already on one), so that
@@ -321,7 +321,17 @@ fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     rayon::scope(|_| f())
 }
 
-fn summarize<D: Dynamics>(
+/// The summary of a run of `sc` that `world` has stepped to `stop` with
+/// `metrics` watching every step (timing left empty): what [`run`] returns,
+/// for a caller that steps the world itself (flying a vehicle from outside,
+/// stopping between steps).
+pub fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) -> Summary {
+    summarize_any(sc, world, stop, metrics, |s| *s)
+}
+
+/// [`summarize`] for a world of any dynamics, `flat` taking a state to its
+/// horizontal part.
+fn summarize_any<D: Dynamics>(
     sc: &Scenario,
     world: &World<D>,
     stop: StopReason,
