@@ -230,6 +230,7 @@ impl Episode {
                     command: Command {
                         rudder_rad: 0.0,
                         speed_mps: speed,
+                        stern_rad: 0.0,
                     },
                     since_contact_s: 0.0,
                     last: None,
@@ -316,6 +317,7 @@ impl Episode {
             a.command = Command {
                 speed_mps: speed.clamp(config.speed_min_mps, config.speed_max_mps),
                 rudder_rad: rudder.clamp(-config.rudder_limit_rad, config.rudder_limit_rad),
+                stern_rad: 0.0,
             };
             self.world.set_command(a.id, a.command);
         }

@@ -82,6 +82,7 @@ pub fn execute(sc: &Scenario, record: bool, poll: &dyn Fn() -> bool) -> Result<R
         trace,
         fleet: metrics.samples().to_vec(),
         summary,
+        vertical: Vec::new(),
     })
 }
 
@@ -107,6 +108,7 @@ pub fn output_of(
         summary: shoal::run::summarize(sc, world, stop, metrics),
         fleet: metrics.samples().to_vec(),
         trace,
+        vertical: Vec::new(),
     }
 }
 

@@ -542,12 +542,14 @@ impl PySim {
                     Command {
                         rudder_rad: t.rudder_rad,
                         speed_mps: t.speed_mps,
+                        stern_rad: t.stern_rad,
                     }
                 }
             };
             let command = Command {
                 rudder_rad: rudder_rad.unwrap_or(last.rudder_rad),
                 speed_mps: speed_mps.unwrap_or(last.speed_mps),
+                stern_rad: last.stern_rad,
             };
             self.world.set_command(id, command);
             Ok(())

@@ -1,12 +1,15 @@
 //! Heading control (thesis Ch. IV.C): pole placement, the sliding surface derived
 //! from it, and the sliding-mode heading controller that turns a heading error
 //! into a rudder angle; a second-order reference model that smooths a noisy
-//! commanded angle.
+//! commanded angle; and the vertical counterpart, the sliding-mode depth
+//! autopilot ([`SlidingModeDepth`]).
 
+mod depth;
 mod pole_placement;
 mod reference;
 mod sliding;
 
+pub use depth::{DepthParams, SlidingModeDepth, ackermann4, sliding_surface4};
 pub use pole_placement::{ControlDesignError, ackermann};
 pub use reference::AngleReference;
 pub use sliding::{SlidingModeHeading, SlidingModeParams, sliding_surface};
@@ -19,4 +22,7 @@ pub struct Command {
     pub rudder_rad: f64,
     /// Forward speed through the water, m/s.
     pub speed_mps: f64,
+    /// Stern-plane angle, rad (positive pitches the nose down; 0 without a
+    /// vertical plane).
+    pub stern_rad: f64,
 }

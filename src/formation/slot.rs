@@ -334,6 +334,7 @@ impl SlotFollower {
                 Command {
                     rudder_rad: rudder,
                     speed_mps: self.min_speed_mps,
+                    stern_rad: 0.0,
                 },
                 None,
             );
@@ -347,6 +348,7 @@ impl SlotFollower {
                 Command {
                     rudder_rad: rudder,
                     speed_mps: self.max_speed_mps,
+                    stern_rad: 0.0,
                 },
                 None,
             );
@@ -404,6 +406,7 @@ impl SlotFollower {
             Command {
                 rudder_rad: rudder,
                 speed_mps: speed,
+                stern_rad: 0.0,
             },
             Some(slot),
         )

@@ -2,9 +2,11 @@
 //!
 //! Every step is counted, whatever the trace records.
 
+mod depth;
 mod effort;
 mod separation;
 
+pub use depth::{DepthStats, DepthSummary};
 pub use effort::{
     CommandStats, EffortSpec, EffortStats, EffortSummary, JUMP_MPS, REVERSAL_DEG, StraightLegs,
 };

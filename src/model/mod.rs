@@ -5,24 +5,30 @@
 //! thesis, REMUS 100 by default); [`SteeringModel`] is the horizontal-plane
 //! state-space model built from it the way the appendix does, the first
 //! [`Dynamics`]; [`kinematics`] turns body velocities into north/east motion.
+//! [`VerticalModel`] is the vertical plane (heave, pitch, depth), and
+//! [`Remus3d`] the vehicle in both planes.
 //!
 //! The actuators' physics: a [`Fin`] servo (lag, rate limit, deflection
 //! limit) and [`Surge`], forward speed as a state driven by thrust against
 //! drag and added mass, run with a body's dynamics by [`WithSurge`].
 
+mod depth;
 mod dynamics;
 mod fin;
 mod kinematics;
 mod remus;
 mod steering;
 mod surge;
+mod vertical;
 
+pub use depth::{DepthState, Remus3d};
 pub use dynamics::{Breach, Dynamics, Input, Pose, State};
 pub use fin::{Fin, FinParams};
 pub use kinematics::kinematics;
 pub use remus::{MassMatrix, SpeedDependence, SteeringParams, THESIS_SPEED_MPS};
 pub use steering::{Envelope, SteadyTurn, SteeringDerivative, SteeringModel};
 pub use surge::{Propelled, PropulsionParams, Surge, SurgeState, WithSurge};
+pub use vertical::{SteadyDive, VerticalModel, VerticalParams};
 
 /// The state of one vehicle in the horizontal plane.
 ///
@@ -53,6 +59,7 @@ impl State for VehicleState {
             cos_psi,
             sin_psi,
             r_radps: self.r_radps,
+            ..Pose::default()
         }
     }
 

@@ -8,6 +8,7 @@
 mod actuator_plots;
 mod atomic;
 mod csv;
+pub mod depth_plots;
 pub mod html;
 pub mod mcap;
 pub mod parquet;

@@ -48,6 +48,7 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
                 autopilot,
                 speed_mps: m.speed_mps,
+                depth: None,
             });
             let vehicle = Vehicle::new(name.clone(), model, pilot)
                 .with_actuators(actuators(v, limit, limit, dt_s));
@@ -225,6 +226,7 @@ fn follower(
         target,
         law,
         search,
+        depth: None,
     });
     let ideal_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);
     let actuators = actuators(v, ideal_limit, law_limit, sc.simulation.dt_s);

@@ -35,6 +35,14 @@ impl Scenario {
             )
         })?;
         let start = leader.start;
+        // With a vertical plane, the followers keep the leader's depth.
+        let depth = leader.depth.clone().map(|d| super::DepthSpec {
+            legs_m: None,
+            below_target_m: Some(0.0),
+            hold_m: None,
+            altitude_m: None,
+            ..d
+        });
         let (s, c) = crate::angle::deg_to_rad(start.heading_deg).sin_cos();
         for m in f.expand() {
             if self.vehicles.contains_key(&m.name) {
@@ -61,6 +69,7 @@ impl Scenario {
                 search: f.search,
                 actuators: f.actuators,
                 propulsion: f.propulsion,
+                depth: depth.clone(),
             };
             self.vehicles.insert(m.name, v);
         }

@@ -48,13 +48,15 @@ impl Default for Actuators {
 }
 
 impl Actuators {
-    /// The input ideal actuators deliver for `command`: the rudder saturated
-    /// at its limit (sign kept), the speed clamped to [0, max].
+    /// The input delivered for `command`: the rudder saturated at its limit
+    /// (sign kept), the speed clamped to [0, max], the stern planes as
+    /// commanded (the depth autopilot limits them).
     #[inline]
     pub fn deliver(&self, command: &Command) -> Input {
         Input {
             rudder_rad: self.saturate(command.rudder_rad),
             speed_mps: command.speed_mps.clamp(0.0, self.max_speed_mps),
+            stern_rad: command.stern_rad,
         }
     }
 
@@ -147,6 +149,20 @@ impl<D: Dynamics> Vehicle<D> {
             actuators: Actuators::default(),
             propulsion: None,
             work: Work::default(),
+        }
+    }
+
+    /// The same vehicle with other dynamics.
+    pub fn with_dynamics<E: Dynamics>(self, dynamics: E) -> Vehicle<E> {
+        Vehicle {
+            name: self.name,
+            dynamics,
+            pilot: self.pilot,
+            role: self.role,
+            sensor: self.sensor,
+            estimator: self.estimator,
+            actuators: self.actuators,
+            work: self.work,
         }
     }
 

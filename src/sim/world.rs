@@ -186,6 +186,12 @@ impl<D: Dynamics> World<D> {
         };
     }
 
+    /// The vehicles and their states, taking the world apart (to build
+    /// another from them).
+    pub fn into_vehicles(self) -> Vec<(Vehicle<D>, D::State)> {
+        self.vehicles.into_iter().zip(self.motion.states).collect()
+    }
+
     /// The vehicles, in arena order.
     pub fn vehicles(&self) -> &[Vehicle<D>] {
         &self.vehicles
