@@ -266,8 +266,8 @@ impl<D: Dynamics> Dynamics for WithSurge<'_, D> {
     ) -> Self::State {
         let u = s.surge.u_mps;
         let body_input = Input {
-            rudder_rad: input.rudder_rad,
             speed_mps: u,
+            ..*input
         };
         Propelled {
             body: self
@@ -303,8 +303,8 @@ impl<D: Dynamics> Dynamics for WithSurge<'_, D> {
         current_mps: (f64, f64),
     ) -> (f64, f64) {
         let body_input = Input {
-            rudder_rad: input.rudder_rad,
             speed_mps: s.surge.u_mps,
+            ..*input
         };
         self.body
             .velocity_over_ground(&s.body, pose, &body_input, current_mps)

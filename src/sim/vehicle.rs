@@ -162,6 +162,7 @@ impl<D: Dynamics> Vehicle<D> {
             sensor: self.sensor,
             estimator: self.estimator,
             actuators: self.actuators,
+            propulsion: self.propulsion,
             work: self.work,
         }
     }
