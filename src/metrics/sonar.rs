@@ -60,6 +60,13 @@ pub struct SonarSummary {
     pub other_vehicle_detections: u64,
     /// Associations of a detection that was not the target.
     pub false_associations: u64,
+    /// Detections of obstacles (absent when there were none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacle_detections: Option<u64>,
+    /// Associations of an obstacle's echo with the target, also counted in
+    /// `false_associations` (absent when no obstacle was detected).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacle_associations: Option<u64>,
     /// Share of steps with the target inside the fan, percent.
     pub target_in_fov_percent: f64,
     /// First confirmed track on the target, s.
@@ -89,6 +96,8 @@ pub struct SonarAcc {
     prev: ContactState,
     meas: (u64, f64, f64),
     est: (u64, f64, f64),
+    /// Obstacle detections and associations.
+    obstacle: (u64, u64),
 }
 
 fn rms(n: u64, sum2: f64) -> Option<f64> {
@@ -110,6 +119,8 @@ impl SonarAcc {
                 false_detections: 0,
                 other_vehicle_detections: 0,
                 false_associations: 0,
+                obstacle_detections: None,
+                obstacle_associations: None,
                 target_in_fov_percent: 0.0,
                 first_track_at_s: None,
                 track_losses: Vec::with_capacity(16),
@@ -124,6 +135,7 @@ impl SonarAcc {
             prev: ContactState::None,
             meas: (0, 0.0, 0.0),
             est: (0, 0.0, 0.0),
+            obstacle: (0, 0),
         }
     }
 
@@ -135,14 +147,16 @@ impl SonarAcc {
         s.detections += m.detections.len() as u64;
         // Counted without branches (the origins come in no order a branch
         // predictor could learn): each is clutter, the target or another vehicle.
-        let (mut clutter, mut target) = (0u64, 0u64);
+        let (mut clutter, mut target, mut obstacle) = (0u64, 0u64, 0u64);
         for o in &m.origins {
             clutter += matches!(o, Origin::Clutter) as u64;
             target += matches!(o, Origin::Vehicle(v) if *v == self.target) as u64;
+            obstacle += matches!(o, Origin::Obstacle(_)) as u64;
         }
         s.false_detections += clutter;
         s.target_detections += target;
-        s.other_vehicle_detections += m.origins.len() as u64 - clutter - target;
+        self.obstacle.0 += obstacle;
+        s.other_vehicle_detections += m.origins.len() as u64 - clutter - target - obstacle;
         let seen = target > 0;
         if p.target_in_fov && !seen {
             s.missed_detections += 1;
@@ -151,6 +165,7 @@ impl SonarAcc {
             && m.origins[k] != Origin::Vehicle(self.target)
         {
             s.false_associations += 1;
+            self.obstacle.1 += matches!(m.origins[k], Origin::Obstacle(_)) as u64;
         }
     }
 
@@ -207,6 +222,10 @@ impl SonarAcc {
     /// The summary so far.
     pub fn summary(&self) -> SonarSummary {
         let mut s = self.s.clone();
+        if self.obstacle.0 > 0 {
+            s.obstacle_detections = Some(self.obstacle.0);
+            s.obstacle_associations = Some(self.obstacle.1);
+        }
         s.target_in_fov_percent = if self.steps > 0 {
             100.0 * self.in_fov as f64 / self.steps as f64
         } else {

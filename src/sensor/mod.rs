@@ -68,6 +68,8 @@ pub enum Origin {
     Clutter,
     /// The vehicle with this arena index.
     Vehicle(u32),
+    /// The face of the obstacle with this index (`obstacle::Obstacles`).
+    Obstacle(u32),
 }
 
 /// What a sensor delivered in one step. The lists keep their memory from

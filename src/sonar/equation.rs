@@ -37,6 +37,9 @@ pub fn absorption_db_per_km(f_khz: f64, t_c: f64, s_psu: f64, ph: f64, z_km: f64
 pub struct SonarEquation {
     /// SL + TS - (NL - DI), dB: the SNR at 1 m before losses.
     pub figure_db: f64,
+    /// SL - (NL - DI), dB: the same without the target strength (for echoes
+    /// of another target strength, an obstacle's face).
+    pub base_db: f64,
     /// Absorption alpha, dB/m.
     pub alpha_db_per_m: f64,
     /// Detection threshold DT, dB.
@@ -55,6 +58,7 @@ impl SonarEquation {
         SonarEquation {
             figure_db: p.source_level_db + p.target_strength_db
                 - (p.noise_level_db - p.directivity_index_db),
+            base_db: p.source_level_db - (p.noise_level_db - p.directivity_index_db),
             alpha_db_per_m: alpha_km / 1000.0,
             threshold_db: p.detection_threshold_db,
             fluctuation_db: p.fluctuation_db,
@@ -72,6 +76,13 @@ impl SonarEquation {
     #[inline]
     pub fn snr_db(&self, range_m: f64) -> f64 {
         self.figure_db - self.two_way_loss_db(range_m)
+    }
+
+    /// Mean echo-to-noise ratio at this range of a target of strength
+    /// `ts_db`, dB.
+    #[inline]
+    pub fn snr_of_db(&self, range_m: f64, ts_db: f64) -> f64 {
+        self.base_db + ts_db - self.two_way_loss_db(range_m)
     }
 
     /// Signal excess SE = SNR - DT, dB.

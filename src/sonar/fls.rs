@@ -1,14 +1,21 @@
 //! The forward-looking sonar as a sensor: one ping turns the targets near the
 //! vehicle into unlabeled detections.
 //!
-//! A ping, for the targets offered to it (every other vehicle near enough):
-//! 1. keeps those inside the fan ([`Fan::contains`]) with their true range and
-//!    bearing, sorted by range (ties by arena index);
-//! 2. occlusion: a target whose beam already holds a nearer target is not seen;
+//! A ping, for the targets offered to it (every other vehicle near enough) and
+//! the obstacles in its fan's bounding box (when the world has any):
+//! 1. keeps the vehicles inside the fan ([`Fan::contains`]) with their true
+//!    range and bearing, adds each obstacle face's echo in every beam it spans
+//!    (its nearest range in that beam, [`crate::obstacle::echo`]), and sorts
+//!    them all by range (ties by arena index, obstacles after vehicles);
+//! 2. occlusion: a target whose beam already holds a nearer target (vehicle
+//!    or face) is not seen, so a rock hides the vehicle behind it and a
+//!    vehicle hides the face behind it;
 //! 3. detection: the echo's SNR is the sonar equation's mean plus a Gaussian
-//!    fluctuation ([`SonarEquation`]); the target is detected when it clears DT;
+//!    fluctuation ([`SonarEquation`]), with a vehicle's target strength or the
+//!    face's; the target is detected when it clears DT;
 //! 4. the detection's range and bearing get Gaussian noise and are quantized to
-//!    their cell and beam centres; one pushed out of the fan is lost;
+//!    their cell and beam centres; one pushed out of the fan is lost (a face's
+//!    echo keeps its beam: the face fills it, so only its range is noisy);
 //! 5. clutter: a Poisson number of false detections (mean `clutter_per_ping`),
 //!    uniform over beams and range cells, with levels DT + an exponential of
 //!    mean 3 dB (the tail of the noise above the threshold);
@@ -22,6 +29,8 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::angle::deg_to_rad;
 use crate::model::Pose;
+use crate::obstacle::Obstacles;
+use crate::obstacle::echo::{self, BeamHits, Beams};
 use crate::sensor::{Contact, Detection, Look, Measurements, Origin, Sensor};
 
 use super::SonarParams;
@@ -43,7 +52,12 @@ struct Candidate {
     range_m: f64,
     ahead: f64,
     right: f64,
+    /// An obstacle face's target strength, dB (unused for a vehicle).
+    ts_db: f64,
 }
+
+/// Candidates of obstacle faces carry this bit in their id.
+const FACE: u32 = 1 << 31;
 
 /// The position of a detection in the sonar image, as one sort key: beam, then
 /// range cell.
@@ -65,6 +79,8 @@ struct Scratch {
     image: Vec<(Detection, Origin)>,
     /// Their sort keys: image position, then index into `image`.
     image_order: Vec<u128>,
+    /// The obstacle faces in each beam.
+    faces: BeamHits,
 }
 
 /// Stable insertion sort of detections (with their origins) by intensity
@@ -103,6 +119,7 @@ thread_local! {
             stamp: 0,
             image: Vec::new(),
             image_order: Vec::new(),
+            faces: BeamHits::new(),
         })
     };
 }
@@ -147,6 +164,7 @@ impl Offers<'_> {
             range_m: r2,
             ahead,
             right: -dx * trig.1 + dy * trig.0,
+            ts_db: 0.0,
         });
         self.candidates.truncate(n + (ring & cone) as usize);
     }
@@ -236,23 +254,56 @@ impl Fls {
     /// caller's). The working buffers are shared by every sonar on the thread
     /// (a fleet's sonars then do not crowd the cache).
     pub fn ping(&mut self, targets: impl FnOnce(&mut Offers<'_>), out: &mut Measurements) {
+        self.ping_among(targets, None, out);
+    }
+
+    /// [`ping`](Self::ping) in a world with obstacles: `faces` is the world's
+    /// obstacles with the sonar's position (north, east, m) and heading
+    /// (cos, sin); their faces in the fan are echoes of this ping, and
+    /// occlude and are occluded beam by beam with the vehicles.
+    pub fn ping_among(
+        &mut self,
+        targets: impl FnOnce(&mut Offers<'_>),
+        faces: Option<(&Obstacles, (f64, f64), (f64, f64))>,
+        out: &mut Measurements,
+    ) {
         let cap = self.detections_capacity();
+        let beams = self.fan.beams as usize;
         SCRATCH.with_borrow_mut(|s| {
             s.candidates.clear();
             s.order.clear();
             s.image.clear();
             s.image_order.clear();
             // Sized once per thread (the first ping), never grown afterwards.
-            s.candidates.reserve(self.max_targets);
-            s.order.reserve(self.max_targets);
+            s.candidates.reserve(self.max_targets + beams);
+            s.order.reserve(self.max_targets + beams);
             s.image.reserve(cap);
             s.image_order.reserve(cap);
             targets(&mut Offers {
                 fan: &self.fan,
                 candidates: &mut s.candidates,
             });
-            self.fire_at(s, out);
+            let with_faces = if let Some((obstacles, at, trig)) = faces {
+                let area = self.fan.bounding_box(trig);
+                echo::faces(obstacles, at, trig, &self.beams(), area, &mut s.faces);
+                !s.faces.is_empty()
+            } else {
+                false
+            };
+            self.fire_at(s, with_faces, out);
         });
+    }
+
+    /// The fan as the obstacle echoes need it.
+    pub fn beams(&self) -> Beams {
+        Beams {
+            half_fov_rad: self.fan.half_fov_rad,
+            beam_width_rad: self.fan.beam_width_rad,
+            beams: self.fan.beams,
+            min_range_m: self.fan.min_range_m,
+            max_range_m: self.fan.max_range_m,
+            cell_m: self.fan.cell_m,
+        }
     }
 
     /// A ping over targets at these offsets (id, north, east, m) from a sonar
@@ -274,7 +325,7 @@ impl Fls {
         );
     }
 
-    fn fire_at(&mut self, s: &mut Scratch, out: &mut Measurements) {
+    fn fire_at(&mut self, s: &mut Scratch, with_faces: bool, out: &mut Measurements) {
         self.pings += 1;
         let beams = self.fan.beams as usize;
         if s.beam_stamp.len() < beams {
@@ -294,6 +345,19 @@ impl Fls {
             // A bearing exactly on the starboard edge belongs to the last beam.
             c.beam = fan.beam_of(c.bearing_rad).unwrap_or(fan.beams - 1);
         }
+        if with_faces {
+            for e in s.faces.echoes() {
+                s.candidates.push(Candidate {
+                    id: FACE | e.obstacle,
+                    beam: e.beam,
+                    bearing_rad: fan.beam_centre(e.beam),
+                    range_m: e.range_m,
+                    ahead: 0.0,
+                    right: 0.0,
+                    ts_db: e.ts_db,
+                });
+            }
+        }
         // By range, ties by arena index: a non-negative range's bits order like
         // the range itself, so one integer key per candidate sorts them.
         s.order.clear();
@@ -311,15 +375,25 @@ impl Fls {
                 continue; // occluded by a nearer target in this beam
             }
             *slot = s.stamp;
-            let snr = self.equation.snr_db(c.range_m)
-                + self.equation.fluctuation_db * self.normals.draw(&mut self.rng);
+            let face = c.id & FACE != 0;
+            let mean = if face {
+                self.equation.snr_of_db(c.range_m, c.ts_db)
+            } else {
+                self.equation.snr_db(c.range_m)
+            };
+            let snr = mean + self.equation.fluctuation_db * self.normals.draw(&mut self.rng);
             if snr < self.equation.threshold_db {
                 continue;
             }
             let r = c.range_m + self.range_sigma_m * self.normals.draw(&mut self.rng);
-            // The bearing `atan2(right, ahead) + noise` is needed only as its beam.
-            let turn = self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
-            let beam = fan.beam_of(c.bearing_rad + turn);
+            // The bearing `atan2(right, ahead) + noise` is needed only as its
+            // beam; a face fills its beam and keeps it.
+            let beam = if face {
+                Some(c.beam)
+            } else {
+                let turn = self.bearing_sigma_rad * self.normals.draw(&mut self.rng);
+                fan.beam_of(c.bearing_rad + turn)
+            };
             let (Some(cell), Some(beam)) = (fan.cell_of(r), beam) else {
                 continue;
             };
@@ -332,7 +406,11 @@ impl Fls {
                     bearing_rad: fan.beam_centre(beam),
                     intensity_db: snr,
                 },
-                Origin::Vehicle(c.id),
+                if face {
+                    Origin::Obstacle(c.id & !FACE)
+                } else {
+                    Origin::Vehicle(c.id)
+                },
             );
         }
         let k = if self.clutter_per_ping > 0.0 {
@@ -408,13 +486,16 @@ impl Sensor for Fls {
         if !self.due(t_s) {
             return;
         }
-        let trig = look.own().trig();
+        let own = look.own();
+        let trig = own.trig();
         let area = self.fan.bounding_box(trig);
-        self.ping(
+        let faces = look.scene.obstacles.map(|o| (o, (own.x_m, own.y_m), trig));
+        self.ping_among(
             |offers| {
                 look.scene
                     .around(look.me, area, |j, dx, dy| offers.offer(j, dx, dy, trig))
             },
+            faces,
             out,
         );
         out.delivered = true;

@@ -2,6 +2,7 @@
 //! may read of the others.
 
 use crate::model::Pose;
+use crate::obstacle::Obstacles;
 
 use super::{Grid, VehicleId};
 
@@ -61,6 +62,7 @@ impl Neighbours {
             grid: self.gridded(poses.len()).then_some(&self.grid),
             t_s,
             dt_s,
+            obstacles: None,
         }
     }
 }
@@ -75,6 +77,9 @@ pub struct Scene<'a> {
     pub t_s: f64,
     /// The step, s.
     pub dt_s: f64,
+    /// The world's obstacles, if it has any (what a sonar's ping sees; no
+    /// vehicle's pilot reads them).
+    pub obstacles: Option<&'a Obstacles>,
 }
 
 impl<'a> Scene<'a> {
@@ -85,7 +90,15 @@ impl<'a> Scene<'a> {
             grid: None,
             t_s,
             dt_s,
+            obstacles: None,
         }
+    }
+
+    /// The same scene with these obstacles in it.
+    #[inline]
+    pub fn with_obstacles(mut self, obstacles: Option<&'a Obstacles>) -> Scene<'a> {
+        self.obstacles = obstacles;
+        self
     }
 
     /// Every vehicle within `r_m` of (x, y) with its distance, m: through the
