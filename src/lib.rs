@@ -61,6 +61,7 @@
 #![warn(missing_docs)]
 
 pub mod angle;
+pub mod avoidance;
 pub mod control;
 pub mod formation;
 pub mod guidance;

@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
-use crate::metrics::{FleetSample, FollowerSummary, Metrics, SeparationSummary, WaypointLog};
+use crate::metrics::{
+    FleetSample, FollowerSummary, Metrics, ObstacleSummary, SeparationSummary, WaypointLog,
+};
 use crate::model::{Dynamics, VehicleState};
 use crate::scenario::{self, Invalid, Scenario};
 use crate::sensor::{Detection, Sensors};
@@ -165,6 +167,10 @@ pub struct Summary {
     /// Separation safety over the whole fleet (absent with one vehicle).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separation: Option<SeparationSummary>,
+    /// Obstacle clearances, collisions and steering effort (absent with no
+    /// obstacles).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacles: Option<ObstacleSummary>,
     /// Final states.
     pub final_states: Vec<FinalState>,
     /// Wall-clock figures (absent when the caller had no clock).
@@ -242,6 +248,7 @@ fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) 
         waypoints: metrics.waypoints().to_vec(),
         followers: metrics.followers(),
         separation: metrics.separation().map(|s| s.summary(&names)),
+        obstacles: metrics.obstacles(),
         final_states: world
             .vehicles()
             .iter()

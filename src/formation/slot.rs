@@ -196,6 +196,11 @@ impl SlotFollower {
         self.avoidance.radius_m
     }
 
+    /// The heading the last command steered for, rad.
+    pub fn last_heading_rad(&self) -> Option<f64> {
+        self.last_heading_rad
+    }
+
     /// Where the slot is ([`SlotGeometry::TargetFrame`]).
     pub fn slot_geometry(&self) -> SlotGeometry {
         self.slot

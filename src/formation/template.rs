@@ -92,6 +92,9 @@ pub struct FormationSpec {
     /// Every follower's search manoeuvre, with an `fls` sonar.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// Every follower's obstacle avoidance, with an `fls` sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub avoid_obstacles: Option<crate::avoidance::AvoidParams>,
 }
 
 fn d_spacing() -> f64 {

@@ -12,8 +12,10 @@ use serde::Serialize;
 use crate::angle::rad_to_deg;
 use crate::sim::{MeasurementView, Observer, StepView};
 
+pub mod obstacles;
 pub mod sonar;
 
+pub use obstacles::{ObstacleAcc, ObstacleSummary};
 pub use sonar::{SonarAcc, SonarSummary, TrackLoss};
 
 /// What the metrics need to know about a follower.
@@ -148,6 +150,7 @@ pub struct Metrics {
     every: u64,
     fleet_series: bool,
     samples: Vec<FleetSample>,
+    obstacles: Option<ObstacleAcc>,
 }
 
 /// Fleet samples allocated at the start (more are added as the run goes).
@@ -229,7 +232,19 @@ impl Metrics {
             } else {
                 0
             }),
+            obstacles: None,
         }
+    }
+
+    /// With obstacle statistics.
+    pub fn with_obstacles(mut self, acc: ObstacleAcc) -> Metrics {
+        self.obstacles = Some(acc);
+        self
+    }
+
+    /// The obstacle statistics, when kept.
+    pub fn obstacles(&self) -> Option<ObstacleSummary> {
+        self.obstacles.as_ref().map(ObstacleAcc::summary)
     }
 
     /// Separation statistics, when kept.
@@ -376,6 +391,9 @@ impl<S: Sync> Observer<S> for Metrics {
             if let Some(sep) = &mut self.separation {
                 sep.on_step(view);
             }
+        }
+        if let Some(o) = &mut self.obstacles {
+            o.on_step(view);
         }
         if self.fleet_series && view.step.is_multiple_of(self.every) {
             let n = self.followers.len().max(1) as f64;

@@ -258,8 +258,14 @@ impl Obstacles {
     /// rings of cells outward from the point's cell until no farther ring
     /// can hold anything nearer.
     pub fn clearance(&self, x: f64, y: f64) -> f64 {
+        self.nearest(x, y).map_or(f64::INFINITY, |n| n.0)
+    }
+
+    /// [`clearance`](Self::clearance) with the index of the obstacle it is to
+    /// (None with no obstacles).
+    pub fn nearest(&self, x: f64, y: f64) -> Option<(f64, usize)> {
         if self.pieces.is_empty() {
-            return f64::INFINITY;
+            return None;
         }
         let pc = (
             floor_i64(x * self.inv_cell) - self.origin.0,
@@ -308,15 +314,14 @@ impl Obstacles {
             }
         }
         if best_piece == usize::MAX {
-            return f64::INFINITY;
+            return None;
         }
         let p = &self.pieces[best_piece];
-        if matches!(p.prim, Prim::Segment { .. })
-            && self.obstacles[p.obstacle as usize].contains(x, y)
-        {
-            -best
+        let k = p.obstacle as usize;
+        if matches!(p.prim, Prim::Segment { .. }) && self.obstacles[k].contains(x, y) {
+            Some((-best, k))
         } else {
-            best
+            Some((best, k))
         }
     }
 

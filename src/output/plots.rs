@@ -274,6 +274,8 @@ pub struct PlotInput<'a> {
     pub summary: &'a Summary,
     /// Formation error and minimum separation over time.
     pub fleet: &'a [FleetSample],
+    /// Outlines of the world's obstacles, each a closed ring of (north, east), m.
+    pub obstacles: Vec<Vec<(f64, f64)>>,
 }
 
 /// Writes every plot as `<name>.png` and `<name>.svg` into `dir`; returns the names.
@@ -1462,6 +1464,27 @@ where
             .filter(|wp| inside(wp))
             .map(|wp| Circle::new((wp[1], wp[0]), 6, BLACK.stroke_width(2))),
     )?;
+    // Obstacles, grey, under the tracks (those with a vertex in the window).
+    let grey = RGBColor(120, 120, 120);
+    for ring in p
+        .obstacles
+        .iter()
+        .filter(|r| r.iter().any(|q| inside(&[q.0, q.1])))
+    {
+        let clipped: Vec<(f64, f64)> = ring
+            .iter()
+            .map(|q| {
+                (
+                    q.1.clamp(w.east.0, w.east.1),
+                    q.0.clamp(w.north.0, w.north.1),
+                )
+            })
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(
+            clipped,
+            grey.mix(0.6).filled(),
+        )))?;
+    }
     let big = p.series.len() > BIG_FLEET;
     // Mission vehicles first, wide and pale underneath, the others narrow on
     // top, so a follower on the leader's track leaves both visible. In a large
@@ -2316,6 +2339,7 @@ mod tests {
             current: (0.0, 0.0),
             summary: s,
             fleet: &[],
+            obstacles: vec![],
         }
     }
 

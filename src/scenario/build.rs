@@ -1,10 +1,11 @@
 //! From a validated [`Scenario`] to a [`World`] and its [`Metrics`].
 
 use crate::angle::deg_to_rad;
+use crate::avoidance::Avoidance;
 use crate::control::SlidingModeHeading;
 use crate::formation::{RangeBearingFollower, Search, SlotFollower, SlotFrame};
 use crate::guidance::LosGuidance;
-use crate::metrics::{FollowerSpec, Metrics, Thresholds};
+use crate::metrics::{FollowerSpec, Metrics, ObstacleAcc, Thresholds};
 use crate::model::{SteeringModel, VehicleState};
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
@@ -41,13 +42,20 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             let limit = autopilot.rudder_limit_rad;
             let pilot = Pilot::Mission(Mission {
                 guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
-                autopilot,
+                autopilot: autopilot.clone(),
                 speed_mps: m.speed_mps,
             });
-            Vehicle::new(name.clone(), model, pilot).with_actuators(Actuators {
+            let mut vehicle = Vehicle::new(name.clone(), model, pilot).with_actuators(Actuators {
                 rudder_limit_rad: limit,
                 ..Actuators::default()
-            })
+            });
+            if let Some(sp) = &v.sonar {
+                // Only to avoid obstacles (validated): the sonar feeds the map.
+                let sonar = Fls::new(sp, sc.simulation.dt_s, sc.simulation.seed, i);
+                vehicle = with_avoidance(vehicle, v, &sonar, autopilot)
+                    .with_sensor(Sensors::Fls(Box::new(sonar)));
+            }
+            vehicle
         } else {
             let (vehicle, spec) = follower(sc, i, name, v, model, &at)?;
             followers.push(spec);
@@ -71,7 +79,8 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             dt_s: sc.simulation.dt_s,
             max_steps: sc.simulation.max_steps(),
         },
-    );
+    )
+    .with_obstacles(sc.obstacles());
     let sep = &sc.separation;
     let metrics = Metrics::new(
         n,
@@ -85,6 +94,18 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
         }),
         (sc.output.record_every, sc.simulation.max_steps()),
     );
+    let metrics = match world.obstacles_shared() {
+        Some(o) => {
+            let names = world.vehicles().iter().map(|v| v.name.clone()).collect();
+            let limits = world
+                .vehicles()
+                .iter()
+                .map(|v| v.actuators.rudder_limit_rad)
+                .collect();
+            metrics.with_obstacles(ObstacleAcc::new(o, names, limits, sc.simulation.dt_s))
+        }
+        None => metrics,
+    };
     Ok(Built { world, metrics })
 }
 
@@ -115,6 +136,7 @@ fn follower(
         .expect("validated target");
     let rb = RangeBearingFollower::new(f, sc.simulation.angle_wrap);
     let (range_cmd, bearing_cmd) = (rb.range_cmd_m(), rb.bearing_cmd_rad());
+    let mut heading_autopilot = None;
     let (law, slot) = match f.frame {
         SlotFrame::Follower => {
             let slot = rb.slot_geometry();
@@ -130,6 +152,7 @@ fn follower(
             );
             let slot = law.slot_geometry();
             let autopilot = autopilot(&model, v, at)?;
+            heading_autopilot = Some(autopilot.clone());
             (FollowLaw::Slot { law, autopilot }, slot)
         }
     };
@@ -142,8 +165,12 @@ fn follower(
         bearing_cmd_rad: bearing_cmd,
         fls: None,
     };
+    let mut avoidance = None;
     let (sensor, estimator, search) = if sp.kind == SonarKind::Fls {
         let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
+        if let (Some(a), Some(ap)) = (v.avoid_obstacles.filter(|a| a.enabled), heading_autopilot) {
+            avoidance = Some(Avoidance::new(a, sonar.beams(), ap));
+        }
         spec.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
         let tracker =
             Tracker::new(&v.tracker.unwrap_or_default()).with_slot(range_cmd, bearing_cmd);
@@ -168,10 +195,27 @@ fn follower(
         rudder_limit_rad: f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad),
         ..Actuators::default()
     };
-    let vehicle = Vehicle::new(name, model, pilot)
+    let mut vehicle = Vehicle::new(name, model, pilot)
         .with_role(Role { target, slot })
         .with_sensor(sensor)
         .with_estimator(estimator)
         .with_actuators(actuators);
+    if let Some(a) = avoidance {
+        vehicle = vehicle.with_avoidance(a);
+    }
     Ok((vehicle, spec))
+}
+
+/// A mission vehicle with the obstacle avoidance of its scenario entry,
+/// fed by `sonar`, turning headings into rudder with its own autopilot.
+fn with_avoidance(
+    vehicle: Vehicle<SteeringModel>,
+    v: &VehicleSpec,
+    sonar: &Fls,
+    autopilot: SlidingModeHeading,
+) -> Vehicle<SteeringModel> {
+    match v.avoid_obstacles.filter(|a| a.enabled) {
+        Some(a) => vehicle.with_avoidance(Avoidance::new(a, sonar.beams(), autopilot)),
+        None => vehicle,
+    }
 }

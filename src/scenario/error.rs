@@ -236,9 +236,62 @@ pub enum ErrorKind {
     /// A vehicle with both a mission and a target.
     #[error("a vehicle has either a mission or a target to follow, not both")]
     BothRoles,
-    /// A sonar on a mission vehicle.
-    #[error("only followers carry a sonar here")]
+    /// A sonar on a mission vehicle that does not avoid obstacles.
+    #[error(
+        "a mission vehicle carries a sonar only to avoid obstacles: give it avoid_obstacles and sonar.kind = \"fls\""
+    )]
     SonarOnMissionVehicle,
+    /// Obstacle avoidance without a forward-looking sonar to feed its map.
+    #[error(
+        "obstacle avoidance maps what the vehicle's own sonar sees: give it sonar.kind = \"fls\""
+    )]
+    AvoidWithoutFls,
+    /// Obstacle avoidance on a follower of the bearing law.
+    #[error(
+        "obstacle avoidance bends a heading command: on a follower it needs follow.frame = \"target\""
+    )]
+    AvoidWithoutHeading,
+    /// An obstacle entry with no shape or two.
+    #[error(
+        "an obstacle is either circle = {{ x_m, y_m, r_m }} or polygon = [[x_m, y_m], ...], {found}"
+    )]
+    ObstacleShape {
+        /// What was given.
+        found: &'static str,
+    },
+    /// A polygon with too few vertices.
+    #[error("a polygon needs at least 3 vertices, got {count}")]
+    PolygonTooFew {
+        /// Vertices given.
+        count: usize,
+    },
+    /// A polygon vertex with a NaN or infinite coordinate.
+    #[error("vertex {index} is not finite: [{}, {}]", .point[0], .point[1])]
+    VertexNotFinite {
+        /// 1-based vertex number.
+        index: usize,
+        /// The vertex.
+        point: [f64; 2],
+    },
+    /// A polygon vertex that is not two numbers.
+    #[error("vertex {index} has {len} values; a vertex is [x_m north, y_m east], two numbers")]
+    VertexArity {
+        /// 1-based vertex number.
+        index: usize,
+        /// How many values it has.
+        len: usize,
+    },
+    /// A polygon whose edges cross, or that encloses no area.
+    #[error("the polygon's edges cross or enclose no area; list its vertices in order round it")]
+    PolygonNotSimple,
+    /// A sonar fan wider than the obstacle echoes allow.
+    #[error(
+        "with obstacles a sonar's fan is at most 180 degrees (faces are seen ahead), got {value}"
+    )]
+    FanTooWideForObstacles {
+        /// The fan, degrees.
+        value: f64,
+    },
     /// A tracker or search manoeuvre on a mission vehicle.
     #[error("only fls followers track and search")]
     TrackerOnMissionVehicle,

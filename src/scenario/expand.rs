@@ -59,6 +59,7 @@ impl Scenario {
                 sonar: Some(f.sonar),
                 tracker: f.tracker,
                 search: f.search,
+                avoid_obstacles: f.avoid_obstacles,
             };
             self.vehicles.insert(m.name, v);
         }

@@ -135,6 +135,26 @@ fn keys_of(e: &toml::de::Error) -> String {
 /// What the deserialiser lets through: a waypoint of three or more numbers
 /// would lose all but the first two.
 fn check_shape(table: &toml::Table) -> Result<(), Invalid> {
+    if let Some(toml::Value::Array(obstacles)) = table.get("obstacles") {
+        for (k, o) in obstacles.iter().enumerate() {
+            let Some(p) = o.get("polygon").and_then(toml::Value::as_array) else {
+                continue;
+            };
+            for (i, w) in p.iter().enumerate() {
+                if let Some(w) = w.as_array()
+                    && w.len() != 2
+                {
+                    return Err(Invalid::at(
+                        format!("obstacles[{k}].polygon"),
+                        ErrorKind::VertexArity {
+                            index: i + 1,
+                            len: w.len(),
+                        },
+                    ));
+                }
+            }
+        }
+    }
     let Some(toml::Value::Table(vehicles)) = table.get("vehicles") else {
         return Ok(());
     };
@@ -169,9 +189,15 @@ fn check_shape(table: &toml::Table) -> Result<(), Invalid> {
 /// template's.
 fn to_formation_key(sc: &Scenario, written: usize, inv: Invalid) -> Invalid {
     let from_template = |rest: &str| {
-        ["follow.", "sonar.", "tracker.", "search."]
-            .iter()
-            .any(|p| rest.starts_with(p))
+        [
+            "follow.",
+            "sonar.",
+            "tracker.",
+            "search.",
+            "avoid_obstacles.",
+        ]
+        .iter()
+        .any(|p| rest.starts_with(p))
             && ![
                 "follow.target",
                 "follow.range_m",

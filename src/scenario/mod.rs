@@ -31,6 +31,7 @@ mod expand;
 mod load;
 mod locate;
 mod names;
+mod obstacles;
 mod overrides;
 mod presets;
 mod stability;

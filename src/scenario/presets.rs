@@ -49,6 +49,11 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/chain-10.toml"),
     },
     Preset {
+        name: "obstacle-field",
+        summary: "a leader and four followers in a wedge through a seeded field of rocks, avoiding them by sonar",
+        toml: include_str!("../../scenarios/obstacle-field.toml"),
+    },
+    Preset {
         name: "fleet-1000",
         summary: "a leader and 999 followers in a grid formation, 600 s, recorded every 5 s",
         toml: include_str!("../../scenarios/fleet-1000.toml"),

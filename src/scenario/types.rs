@@ -4,11 +4,13 @@ use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
 
 use crate::angle::AngleWrap;
+use crate::avoidance::AvoidParams;
 use crate::control::SlidingModeParams;
 use crate::formation::SearchParams;
 use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
 use crate::model::SteeringParams;
+use crate::obstacle::{FieldParams, ObstacleSpec};
 use crate::ocean::Current;
 use crate::sim::Integrator;
 use crate::sonar::SonarParams;
@@ -45,6 +47,12 @@ pub struct Scenario {
     /// A formation template, expanded into followers when the scenario is loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formation: Option<FormationSpec>,
+    /// Obstacles: circles and polygons (`[[obstacles]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// A field of rocks drawn from a seed (`[obstacle_field]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_field: Option<FieldParams>,
 }
 
 /// Separation safety: thresholds for the closest-approach statistics and events.
@@ -192,6 +200,9 @@ pub struct VehicleSpec {
     /// The search manoeuvre of an fls follower.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// Obstacle avoidance from the vehicle's own sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub avoid_obstacles: Option<AvoidParams>,
 }
 
 impl Scenario {

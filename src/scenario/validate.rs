@@ -107,6 +107,7 @@ impl Scenario {
             check_vehicle_name(name).map_err(root.at(&at))?;
             v.validate(Table(&at), name, self)?;
         }
+        self.check_obstacles()?;
         self.check_follow_graph()
     }
 
@@ -269,8 +270,13 @@ impl VehicleSpec {
 
     /// A mission vehicle: its speed, guidance, waypoints and autopilot.
     fn check_mission(&self, t: Table, m: &MissionParams) -> Result<(), Invalid> {
-        if self.sonar.is_some() {
-            return Err(t.at("sonar")(ErrorKind::SonarOnMissionVehicle));
+        if let Some(s) = &self.sonar {
+            let avoids = self.avoid_obstacles.is_some();
+            if !avoids || s.kind != SonarKind::Fls {
+                return Err(t.at("sonar")(ErrorKind::SonarOnMissionVehicle));
+            }
+            check_sonar(t, s)?;
+            check_fls_sensor(t, s)?;
         }
         if let Some(k) = self.tracking_key() {
             return Err(t.at(k)(ErrorKind::TrackerOnMissionVehicle));
@@ -391,6 +397,7 @@ impl VehicleSpec {
         non_negative(k.continue_s).map_err(at("tracker.continue_s"))?;
         non_negative(k.continue_chi2).map_err(at("tracker.continue_chi2"))?;
         non_negative(k.watch_radius_m).map_err(at("tracker.watch_radius_m"))?;
+        non_negative(k.min_target_speed_mps).map_err(at("tracker.min_target_speed_mps"))?;
         at_least_one(k.max_tracks.into()).map_err(at("tracker.max_tracks"))?;
         if !(k.level_weight > 0.0 && k.level_weight <= 1.0) {
             return Err(at("tracker.level_weight")(ErrorKind::OutOfRange {
@@ -455,6 +462,11 @@ fn check_fls(t: Table, s: &SonarParams, f: &FollowParams) -> Result<(), Invalid>
     if f.frame == SlotFrame::Follower && f.speed_heading == SpeedHeading::Target {
         return Err(t.at("follow.speed_heading")(ErrorKind::TrueHeadingWithFls));
     }
+    check_fls_sensor(t, s)
+}
+
+/// The beams, noise and sonar equation of an fls.
+fn check_fls_sensor(t: Table, s: &SonarParams) -> Result<(), Invalid> {
     if s.beams == 0 || s.beams > 4096 {
         return Err(t.at("sonar.beams")(ErrorKind::OutOfRange {
             value: s.beams.into(),

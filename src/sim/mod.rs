@@ -11,7 +11,9 @@
 //!    its target;
 //! 3. **command** (`stages::command`): each [`Pilot`] (a mission's LOS
 //!    guidance and autopilot, a follow law fed by the estimate, or a command
-//!    set from outside) gives the commanded speed and rudder;
+//!    set from outside) gives the commanded speed and rudder, which a
+//!    vehicle's obstacle [`Avoidance`](crate::avoidance::Avoidance), fed by
+//!    its own sonar, bends away from what its map holds;
 //! 4. **actuate** (`stages::actuate`): the command limited to what the
 //!    actuators deliver;
 //! 5. **advance** (`stages::advance`): every state moves through the
@@ -37,6 +39,7 @@
 mod error;
 mod integrator;
 mod observer;
+mod obstacles;
 mod pilot;
 mod schedule;
 mod stages;

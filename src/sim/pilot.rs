@@ -110,6 +110,7 @@ impl Mission {
             self.autopilot.rudder(own.r_radps, 0.0)
         } else {
             let los = self.guidance.guide(own.x_m, own.y_m, own.psi_rad);
+            out.heading_cmd_rad = own.psi_rad + los.psi_err_rad;
             let rudder = self.autopilot.rudder(own.r_radps, los.psi_err_rad);
             out.progress = Some(self.guidance.advance());
             rudder
@@ -167,8 +168,9 @@ impl Follow {
             }
             FollowLaw::Slot { law, autopilot } => {
                 law.feel_neighbours(me, scene);
-                law.command(own, est.state.as_ref(), est.lost, autopilot, scene.dt_s)
-                    .0
+                let c = law.command(own, est.state.as_ref(), est.lost, autopilot, scene.dt_s);
+                out.heading_cmd_rad = law.last_heading_rad().unwrap_or(f64::NAN);
+                c.0
             }
         };
     }

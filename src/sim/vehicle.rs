@@ -2,6 +2,7 @@
 //! follower has besides (its target and slot, its sensor, its estimator), with
 //! the actuators' limits.
 
+use crate::avoidance::Avoidance;
 use crate::control::Command;
 use crate::formation::SlotGeometry;
 use crate::model::{Dynamics, Input};
@@ -75,6 +76,8 @@ pub struct Vehicle<D: Dynamics> {
     pub estimator: Option<Estimators>,
     /// Its actuators' limits.
     pub actuators: Actuators,
+    /// Its obstacle avoidance, fed by its own sonar.
+    pub avoidance: Option<Box<Avoidance>>,
     pub(super) work: Work,
 }
 
@@ -89,6 +92,7 @@ impl<D: Dynamics> Vehicle<D> {
             sensor: None,
             estimator: None,
             actuators: Actuators::default(),
+            avoidance: None,
             work: Work::default(),
         }
     }
@@ -108,6 +112,12 @@ impl<D: Dynamics> Vehicle<D> {
     /// With an estimator.
     pub fn with_estimator(mut self, estimator: Estimators) -> Self {
         self.estimator = Some(estimator);
+        self
+    }
+
+    /// With obstacle avoidance.
+    pub fn with_avoidance(mut self, avoidance: Avoidance) -> Self {
+        self.avoidance = Some(Box::new(avoidance));
         self
     }
 

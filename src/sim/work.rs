@@ -15,6 +15,8 @@ pub(super) struct Work {
     pub measurements: Measurements,
     /// The pilot's command.
     pub command: Command,
+    /// The heading the pilot steered for, rad (NaN when it steered for none).
+    pub heading_cmd_rad: f64,
     /// The contact state the pilot reports.
     pub contact: ContactState,
     /// A mission's active waypoint this step (1-based), else 0.

@@ -96,6 +96,8 @@ pub struct World<D: Dynamics = SteeringModel> {
     pub(super) clock: Clock,
     pub(super) neighbours: Neighbours,
     pub(super) derived: Derived,
+    /// The world's obstacles (what the sonars see; no pilot reads them).
+    pub(super) obstacles: Option<std::sync::Arc<crate::obstacle::Obstacles>>,
     /// The current step's sense and estimate stages have run.
     sensed: bool,
 }
@@ -130,6 +132,7 @@ impl<D: Dynamics> World<D> {
             derived: Derived {
                 needs_velocity: false,
             },
+            obstacles: None,
             sensed: false,
         };
         world.derive();
@@ -258,7 +261,8 @@ impl<D: Dynamics> World<D> {
         self.neighbours.rebuild(&self.motion.poses);
         let scene = self
             .neighbours
-            .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s);
+            .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s)
+            .with_obstacles(self.obstacles.as_deref());
         schedule::each(&mut self.vehicles, |first, vehicles| {
             let poses = &scene.poses[first..first + vehicles.len()];
             for (k, (v, own)) in vehicles.iter_mut().zip(poses).enumerate() {
@@ -309,7 +313,8 @@ impl<D: Dynamics> World<D> {
         }
         let scene = self
             .neighbours
-            .scene(&self.motion.poses, t_s, self.clock.dt_s);
+            .scene(&self.motion.poses, t_s, self.clock.dt_s)
+            .with_obstacles(self.obstacles.as_deref());
         let velocities = &self.motion.velocities;
         schedule::each3(
             &mut self.vehicles,
@@ -355,6 +360,7 @@ impl<D: Dynamics> World<D> {
     pub fn scene(&self) -> Scene<'_> {
         self.neighbours
             .scene(&self.motion.poses, self.time_s(), self.clock.dt_s)
+            .with_obstacles(self.obstacles.as_deref())
     }
 }
 

@@ -49,7 +49,8 @@
 //!   crossings and coasting; when the target's track is dropped its last
 //!   estimate is kept for the search and a new one is named at the next ping,
 //!   never a track updated at a ping that also updated the target's (that is
-//!   another contact).
+//!   another contact), and with `min_target_speed_mps` never one slower than
+//!   that (a rock's face, among obstacles).
 //!
 //! Tracks are in world coordinates: a detection is placed in the world with the
 //! follower's own navigation ([`WorldFix::from_polar`]), so the follower's own
@@ -107,6 +108,10 @@ pub struct TrackerParams {
     /// of its prediction are tracked, m (12): farther ones cannot be taken for
     /// it, and in a crowd they would cost a track each.
     pub watch_radius_m: f64,
+    /// Only a track moving at least this fast over ground is named the
+    /// target, m/s (0: any). A rock's face is a persistent, strong, unlabeled
+    /// contact like a vehicle; it does not move.
+    pub min_target_speed_mps: f64,
 }
 
 impl Default for TrackerParams {
@@ -126,6 +131,7 @@ impl Default for TrackerParams {
             continue_s: 1.0,
             continue_chi2: 55.3,
             watch_radius_m: 12.0,
+            min_target_speed_mps: 0.0,
         }
     }
 }
@@ -631,11 +637,13 @@ impl Tracker {
             own.y_m + self.slot.0 * sin + self.slot.1 * cos,
         );
         let off = |t: &Track| (t.filter.x[0] - ax).powi(2) + (t.filter.x[1] - ay).powi(2);
+        let v_min = self.p.min_target_speed_mps;
+        let moving = |t: &Track| v_min <= 0.0 || t.filter.x[2].hypot(t.filter.x[3]) >= v_min;
         self.target = self
             .tracks
             .iter()
             .enumerate()
-            .filter(|(_, t)| !t.other)
+            .filter(|(_, t)| !t.other && moving(t))
             .min_by(|a, b| off(a.1).total_cmp(&off(b.1)))
             .map(|(i, _)| i);
         self.target.and_then(|i| {
