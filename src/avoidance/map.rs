@@ -17,10 +17,14 @@
 //! 3. hits: each detection adds 1 to the cell it falls in (at most
 //!    `MAX_EVIDENCE`);
 //! 4. cells below `DROP` are forgotten; cells of at least `occupied`
-//!    (`2`: two hits more than its misses) are the map's obstacles.
+//!    evidence that have held at least 1 for `persist_s` are the map's
+//!    obstacles.
 //!
 //! Clutter is a single hit in a random cell, cleared by the next ping; a rock
-//! face returns in every ping. The map is sized once and never grows: past
+//! face returns in every ping, for as long as it is in view. Another vehicle
+//! returns from one cell only while it crosses it (a metre cell at 1.5 m/s
+//! holds it for 0.7 s) and is seen gone afterwards: the persistence keeps the
+//! formation's own vehicles out of the map. The map is sized once and never grows: past
 //! `CAPACITY` cells a new hit is left out.
 
 use crate::model::Pose;
@@ -42,6 +46,8 @@ const DROP: f64 = 0.1;
 struct Cell {
     at: (i32, i32),
     evidence: f64,
+    /// Since when its evidence has been at least 1, s.
+    since_s: f64,
 }
 
 /// The evidence grid.
@@ -50,6 +56,7 @@ pub struct EvidenceMap {
     cell_m: f64,
     forget_s: f64,
     occupied_at: f64,
+    persist_s: f64,
     beams: Beams,
     /// Per slot, 1 + the index of its cell in `cells` (0: empty).
     slots: Vec<u32>,
@@ -65,11 +72,17 @@ impl EvidenceMap {
     /// An empty map of `cell_m` cells that forgets with time constant
     /// `forget_s`, whose cells of at least `occupied` evidence are obstacles,
     /// fed by a sonar with these beams.
-    pub fn new(cell_m: f64, forget_s: f64, occupied: f64, beams: Beams) -> EvidenceMap {
+    pub fn new(
+        cell_m: f64,
+        forget_s: f64,
+        (occupied, persist_s): (f64, f64),
+        beams: Beams,
+    ) -> EvidenceMap {
         EvidenceMap {
             cell_m,
             forget_s,
             occupied_at: occupied,
+            persist_s,
             beams,
             slots: vec![0; SIDE * SIDE],
             cells: Vec::with_capacity(CAPACITY),
@@ -188,16 +201,27 @@ impl EvidenceMap {
             let slot = Self::slot(at);
             match self.slots[slot] {
                 k if k > 0 && self.cells[k as usize - 1].at == at => {
-                    let e = &mut self.cells[k as usize - 1].evidence;
-                    *e = (*e + 1.0).min(MAX_EVIDENCE);
+                    let c = &mut self.cells[k as usize - 1];
+                    if c.evidence < 1.0 {
+                        c.since_s = t_s;
+                    }
+                    c.evidence = (c.evidence + 1.0).min(MAX_EVIDENCE);
                 }
                 k if k > 0 => {
                     // The slot holds a cell a table away: the nearer one
                     // (this hit's) takes it over.
-                    self.cells[k as usize - 1] = Cell { at, evidence: 1.0 };
+                    self.cells[k as usize - 1] = Cell {
+                        at,
+                        evidence: 1.0,
+                        since_s: t_s,
+                    };
                 }
                 _ if self.cells.len() < CAPACITY => {
-                    self.cells.push(Cell { at, evidence: 1.0 });
+                    self.cells.push(Cell {
+                        at,
+                        evidence: 1.0,
+                        since_s: t_s,
+                    });
                     self.slots[slot] = self.cells.len() as u32;
                 }
                 _ => {}
@@ -218,7 +242,8 @@ impl EvidenceMap {
         }
         self.occupied.clear();
         for k in 0..self.cells.len() {
-            if self.cells[k].evidence >= self.occupied_at {
+            let c = &self.cells[k];
+            if c.evidence >= self.occupied_at && t_s - c.since_s >= self.persist_s {
                 let c = self.centre(self.cells[k].at);
                 self.occupied.push(c);
             }
@@ -251,7 +276,7 @@ mod tests {
 
     #[test]
     fn a_steady_echo_is_an_obstacle_clutter_and_moving_echoes_are_not() {
-        let mut m = EvidenceMap::new(1.0, 60.0, 2.0, beams());
+        let mut m = EvidenceMap::new(1.0, 60.0, (2.0, 0.0), beams());
         let own = Pose::default();
         // One hit: not yet an obstacle.
         m.ping(0.0, &own, &[det(30.2, 0.5)], |_, _| false);
@@ -271,7 +296,7 @@ mod tests {
         }
         assert!(m.evidence_at(30.2, 0.26) < 2.0);
         // A skipped detection adds nothing.
-        let mut n = EvidenceMap::new(1.0, 60.0, 2.0, beams());
+        let mut n = EvidenceMap::new(1.0, 60.0, (2.0, 0.0), beams());
         for k in 0..5 {
             n.ping(0.2 * k as f64, &own, &[det(20.0, 0.0)], |_, _| true);
         }
@@ -279,8 +304,20 @@ mod tests {
     }
 
     #[test]
+    fn an_echo_must_persist_to_be_an_obstacle() {
+        let mut m = EvidenceMap::new(1.0, 60.0, (2.0, 1.0), beams());
+        let own = Pose::default();
+        for k in 0..5 {
+            m.ping(0.2 * k as f64, &own, &[det(30.2, 0.5)], |_, _| false);
+        }
+        assert!(m.occupied().is_empty(), "0.8 s is not 1 s");
+        m.ping(1.0, &own, &[det(30.2, 0.5)], |_, _| false);
+        assert_eq!(m.occupied().len(), 1);
+    }
+
+    #[test]
     fn evidence_forgets_with_its_time_constant() {
-        let mut m = EvidenceMap::new(1.0, 10.0, 2.0, beams());
+        let mut m = EvidenceMap::new(1.0, 10.0, (2.0, 0.0), beams());
         let own = Pose::default();
         m.ping(0.0, &own, &[det(30.2, 0.5)], |_, _| false);
         // Behind the sonar now (it turned round): only forgetting acts.

@@ -59,6 +59,8 @@ pub struct AvoidParams {
     pub forget_s: f64,
     /// Evidence of an occupied cell (hits less half the misses, net of forgetting).
     pub occupied: f64,
+    /// A cell is occupied only once it has held evidence this long, s.
+    pub persist_s: f64,
     /// Detections within this of the tracked target's estimate are the
     /// target's, not an obstacle's, m.
     pub target_radius_m: f64,
@@ -75,6 +77,7 @@ impl Default for AvoidParams {
             cell_m: 1.0,
             forget_s: 60.0,
             occupied: 2.0,
+            persist_s: 2.5,
             target_radius_m: 3.0,
         }
     }
@@ -105,7 +108,12 @@ impl Avoidance {
     pub fn new(params: AvoidParams, beams: Beams, autopilot: SlidingModeHeading) -> Avoidance {
         Avoidance {
             params,
-            map: EvidenceMap::new(params.cell_m, params.forget_s, params.occupied, beams),
+            map: EvidenceMap::new(
+                params.cell_m,
+                params.forget_s,
+                (params.occupied, params.persist_s),
+                beams,
+            ),
             autopilot,
             side: 0.0,
             near: Vec::with_capacity(NEAR_CAP),

@@ -196,5 +196,6 @@ fn check_avoid_params(t: Table, a: &AvoidParams) -> Result<(), Invalid> {
     positive(a.cell_m).map_err(k("avoid_obstacles.cell_m"))?;
     positive(a.forget_s).map_err(k("avoid_obstacles.forget_s"))?;
     positive(a.occupied).map_err(k("avoid_obstacles.occupied"))?;
+    non_negative(a.persist_s).map_err(k("avoid_obstacles.persist_s"))?;
     non_negative(a.target_radius_m).map_err(k("avoid_obstacles.target_radius_m"))
 }

@@ -50,7 +50,8 @@
 //!   estimate is kept for the search and a new one is named at the next ping,
 //!   never a track updated at a ping that also updated the target's (that is
 //!   another contact), and with `min_target_speed_mps` never one slower than
-//!   that (a rock's face, among obstacles).
+//!   that (a rock's face, among obstacles); a named target slower than that
+//!   for `coast_s` is lost.
 //!
 //! Tracks are in world coordinates: a detection is placed in the world with the
 //! follower's own navigation ([`WorldFix::from_polar`]), so the follower's own
@@ -202,6 +203,9 @@ struct Track {
     /// missed: may be the target seen off its prediction.
     heir: bool,
     born_s: f64,
+    /// Since when the target's track has been slower than
+    /// `min_target_speed_mps`, s (NaN: it is not).
+    slow_since_s: f64,
 }
 
 impl Track {
@@ -386,7 +390,20 @@ impl Tracker {
             } else {
                 self.p.coast_other_s
             };
-            if tr.confirmed && t_s - tr.last_update_s > coast {
+            // A named target that has not moved for `coast_s` is a rock's
+            // face its gate caught: lost like a target unseen that long.
+            let v_min = self.p.min_target_speed_mps;
+            let mut stalled = false;
+            if v_min > 0.0 && self.target == Some(i) && tr.confirmed {
+                if tr.filter.x[2].hypot(tr.filter.x[3]) >= v_min {
+                    tr.slow_since_s = f64::NAN;
+                } else if tr.slow_since_s.is_nan() {
+                    tr.slow_since_s = t_s;
+                } else {
+                    stalled = t_s - tr.slow_since_s > coast;
+                }
+            }
+            if tr.confirmed && (t_s - tr.last_update_s > coast || stalled) {
                 if self.target == Some(i) {
                     self.last_known = Some(tr.estimate());
                     lost = true;
@@ -620,6 +637,7 @@ impl Tracker {
                 other: false,
                 heir,
                 born_s: t_s,
+                slow_since_s: f64::NAN,
             });
             s.det_gated[j] = true;
             s.track_det.push(j as u16);
