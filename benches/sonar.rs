@@ -2,12 +2,19 @@
 //!
 //! - `sonar_ping`: one ping over a leader 10 m ahead with the default clutter,
 //!   and the tracker's association and update (elements = pings);
+//! - `obstacle_ping`: one ping over the same leader with no obstacles and
+//!   among 200 rocks (a seeded field of 1 to 4 m rocks over 400 m x 400 m
+//!   round the sonar, about a dozen in its fan), elements = pings; the issue
+//!   asks for the second within a factor of two of the first; and the face
+//!   geometry alone (`faces_of_200_rocks`);
 //! - `thesis_sensor`: the thesis mission with the gate sensor (`thesis`) and with
 //!   the FLS and tracker (`thesis-sonar`), in vehicle-steps per second; the issue
 //!   asks for the second within a factor of two of the first.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use shoal::model::Pose;
+use shoal::obstacle::echo::{self, BeamHits};
+use shoal::obstacle::{FieldParams, Obstacles};
 use shoal::scenario;
 use shoal::sensor::Measurements;
 use shoal::sim::NoObserver;
@@ -41,6 +48,52 @@ fn ping(c: &mut Criterion) {
     g.finish();
 }
 
+fn obstacle_ping(c: &mut Criterion) {
+    let p = SonarParams {
+        kind: SonarKind::Fls,
+        min_range_m: 1.0,
+        ..SonarParams::default()
+    };
+    let field: FieldParams = toml::from_str(
+        "density_per_km2 = 1250.0\nkeep_out_m = 15.0\n\
+         area = { x_min_m = -200.0, x_max_m = 200.0, y_min_m = -200.0, y_max_m = 200.0 }",
+    )
+    .unwrap();
+    let rocks = Obstacles::new(field.generate(1, &[(0.0, 0.0), (10.0, 0.0)]));
+    assert_eq!(rocks.len(), 200);
+    let mut g = c.benchmark_group("obstacle_ping");
+    g.throughput(Throughput::Elements(1));
+    for (name, world) in [("open_water", None), ("among_200_rocks", Some(&rocks))] {
+        let mut fls = Fls::new(&p, 0.0625, 1, 0);
+        let mut m = Measurements::default();
+        let trig = (1.0, 0.0);
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                m.clear();
+                fls.ping_among(
+                    |o| o.offer(1, 10.0, 0.0, trig),
+                    world.map(|w| (w, (0.0, 0.0), trig)),
+                    &mut m,
+                );
+                m.detections.len()
+            })
+        });
+    }
+    // The face geometry alone (the spatial index's query and each face's
+    // echo per beam), without the detections it makes.
+    let fls = Fls::new(&p, 0.0625, 1, 0);
+    let beams = fls.beams();
+    let area = ((-110.0, -110.0), (110.0, 110.0));
+    let mut hits = BeamHits::new();
+    g.bench_function("faces_of_200_rocks", |b| {
+        b.iter(|| {
+            echo::faces(&rocks, (0.0, 0.0), (1.0, 0.0), &beams, area, &mut hits);
+            hits.len()
+        })
+    });
+    g.finish();
+}
+
 fn thesis_sensor(c: &mut Criterion) {
     let mut g = c.benchmark_group("thesis_sensor");
     for name in ["thesis", "thesis-sonar"] {
@@ -59,5 +112,5 @@ fn thesis_sensor(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, ping, thesis_sensor);
+criterion_group!(benches, ping, obstacle_ping, thesis_sensor);
 criterion_main!(benches);
