@@ -54,6 +54,11 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/obstacle-field.toml"),
     },
     Preset {
+        name: "pier",
+        summary: "a column of five along a wall and round its end, each keeping off it by sonar",
+        toml: include_str!("../../scenarios/pier.toml"),
+    },
+    Preset {
         name: "fleet-1000",
         summary: "a leader and 999 followers in a grid formation, 600 s, recorded every 5 s",
         toml: include_str!("../../scenarios/fleet-1000.toml"),
