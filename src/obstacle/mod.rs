@@ -27,6 +27,9 @@ pub const DEFAULT_BACKSCATTER_DB: f64 = -20.0;
 /// vertical beam can insonify).
 pub const DEFAULT_HEIGHT_M: f64 = 5.0;
 
+/// Points of a circle's drawn outline ([`Obstacle::outline`]).
+pub const CIRCLE_POINTS: usize = 36;
+
 /// A circle: a rock or a piling.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -133,6 +136,20 @@ impl Obstacle {
         }
     }
 
+    /// Its outline as a closed ring of (north, east) points, m, for drawing:
+    /// a polygon's vertices, a circle as `CIRCLE_POINTS` points on it.
+    pub fn outline(&self) -> Vec<[f64; 2]> {
+        match &self.shape {
+            Shape::Circle(c) => (0..CIRCLE_POINTS)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / CIRCLE_POINTS as f64;
+                    [c.x_m + c.r_m * a.cos(), c.y_m + c.r_m * a.sin()]
+                })
+                .collect(),
+            Shape::Polygon(p) => p.clone(),
+        }
+    }
+
     /// Whether the point (x north, y east) is inside it.
     pub fn contains(&self, x: f64, y: f64) -> bool {
         match &self.shape {
@@ -209,5 +226,13 @@ mod tests {
         let o = Obstacle::circle(3.0, 4.0, 1.0);
         assert!(o.contains(3.5, 4.0) && !o.contains(4.5, 4.0));
         assert_eq!(o.bounds(), ((2.0, 3.0), (4.0, 5.0)));
+        // The drawn outline lies on the circle, starting due north of it.
+        let ring = o.outline();
+        assert_eq!(ring.len(), CIRCLE_POINTS);
+        assert_eq!(ring[0], [4.0, 4.0]);
+        for q in &ring {
+            assert!(((q[0] - 3.0).hypot(q[1] - 4.0) - 1.0).abs() < 1e-12);
+        }
+        assert_eq!(Obstacle::polygon(square.clone()).outline(), square);
     }
 }

@@ -18,8 +18,8 @@
 //! - `/vehicles/<name>/state`: `shoal.VehicleState` (position, heading, speed, rudder);
 //! - `/followers/<name>/sonar`: `shoal.FollowerSonar` (range, bearing, contact
 //!   state, slot error, commands);
-//! - `/scene/static` (once, at the start): waypoints, mission tracks and every
-//!   vehicle's recorded track as lines;
+//! - `/scene/static` (once, at the start): waypoints, mission tracks, every
+//!   vehicle's recorded track and the outline of every obstacle as lines;
 //! - `/scene/vehicles` (once): hulls, names and sonar fans, locked to the vehicles' frames;
 //! - `/scene/sonar`: each follower's contact (or the detections of
 //!   `detections.csv` within the last recording interval) and its slot.
@@ -84,6 +84,8 @@ fn color(rgb: [f64; 3], a: f64) -> Value {
     json!({"r": rgb[0], "g": rgb[1], "b": rgb[2], "a": a})
 }
 
+/// Obstacle outlines: sand.
+const OBSTACLE_RGB: [f64; 3] = [0.78, 0.70, 0.56];
 const LEADER_RGB: [f64; 3] = [0.96, 0.65, 0.14];
 const FOLLOWER_RGB: [[f64; 3]; 6] = [
     [0.22, 0.74, 0.97],
@@ -487,6 +489,24 @@ fn static_scene(run: &RunDir, t0: f64) -> Value {
             &format!("track/{}", info.name),
             false,
             json!({"lines": [line(0, pts, 1.0, color(rgb, 0.35))]}),
+        ));
+    }
+    let obstacles: Vec<Value> = run
+        .scenario
+        .obstacle_outlines()
+        .into_iter()
+        .map(|ring| {
+            let pts = ring.iter().map(|q| enu(q[0], q[1])).collect();
+            line(1, pts, 2.0, color(OBSTACLE_RGB, 0.9))
+        })
+        .collect();
+    if !obstacles.is_empty() {
+        entities.push(entity(
+            t0,
+            "map",
+            "obstacles",
+            false,
+            json!({ "lines": obstacles }),
         ));
     }
     json!({"deletions": [], "entities": entities})

@@ -99,6 +99,21 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// The outlines of the world's obstacles, each a closed ring of (north,
+    /// east) points, m (none when it has none).
+    pub fn obstacle_outlines(&self) -> Vec<Vec<[f64; 2]>> {
+        if self.obstacles.is_empty() && self.obstacle_field.is_none() {
+            return Vec::new();
+        }
+        self.obstacles()
+            .obstacles()
+            .iter()
+            .map(Obstacle::outline)
+            .collect()
+    }
+}
+
 fn check_obstacle(at: &str, o: &ObstacleSpec) -> Result<(), Invalid> {
     let t = Table(at);
     match (&o.circle, &o.polygon) {

@@ -137,6 +137,7 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
             "y": frame_major(&|v, f| run.slot(v, f).map_or(f64::NAN, |s| s[1])),
         })),
         "detections": detections,
+        "obstacles": run.scenario.obstacle_outlines(),
         "plots": plots(run, budgets),
         "summary": run.summary,
     })

@@ -21,6 +21,7 @@
   var MEAS = D.meas ? { r: f32(D.meas.r), b: f32(D.meas.b) } : null;
   var SLOT = D.slot ? { x: f32(D.slot.x), y: f32(D.slot.y) } : null;
   var DET = D.detections ? { t: f32(D.detections.t), v: u32(D.detections.v), r: f32(D.detections.r), b: f32(D.detections.b), a: u8(D.detections.a) } : null;
+  var OBST = D.obstacles || [];
   var STATES = D.contact_states;
   var T0 = T[0], T1 = T[NF - 1];
   var FRAME_DT = NF > 1 ? (T1 - T0) / (NF - 1) : 1;
@@ -110,6 +111,7 @@
       if (y === y) { if (y < e0) e0 = y; if (y > e1) e1 = y; }
     }
     VS.forEach(function (v) { v.waypoints.forEach(function (w) { n0 = Math.min(n0, w[0]); n1 = Math.max(n1, w[0]); e0 = Math.min(e0, w[1]); e1 = Math.max(e1, w[1]); }); });
+    OBST.forEach(function (ring) { ring.forEach(function (q) { n0 = Math.min(n0, q[0]); n1 = Math.max(n1, q[0]); e0 = Math.min(e0, q[1]); e1 = Math.max(e1, q[1]); }); });
     if (!isFinite(n0)) { n0 = -50; n1 = 50; e0 = -50; e1 = 50; }
     return { n0: n0, n1: n1, e0: e0, e1: e1 };
   })();
@@ -167,6 +169,17 @@
     g.beginPath(); g.moveTo(ax, ay - 16); g.lineTo(ax + 7, ay + 4); g.lineTo(ax, ay); g.lineTo(ax - 7, ay + 4); g.closePath();
     g.fillStyle = '#d6e2f0'; g.fill();
     g.textBaseline = 'top'; g.fillText('N', ax, ay + 6);
+  }
+  // The world's obstacles (rocks, walls), filled, in one path.
+  function drawObstacles() {
+    if (!OBST.length) return;
+    g.beginPath();
+    OBST.forEach(function (ring) {
+      ring.forEach(function (q, k) { if (k) g.lineTo(sx(q[1]), sy(q[0])); else g.moveTo(sx(q[1]), sy(q[0])); });
+      g.closePath();
+    });
+    g.fillStyle = 'rgba(150, 128, 100, 0.55)'; g.fill();
+    g.strokeStyle = '#c8b28e'; g.lineWidth = 1; g.stroke();
   }
   function drawMissions() {
     missions.forEach(function (v) {
@@ -377,6 +390,7 @@
     g.setTransform(DPR, 0, 0, DPR, 0, 0);
     g.fillStyle = 'rgb(' + BG.join(',') + ')'; g.fillRect(0, 0, W, H);
     drawGrid();
+    drawObstacles();
     drawMissions();
     if (el('show-paths').checked) drawPaths(fr);
     if (el('show-fans').checked) drawFans(fr);
@@ -589,7 +603,8 @@
     else h += '<div>' + missions.length + ' mission vehicles, ' + followers.length + ' followers</div>';
     h += '<div class="key"><span><i style="border-top-style:dashed;border-color:' + LEADER + '"></i>mission track, waypoints</span>' +
       '<span><i style="border-color:#38bdf8"></i>wake (' + WAKE_S + ' s)</span><span>&#9671; slot</span><span>&#9711; contact</span>' +
-      (DET ? '<span>&#8226; detections</span>' : '') + '<span>fan: sonar field of view</span></div>';
+      (DET ? '<span>&#8226; detections</span>' : '') + '<span>fan: sonar field of view</span>' +
+      (OBST.length ? '<span><i style="border-color:#c8b28e;border-top-width:6px"></i>obstacles</span>' : '') + '</div>';
     el('legend').innerHTML = h;
     Array.prototype.forEach.call(el('legend').querySelectorAll('.item'), function (n) {
       n.addEventListener('click', function () { fsel.value = n.getAttribute('data-v'); fsel.dispatchEvent(new Event('change')); });
@@ -605,6 +620,12 @@
     (s.waypoints || []).slice(0, 20).forEach(function (w) {
       h += '<tr><th>' + esc(w.vehicle) + '</th><td>waypoints at ' + (w.reached_s || []).map(function (t) { return (+t.toFixed(1)) + ''; }).join(', ') + ' s</td></tr>';
     });
+    var ob = s.obstacles;
+    if (ob) {
+      h += '<tr><th>obstacles</th><td>' + num(ob.count, 0) + ', ' + num((ob.collisions || []).length, 0) + ' collisions</td></tr>';
+      var near = (ob.vehicles || []).reduce(function (m, v) { return !m || v.closest_clearance_m < m.closest_clearance_m ? v : m; }, null);
+      if (near) h += '<tr><th>closest clearance</th><td>' + num(near.closest_clearance_m, 2) + ' m (' + esc(near.name) + ', t = ' + num(near.closest_at_s, 1) + ' s)</td></tr>';
+    }
     h += '</table>';
     var fs = s.followers || [];
     if (fs.length && fs.length <= 3) {

@@ -7,7 +7,6 @@ use std::error::Error;
 use std::path::Path;
 
 use crate::angle::deg_to_rad;
-use crate::obstacle::Shape;
 use crate::output::plots::{self, PlotInput};
 use crate::output::sonar_plots::{self, SonarPlotInput};
 use crate::run::RunOutput;
@@ -54,23 +53,11 @@ pub fn plot_input<'a>(sc: &'a Scenario, r: &'a RunOutput) -> PlotInput<'a> {
     }
 }
 
-/// The outlines of the scenario's obstacles (a circle as 36 points).
+/// The outlines of the scenario's obstacles ([`Obstacle::outline`](crate::obstacle::Obstacle::outline)).
 pub fn obstacle_outlines(sc: &Scenario) -> Vec<Vec<(f64, f64)>> {
-    if sc.obstacles.is_empty() && sc.obstacle_field.is_none() {
-        return Vec::new();
-    }
-    sc.obstacles()
-        .obstacles()
-        .iter()
-        .map(|o| match &o.shape {
-            Shape::Circle(c) => (0..36)
-                .map(|k| {
-                    let a = k as f64 * std::f64::consts::PI / 18.0;
-                    (c.x_m + c.r_m * a.cos(), c.y_m + c.r_m * a.sin())
-                })
-                .collect(),
-            Shape::Polygon(p) => p.iter().map(|v| (v[0], v[1])).collect(),
-        })
+    sc.obstacle_outlines()
+        .into_iter()
+        .map(|ring| ring.into_iter().map(|q| (q[0], q[1])).collect())
         .collect()
 }
 
