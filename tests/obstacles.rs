@@ -322,3 +322,97 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn obstacles_are_drawn_in_the_plots_the_replay_and_the_mcap_scene() {
+    use shoal::output::run_writer::{WriteOptions, write_run};
+    let sc = load(WALL, &["simulation.duration_s=20"]).unwrap().scenario;
+    let out = common::run(&sc);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("wall");
+    let opts = WriteOptions {
+        plots: true,
+        html: true,
+        mcap: true,
+    };
+    let w = write_run(&dir, &out, &sc, opts).unwrap();
+    assert!(w.plots.iter().any(|p| p == "tracks"), "{:?}", w.plots);
+    let wall = [[40.0, -60.0], [42.0, -60.0], [42.0, 60.0], [40.0, 60.0]];
+    // The replay carries the wall's outline, (north, east).
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let start = page.find(r#"id="shoal-data">"#).unwrap() + r#"id="shoal-data">"#.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    let data: serde_json::Value = serde_json::from_str(&page[start..end]).unwrap();
+    let rings: Vec<Vec<[f64; 2]>> = serde_json::from_value(data["obstacles"].clone()).unwrap();
+    assert_eq!(rings, vec![wall.to_vec()]);
+    assert!(page.contains("function drawObstacles"));
+    // The MCAP's static scene draws it as a line loop in ENU (x east, y north).
+    let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
+    let scene: serde_json::Value = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .find(|m| m.channel.topic == "/scene/static")
+        .map(|m| serde_json::from_slice(&m.data).unwrap())
+        .unwrap();
+    let ent = scene["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["id"] == "obstacles")
+        .expect("an obstacles entity");
+    let lines = ent["lines"].as_array().unwrap();
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines[0]["type"], 1, "a line loop");
+    let pts: Vec<[f64; 2]> = lines[0]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p["y"].as_f64().unwrap(), p["x"].as_f64().unwrap()])
+        .collect();
+    assert_eq!(pts, wall.to_vec());
+    // A run without obstacles carries none.
+    let thesis = common::preset("thesis", &["simulation.duration_s=10"]);
+    let out = common::run(&thesis);
+    let dir = tmp.path().join("thesis");
+    write_run(&dir, &out, &thesis, opts).unwrap();
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(page.contains(r#""obstacles":[]"#));
+}
+
+#[test]
+fn the_pier_column_goes_round_the_pierhead_only_with_avoidance() {
+    // The leader's leg across the pierhead runs along its end face: without
+    // avoidance the column runs into it.
+    let off = shoal::run::run(&common::preset("pier", &OFF), None).unwrap();
+    let o = off.summary.obstacles.as_ref().unwrap();
+    assert!(
+        o.collisions.iter().any(|c| c.vehicle == "leader"),
+        "{:?}",
+        o.collisions
+    );
+    assert!(o.collisions.len() >= 5, "{} collisions", o.collisions.len());
+    let on = shoal::run::run(&common::preset("pier", &[]), None).unwrap();
+    let o = on.summary.obstacles.as_ref().unwrap();
+    assert_eq!(o.count, 1);
+    assert!(o.collisions.is_empty(), "{:?}", o.collisions);
+    for v in &o.vehicles {
+        assert!(
+            v.closest_clearance_m > 3.0,
+            "{}: {}",
+            v.name,
+            v.closest_clearance_m
+        );
+    }
+    // Round the end and back down the far side, the column whole.
+    assert_eq!(on.summary.waypoints[0].reached_s.len(), 3);
+    let last = on.trace.rows.len() - on.summary.vehicles.len();
+    for r in &on.trace.rows[last..] {
+        assert!(r.state.y_m > 30.0 && r.state.x_m < 50.0, "{:?}", r.state);
+    }
+    for f in &on.summary.followers {
+        let s = f.sonar.as_ref().unwrap();
+        assert!(s.obstacle_detections.unwrap() > 1000, "{}: sees the pier", f.name);
+        assert_eq!(s.obstacle_associations, Some(0), "{}", f.name);
+        assert!(s.track_losses.is_empty(), "{}", f.name);
+    }
+}
