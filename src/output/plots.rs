@@ -1435,6 +1435,38 @@ where
 }
 
 /// Draws a map figure; returns whether its legend fitted on the map.
+/// The ring `ring` of (north, east) points clipped to the window `north` x
+/// `east` (Sutherland and Hodgman, "Reentrant polygon clipping", CACM 17(1),
+/// 1974: against each of the window's four edges in turn).
+fn clip_to_window(ring: &[(f64, f64)], north: (f64, f64), east: (f64, f64)) -> Vec<(f64, f64)> {
+    let mut out = ring.to_vec();
+    // Each edge as (coordinate, bound, keep the side above the bound).
+    for (axis, bound, above) in [
+        (0, north.0, true),
+        (0, north.1, false),
+        (1, east.0, true),
+        (1, east.1, false),
+    ] {
+        let v = |q: (f64, f64)| if axis == 0 { q.0 } else { q.1 };
+        let keep = |q: (f64, f64)| if above { v(q) >= bound } else { v(q) <= bound };
+        let input = std::mem::take(&mut out);
+        for (i, &q) in input.iter().enumerate() {
+            let prev = input[(i + input.len() - 1) % input.len()];
+            if keep(q) != keep(prev) {
+                let t = (bound - v(prev)) / (v(q) - v(prev));
+                out.push((prev.0 + t * (q.0 - prev.0), prev.1 + t * (q.1 - prev.1)));
+            }
+            if keep(q) {
+                out.push(q);
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
+}
+
 fn tracks<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &PlotInput<'_>,
@@ -1464,24 +1496,15 @@ where
             .filter(|wp| inside(wp))
             .map(|wp| Circle::new((wp[1], wp[0]), 6, BLACK.stroke_width(2))),
     )?;
-    // Obstacles, grey, under the tracks (those with a vertex in the window).
+    // Obstacles, grey, under the tracks, clipped to the window.
     let grey = RGBColor(120, 120, 120);
-    for ring in p
-        .obstacles
-        .iter()
-        .filter(|r| r.iter().any(|q| inside(&[q.0, q.1])))
-    {
-        let clipped: Vec<(f64, f64)> = ring
-            .iter()
-            .map(|q| {
-                (
-                    q.1.clamp(w.east.0, w.east.1),
-                    q.0.clamp(w.north.0, w.north.1),
-                )
-            })
-            .collect();
+    for ring in &p.obstacles {
+        let clipped = clip_to_window(ring, w.north, w.east);
+        if clipped.len() < 3 {
+            continue;
+        }
         chart.draw_series(std::iter::once(Polygon::new(
-            clipped,
+            clipped.iter().map(|q| (q.1, q.0)).collect::<Vec<_>>(),
             grey.mix(0.6).filled(),
         )))?;
     }
@@ -2293,6 +2316,29 @@ mod tests {
         }
     }
 
+    #[test]
+    fn obstacles_are_clipped_to_the_window() {
+        // A wall across the window whose vertices all lie outside it: the
+        // part inside, a rectangle 2 m by 50 m.
+        let wall = [(40.0, -60.0), (42.0, -60.0), (42.0, 60.0), (40.0, 60.0)];
+        let c = clip_to_window(&wall, (-20.0, 220.0), (-25.0, 25.0));
+        let area2: f64 = (0..c.len())
+            .map(|i| {
+                let (a, b) = (c[i], c[(i + 1) % c.len()]);
+                a.0 * b.1 - b.0 * a.1
+            })
+            .sum();
+        assert!((area2.abs() / 2.0 - 100.0).abs() < 1e-9, "{c:?}");
+        for q in &c {
+            assert!(q.1.abs() <= 25.0 && (40.0..=42.0).contains(&q.0));
+        }
+        // One wholly outside: nothing.
+        assert!(clip_to_window(&wall, (100.0, 200.0), (-25.0, 25.0)).is_empty());
+        // One wholly inside: itself.
+        let rock = [(10.0, 0.0), (11.0, 1.0), (10.0, 2.0)];
+        assert_eq!(clip_to_window(&rock, (0.0, 50.0), (-5.0, 5.0)), rock.to_vec());
+    }
+
     fn summary(followers: Vec<FollowerSummary>) -> Summary {
         Summary {
             scenario: "test".into(),
@@ -2310,6 +2356,7 @@ mod tests {
             separation: None,
             final_states: Vec::new(),
             timing: None,
+            obstacles: None,
         }
     }
 
