@@ -61,11 +61,13 @@
 #![warn(missing_docs)]
 
 pub mod angle;
+pub mod avoidance;
 pub mod control;
 pub mod formation;
 pub mod guidance;
 pub mod metrics;
 pub mod model;
+pub mod obstacle;
 pub mod ocean;
 pub mod output;
 pub mod run;

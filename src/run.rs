@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use crate::metrics::{
-    DepthStats, EffortSummary, FleetSample, FollowerSummary, Metrics, SeparationSummary,
-    WaypointLog,
+    DepthStats, EffortSummary, FleetSample, FollowerSummary, Metrics, ObstacleSummary,
+    SeparationSummary, WaypointLog,
 };
 use crate::model::{DepthState, Dynamics, VehicleState};
 use crate::scenario::{self, Invalid, Scenario};
@@ -174,6 +174,10 @@ pub struct Summary {
     /// Separation safety over the whole fleet (absent with one vehicle).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separation: Option<SeparationSummary>,
+    /// Obstacle clearances, collisions and steering effort (absent with no
+    /// obstacles).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacles: Option<ObstacleSummary>,
     /// Final states.
     pub final_states: Vec<FinalState>,
     /// Depth keeping per vehicle (absent without a vertical plane).
@@ -360,6 +364,7 @@ fn summarize_any<D: Dynamics>(
         followers: metrics.followers(),
         effort: metrics.effort(),
         separation: metrics.separation().map(|s| s.summary(&names)),
+        obstacles: metrics.obstacles(),
         final_states: world
             .vehicles()
             .iter()

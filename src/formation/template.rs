@@ -104,6 +104,9 @@ pub struct FormationSpec {
     /// Every follower's propulsion (absent: speed set directly).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub propulsion: Option<PropulsionParams>,
+    /// Every follower's obstacle avoidance, with an `fls` sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub avoid_obstacles: Option<crate::avoidance::AvoidParams>,
 }
 
 fn d_spacing() -> f64 {

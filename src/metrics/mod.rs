@@ -20,8 +20,10 @@ use serde::Serialize;
 use crate::angle::rad_to_deg;
 use crate::sim::{MeasurementView, Observer, StepView};
 
+pub mod obstacles;
 pub mod sonar;
 
+pub use obstacles::{ObstacleAcc, ObstacleSummary};
 pub use sonar::{SonarAcc, SonarSummary, TrackLoss};
 
 /// What the metrics need to know about a follower.
@@ -167,6 +169,8 @@ pub struct Metrics {
     legs: Legs,
     /// The step, s.
     dt_s: f64,
+    /// Obstacle statistics (absent with no obstacles).
+    obstacles: Option<ObstacleAcc>,
 }
 
 /// Fleet samples allocated at the start (more are added as the run goes).
@@ -259,6 +263,7 @@ impl Metrics {
                 Vec::new(),
             ),
             dt_s: 0.0,
+            obstacles: None,
         }
     }
 
@@ -282,6 +287,17 @@ impl Metrics {
     /// with [`Metrics::with_effort`]).
     pub fn effort(&self) -> Vec<EffortSummary> {
         self.effort.iter().map(|e| e.summary(self.dt_s)).collect()
+    }
+
+    /// With obstacle statistics.
+    pub fn with_obstacles(mut self, acc: ObstacleAcc) -> Metrics {
+        self.obstacles = Some(acc);
+        self
+    }
+
+    /// The obstacle statistics, when kept.
+    pub fn obstacles(&self) -> Option<ObstacleSummary> {
+        self.obstacles.as_ref().map(ObstacleAcc::summary)
     }
 
     /// Separation statistics, when kept.
@@ -460,6 +476,9 @@ impl<S: Sync> Observer<S> for Metrics {
             if let Some(sep) = &mut self.separation {
                 sep.on_step(view);
             }
+        }
+        if let Some(o) = &mut self.obstacles {
+            o.on_step(view);
         }
         if self.fleet_series && view.step.is_multiple_of(self.every) {
             let n = self.followers.len().max(1) as f64;

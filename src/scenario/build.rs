@@ -1,10 +1,13 @@
 //! From a validated [`Scenario`] to a [`World`] and its [`Metrics`].
 
 use crate::angle::deg_to_rad;
+use crate::avoidance::Avoidance;
 use crate::control::SlidingModeHeading;
 use crate::formation::{RangeBearingFollower, Search, SlotFollower, SlotFrame};
 use crate::guidance::LosGuidance;
-use crate::metrics::{EffortSpec, FollowerSpec, Metrics, StraightLegs, Thresholds};
+use crate::metrics::{
+    EffortSpec, FollowerSpec, Metrics, ObstacleAcc, StraightLegs, Thresholds,
+};
 use crate::model::{Fin, FinParams, SteeringModel, Surge, THESIS_SPEED_MPS, VehicleState};
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
@@ -46,12 +49,18 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             let limit = autopilot.rudder_limit_rad;
             let pilot = Pilot::Mission(Mission {
                 guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
-                autopilot,
+                autopilot: autopilot.clone(),
                 speed_mps: m.speed_mps,
                 depth: None,
             });
-            let vehicle = Vehicle::new(name.clone(), model, pilot)
+            let mut vehicle = Vehicle::new(name.clone(), model, pilot)
                 .with_actuators(actuators(v, limit, limit, dt_s));
+            if let Some(sp) = &v.sonar {
+                // Only to avoid obstacles (validated): the sonar feeds the map.
+                let sonar = Fls::new(sp, sc.simulation.dt_s, sc.simulation.seed, i);
+                vehicle = with_avoidance(vehicle, v, &sonar, autopilot)
+                    .with_sensor(Sensors::Fls(Box::new(sonar)));
+            }
             (vehicle, limit)
         } else {
             let (vehicle, spec, limit) = follower(sc, i, name, v, model, &at)?;
@@ -87,7 +96,8 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             dt_s: sc.simulation.dt_s,
             max_steps: sc.simulation.max_steps(),
         },
-    );
+    )
+    .with_obstacles(sc.obstacles());
     let sep = &sc.separation;
     let metrics = Metrics::new(
         n,
@@ -109,6 +119,18 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             settle_s: sc.metrics.straight_settle_s,
         },
     );
+    let metrics = match world.obstacles_shared() {
+        Some(o) => {
+            let names = world.vehicles().iter().map(|v| v.name.clone()).collect();
+            let limits = world
+                .vehicles()
+                .iter()
+                .map(|v| v.actuators.rudder_limit_rad)
+                .collect();
+            metrics.with_obstacles(ObstacleAcc::new(o, names, limits, sc.simulation.dt_s))
+        }
+        None => metrics,
+    };
     Ok(Built { world, metrics })
 }
 
@@ -177,6 +199,7 @@ fn follower(
     let rb = RangeBearingFollower::new(f, sc.simulation.angle_wrap).with_step(sc.simulation.dt_s);
     let (range_cmd, bearing_cmd) = (rb.range_cmd_m(), rb.bearing_cmd_rad());
     let follow_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);
+    let mut heading_autopilot = None;
     let (law, slot, law_limit) = match f.frame {
         SlotFrame::Follower => {
             let slot = rb.slot_geometry();
@@ -193,6 +216,7 @@ fn follower(
             let slot = law.slot_geometry();
             let autopilot = autopilot(&model, v, at)?;
             let limit = follow_limit.min(autopilot.rudder_limit_rad);
+            heading_autopilot = Some(autopilot.clone());
             (FollowLaw::Slot { law, autopilot }, slot, limit)
         }
     };
@@ -205,8 +229,12 @@ fn follower(
         bearing_cmd_rad: bearing_cmd,
         fls: None,
     };
+    let mut avoidance = None;
     let (sensor, estimator, search) = if sp.kind == SonarKind::Fls {
         let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
+        if let (Some(a), Some(ap)) = (v.avoid_obstacles.filter(|a| a.enabled), heading_autopilot) {
+            avoidance = Some(Avoidance::new(a, sonar.beams(), ap));
+        }
         spec.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
         let tracker =
             Tracker::new(&v.tracker.unwrap_or_default()).with_slot(range_cmd, bearing_cmd);
@@ -230,10 +258,27 @@ fn follower(
     });
     let ideal_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);
     let actuators = actuators(v, ideal_limit, law_limit, sc.simulation.dt_s);
-    let vehicle = Vehicle::new(name, model, pilot)
+    let mut vehicle = Vehicle::new(name, model, pilot)
         .with_role(Role { target, slot })
         .with_sensor(sensor)
         .with_estimator(estimator)
         .with_actuators(actuators);
+    if let Some(a) = avoidance {
+        vehicle = vehicle.with_avoidance(a);
+    }
     Ok((vehicle, spec, law_limit))
+}
+
+/// A mission vehicle with the obstacle avoidance of its scenario entry,
+/// fed by `sonar`, turning headings into rudder with its own autopilot.
+fn with_avoidance(
+    vehicle: Vehicle<SteeringModel>,
+    v: &VehicleSpec,
+    sonar: &Fls,
+    autopilot: SlidingModeHeading,
+) -> Vehicle<SteeringModel> {
+    match v.avoid_obstacles.filter(|a| a.enabled) {
+        Some(a) => vehicle.with_avoidance(Avoidance::new(a, sonar.beams(), autopilot)),
+        None => vehicle,
+    }
 }

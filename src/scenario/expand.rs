@@ -70,6 +70,7 @@ impl Scenario {
                 actuators: f.actuators,
                 propulsion: f.propulsion,
                 depth: depth.clone(),
+                avoid_obstacles: f.avoid_obstacles,
             };
             self.vehicles.insert(m.name, v);
         }

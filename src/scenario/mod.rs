@@ -32,6 +32,7 @@ mod expand;
 mod load;
 mod locate;
 mod names;
+mod obstacles;
 mod overrides;
 mod presets;
 mod stability;

@@ -4,11 +4,13 @@ use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
 
 use crate::angle::AngleWrap;
+use crate::avoidance::AvoidParams;
 use crate::control::SlidingModeParams;
 use crate::formation::SearchParams;
 use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
 use crate::model::{FinParams, PropulsionParams, SteeringParams};
+use crate::obstacle::{FieldParams, ObstacleSpec};
 use crate::ocean::Current;
 use crate::sim::Integrator;
 use crate::sonar::SonarParams;
@@ -48,6 +50,12 @@ pub struct Scenario {
     /// The seabed (with a vertical plane only: `scenario::depth`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seabed: Option<super::SeabedSpec>,
+    /// Obstacles: circles and polygons (`[[obstacles]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// A field of rocks drawn from a seed (`[obstacle_field]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_field: Option<FieldParams>,
 }
 
 /// Separation safety: thresholds for the closest-approach statistics and events.
@@ -220,6 +228,9 @@ pub struct VehicleSpec {
     /// Its vertical plane (with one, every vehicle has one: `scenario::depth`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth: Option<super::DepthSpec>,
+    /// Obstacle avoidance from the vehicle's own sonar.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub avoid_obstacles: Option<AvoidParams>,
 }
 
 impl Scenario {

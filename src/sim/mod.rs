@@ -11,7 +11,9 @@
 //!    its target;
 //! 3. **command** (`stages::command`): each [`Pilot`] (a mission's LOS
 //!    guidance and autopilot, a follow law fed by the estimate, or a command
-//!    set from outside) gives the commanded speed and rudder;
+//!    set from outside) gives the commanded speed and rudder, which a
+//!    vehicle's obstacle [`Avoidance`](crate::avoidance::Avoidance), fed by
+//!    its own sonar, bends away from what its map holds;
 //! 4. **actuate** (`stages::actuate`): the command limited to what the
 //!    actuators deliver; a fin servo moves the rudder toward it over the step
 //!    (lag and rate limit), and propulsion's speed controller turns the
@@ -47,6 +49,7 @@
 mod error;
 mod integrator;
 mod observer;
+mod obstacles;
 mod pilot;
 mod schedule;
 mod stages;

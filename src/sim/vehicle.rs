@@ -3,6 +3,7 @@
 //! its actuators (their limits, and a fin servo) and its propulsion (surge as
 //! a state, when its speed is not set directly).
 
+use crate::avoidance::Avoidance;
 use crate::control::Command;
 use crate::formation::SlotGeometry;
 use crate::model::{Dynamics, Fin, Input, Surge, SurgeState};
@@ -133,6 +134,8 @@ pub struct Vehicle<D: Dynamics> {
     /// Its propulsion (None: its speed is the command, set directly, as in
     /// the appendix).
     pub propulsion: Option<Propulsion>,
+    /// Its obstacle avoidance, fed by its own sonar.
+    pub avoidance: Option<Box<Avoidance>>,
     pub(super) work: Work,
 }
 
@@ -148,6 +151,7 @@ impl<D: Dynamics> Vehicle<D> {
             estimator: None,
             actuators: Actuators::default(),
             propulsion: None,
+            avoidance: None,
             work: Work::default(),
         }
     }
@@ -185,7 +189,13 @@ impl<D: Dynamics> Vehicle<D> {
         self
     }
 
-    /// With these actuators.
+    /// With obstacle avoidance.
+    pub fn with_avoidance(mut self, avoidance: Avoidance) -> Self {
+        self.avoidance = Some(Box::new(avoidance));
+        self
+    }
+
+    /// With these actuator limits.
     pub fn with_actuators(mut self, actuators: Actuators) -> Self {
         self.actuators = actuators;
         self

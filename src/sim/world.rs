@@ -99,6 +99,8 @@ pub struct World<D: Dynamics = SteeringModel> {
     pub(super) clock: Clock,
     pub(super) neighbours: Neighbours,
     pub(super) derived: Derived,
+    /// The world's obstacles (what the sonars see; no pilot reads them).
+    pub(super) obstacles: Option<std::sync::Arc<crate::obstacle::Obstacles>>,
     /// The current step's sense and estimate stages have run.
     pub(super) sensed: bool,
 }
@@ -134,6 +136,7 @@ impl<D: Dynamics> World<D> {
                 needs_velocity: false,
                 physical: false,
             },
+            obstacles: None,
             sensed: false,
         };
         world.derive();
@@ -274,7 +277,8 @@ impl<D: Dynamics> World<D> {
         self.neighbours.rebuild(&self.motion.poses);
         let scene = self
             .neighbours
-            .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s);
+            .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s)
+            .with_obstacles(self.obstacles.as_deref());
         schedule::each(&mut self.vehicles, |first, vehicles| {
             let poses = &scene.poses[first..first + vehicles.len()];
             for (k, (v, own)) in vehicles.iter_mut().zip(poses).enumerate() {
@@ -355,6 +359,7 @@ impl<D: Dynamics> World<D> {
     pub fn scene(&self) -> Scene<'_> {
         self.neighbours
             .scene(&self.motion.poses, self.time_s(), self.clock.dt_s)
+            .with_obstacles(self.obstacles.as_deref())
     }
 }
 

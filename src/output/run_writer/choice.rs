@@ -49,7 +49,16 @@ pub fn plot_input<'a>(sc: &'a Scenario, r: &'a RunOutput) -> PlotInput<'a> {
         current: (sc.current.north, sc.current.east),
         summary: &r.summary,
         fleet: &r.fleet,
+        obstacles: obstacle_outlines(sc),
     }
+}
+
+/// The outlines of the scenario's obstacles ([`Obstacle::outline`](crate::obstacle::Obstacle::outline)).
+pub fn obstacle_outlines(sc: &Scenario) -> Vec<Vec<(f64, f64)>> {
+    sc.obstacle_outlines()
+        .into_iter()
+        .map(|ring| ring.into_iter().map(|q| (q[0], q[1])).collect())
+        .collect()
 }
 
 /// The fls followers to draw sonar figures for: the first

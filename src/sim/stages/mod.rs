@@ -28,7 +28,8 @@ impl<D: Dynamics> World<D> {
         }
         let scene = self
             .neighbours
-            .scene(&self.motion.poses, t_s, self.clock.dt_s);
+            .scene(&self.motion.poses, t_s, self.clock.dt_s)
+            .with_obstacles(self.obstacles.as_deref());
         let velocities = &self.motion.velocities;
         schedule::each3(
             &mut self.vehicles,
