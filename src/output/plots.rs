@@ -2380,6 +2380,7 @@ mod tests {
             effort: Vec::new(),
             timing: None,
             obstacles: None,
+            depth: None,
         }
     }
 

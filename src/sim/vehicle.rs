@@ -167,6 +167,7 @@ impl<D: Dynamics> Vehicle<D> {
             estimator: self.estimator,
             actuators: self.actuators,
             propulsion: self.propulsion,
+            avoidance: self.avoidance,
             work: self.work,
         }
     }
