@@ -66,6 +66,7 @@ pub mod formation;
 pub mod guidance;
 pub mod metrics;
 pub mod model;
+pub mod modem;
 pub mod ocean;
 pub mod output;
 pub mod run;

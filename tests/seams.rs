@@ -251,6 +251,7 @@ fn a_second_dynamics_model_flies_the_unchanged_pipeline() {
                 range_cmd_m: 10.0,
                 bearing_cmd_rad: 0.0,
                 fls: None,
+                modem: None,
             }],
             vec![(0, "leader".into(), 4)],
             0.1,

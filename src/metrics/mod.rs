@@ -2,8 +2,10 @@
 //!
 //! Every step is counted, whatever the trace records.
 
+mod modem;
 mod separation;
 
+pub use modem::{ModemAcc, ModemSummary};
 pub use separation::{Encounter, Separation, SeparationSummary, Thresholds};
 
 use rayon::prelude::*;
@@ -31,6 +33,8 @@ pub struct FollowerSpec {
     pub bearing_cmd_rad: f64,
     /// For an FLS follower: its target's arena index, ping rate (Hz) and step (s).
     pub fls: Option<(usize, f64, f64)>,
+    /// For a modem follower: its channel.
+    pub modem: Option<std::sync::Arc<crate::modem::Channel>>,
 }
 
 /// Online statistics of one follower's range and bearing.
@@ -53,6 +57,7 @@ struct FollowerAcc {
     steps: u64,
     steps_in_contact: u64,
     sonar: Option<SonarAcc>,
+    modem: Option<ModemAcc>,
 }
 
 /// Per-follower summary figures.
@@ -82,6 +87,9 @@ pub struct FollowerSummary {
     /// Sensor and tracker statistics of an FLS follower.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sonar: Option<SonarSummary>,
+    /// Channel statistics of a modem follower.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modem: Option<ModemSummary>,
 }
 
 /// Range and bearing statistics over a stretch of the run.
@@ -197,6 +205,7 @@ impl Metrics {
                     sonar: spec
                         .fls
                         .map(|(target, rate, dt)| SonarAcc::new(target, rate, dt)),
+                    modem: spec.modem.clone().map(ModemAcc::new),
                     spec,
                     initial_range_m: f64::NAN,
                     initial_bearing_rad: f64::NAN,
@@ -283,6 +292,7 @@ impl Metrics {
                         0.0
                     },
                     sonar: f.sonar.as_ref().map(SonarAcc::summary),
+                    modem: f.modem.as_ref().map(ModemAcc::summary),
                 }
             })
             .collect()
@@ -392,10 +402,14 @@ impl<S: Sync> Observer<S> for Metrics {
     }
 
     fn on_measurement(&mut self, m: &MeasurementView<'_>) {
-        if let Some(k) = self.follower_slot.get(m.vehicle).copied().flatten()
-            && let Some(a) = &mut self.followers[k as usize].sonar
-        {
-            a.on_ping(m);
+        if let Some(k) = self.follower_slot.get(m.vehicle).copied().flatten() {
+            let f = &mut self.followers[k as usize];
+            if let Some(a) = &mut f.sonar {
+                a.on_ping(m);
+            }
+            if let Some(a) = &mut f.modem {
+                a.on_listen(m);
+            }
         }
     }
 

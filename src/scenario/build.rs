@@ -5,12 +5,15 @@ use crate::control::SlidingModeHeading;
 use crate::formation::{RangeBearingFollower, Search, SlotFollower, SlotFrame};
 use crate::guidance::LosGuidance;
 use crate::metrics::{FollowerSpec, Metrics, Thresholds};
+use std::sync::Arc;
+
 use crate::model::{SteeringModel, VehicleState};
+use crate::modem::{Channel, Modem};
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
 use crate::sim::{Actuators, Follow, FollowLaw, Mission, Pilot, Role, Settings, Vehicle, World};
 use crate::sonar::{Fls, Gate, SonarKind};
-use crate::tracking::{AlphaBeta, Estimators, PassThrough, Tracker};
+use crate::tracking::{AlphaBeta, DeadReckoning, Estimators, PassThrough, Tracker};
 
 use super::{Invalid, Scenario, VehicleSpec};
 
@@ -28,6 +31,10 @@ pub struct Built {
 /// The scenario must have passed [`Scenario::validate`]; what can still fail here
 /// is the control design (an uncontrollable model, no zero pole).
 pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
+    let channel = sc
+        .modem
+        .as_ref()
+        .map(|m| Arc::new(Channel::new(m, super::modem::broadcasters(m, sc))));
     let mut vehicles = Vec::with_capacity(sc.vehicles.len());
     let mut followers = Vec::new();
     let mut missions = Vec::new();
@@ -49,7 +56,7 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
                 ..Actuators::default()
             })
         } else {
-            let (vehicle, spec) = follower(sc, i, name, v, model, &at)?;
+            let (vehicle, spec) = follower(sc, channel.as_ref(), i, name, v, model, &at)?;
             followers.push(spec);
             vehicle
         };
@@ -102,6 +109,7 @@ fn autopilot(
 /// the statistics need to know of it.
 fn follower(
     sc: &Scenario,
+    channel: Option<&Arc<Channel>>,
     i: usize,
     name: &str,
     v: &VehicleSpec,
@@ -141,6 +149,7 @@ fn follower(
         range_cmd_m: range_cmd,
         bearing_cmd_rad: bearing_cmd,
         fls: None,
+        modem: None,
     };
     let (sensor, estimator, search) = if sp.kind == SonarKind::Fls {
         let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
@@ -151,6 +160,19 @@ fn follower(
             Sensors::Fls(Box::new(sonar)),
             Estimators::Tracker(Box::new(tracker)),
             Some(Search::new(&v.search.unwrap_or_default())),
+        )
+    } else if sp.kind == SonarKind::Modem {
+        let channel = channel.expect("validated: a modem follower has a channel");
+        let coast_s = sc.modem.as_ref().map_or(f64::INFINITY, |m| m.coast_s);
+        spec.modem = Some(Arc::clone(channel));
+        (
+            Sensors::Modem(Box::new(Modem::new(
+                Arc::clone(channel),
+                sc.simulation.seed,
+                i,
+            ))),
+            Estimators::DeadReckoning(DeadReckoning::new(coast_s)),
+            None,
         )
     } else {
         let estimator = match f.frame {

@@ -314,6 +314,61 @@ pub enum ErrorKind {
         /// the last follows the first).
         cycle: Vec<String>,
     },
+    /// A modem follower in a scenario with no channel.
+    #[error("a follower with sonar.kind = \"modem\" needs a [modem] table (the channel)")]
+    ModemWithoutChannel,
+    /// A modem follower whose target does not broadcast.
+    #[error("its target '{target}' is not among modem.broadcasters, so it would never hear it")]
+    TargetNotBroadcasting {
+        /// The target's name.
+        target: String,
+    },
+    /// A vehicle listed twice among the broadcasters.
+    #[error("'{name}' is listed twice")]
+    DuplicateBroadcaster {
+        /// The name.
+        name: String,
+    },
+    /// A report larger than a packet of the rate.
+    #[error("a {bytes}-byte report does not fit a rate-{rate} packet ({frames} frames of {frame_bytes} bytes, {} bytes); reports are not split over packets", frames * frame_bytes)]
+    MessageTooLarge {
+        /// The report's size, bytes.
+        bytes: u32,
+        /// The rate.
+        rate: u32,
+        /// Frames per packet.
+        frames: u32,
+        /// Bytes per frame.
+        frame_bytes: u32,
+    },
+    /// A slot too short for the packet it carries.
+    #[error("is shorter than the packet's time on the air ({slot_s} s < {airtime_s} s)")]
+    SlotShorterThanAirtime {
+        /// The slot, s.
+        slot_s: f64,
+        /// The airtime, s.
+        airtime_s: f64,
+    },
+    /// Two lists that must be as long as each other.
+    #[error(
+        "has {len} values but {other_key} has {other_len}; give one probability per range, at least one"
+    )]
+    LengthMismatch {
+        /// This list's length.
+        len: usize,
+        /// The other list.
+        other_key: &'static str,
+        /// Its length.
+        other_len: usize,
+    },
+    /// A list that must increase.
+    #[error("must increase: value {index} ({value}) is not above the one before it")]
+    NotIncreasing {
+        /// The index of the value.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
     /// A formation key that the template sets itself.
     #[error("is set by the template; leave it out")]
     SetByTemplate,

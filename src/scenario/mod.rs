@@ -30,6 +30,7 @@ mod error;
 mod expand;
 mod load;
 mod locate;
+mod modem;
 mod names;
 mod overrides;
 mod presets;

@@ -9,6 +9,7 @@ use crate::formation::SearchParams;
 use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
 use crate::model::SteeringParams;
+use crate::modem::ModemParams;
 use crate::ocean::Current;
 use crate::sim::Integrator;
 use crate::sonar::SonarParams;
@@ -45,6 +46,9 @@ pub struct Scenario {
     /// A formation template, expanded into followers when the scenario is loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formation: Option<FormationSpec>,
+    /// The acoustic modem channel of followers with `sonar.kind = "modem"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modem: Option<ModemParams>,
 }
 
 /// Separation safety: thresholds for the closest-approach statistics and events.

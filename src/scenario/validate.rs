@@ -30,7 +30,7 @@ pub(super) fn positive(value: f64) -> Check {
     }
 }
 
-fn non_negative(value: f64) -> Check {
+pub(super) fn non_negative(value: f64) -> Check {
     finite(value)?;
     if value >= 0.0 {
         Ok(())
@@ -39,7 +39,7 @@ fn non_negative(value: f64) -> Check {
     }
 }
 
-fn at_most(value: f64, max: f64) -> Check {
+pub(super) fn at_most(value: f64, max: f64) -> Check {
     if value <= max {
         Ok(())
     } else {
@@ -107,7 +107,11 @@ impl Scenario {
             check_vehicle_name(name).map_err(root.at(&at))?;
             v.validate(Table(&at), name, self)?;
         }
-        self.check_follow_graph()
+        self.check_follow_graph()?;
+        if let Some(m) = &self.modem {
+            super::modem::check_channel(m, self)?;
+        }
+        Ok(())
     }
 
     fn check_simulation(&self) -> Result<(), Invalid> {
@@ -227,6 +231,12 @@ impl VehicleSpec {
                     check_fls(t, &s, f)?;
                     self.check_tracker(t)?;
                     self.check_search(t)
+                } else if s.kind == SonarKind::Modem {
+                    super::modem::check_follower(t, f, sc)?;
+                    match self.tracking_key() {
+                        Some(k) => Err(t.at(k)(ErrorKind::TrackerWithoutFls)),
+                        None => Ok(()),
+                    }
                 } else if f.speed_heading == SpeedHeading::Track {
                     Err(t.at("follow.speed_heading")(ErrorKind::TrackWithoutFls))
                 } else if let Some(k) = self.tracking_key() {

@@ -61,6 +61,39 @@ pub struct Detection {
     pub intensity_db: f64,
 }
 
+/// A position report heard over an acoustic modem: what the sender said of
+/// itself when it sent it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Report {
+    /// The sender.
+    pub from: VehicleId,
+    /// When the sender took the position, s (the packet's time stamp).
+    pub t_s: f64,
+    /// Its position then, north, m.
+    pub x_m: f64,
+    /// Its position then, east, m.
+    pub y_m: f64,
+    /// Its heading then, rad.
+    pub psi_rad: f64,
+    /// Its velocity over ground then, north, m/s.
+    pub vx_mps: f64,
+    /// Its velocity over ground then, east, m/s.
+    pub vy_mps: f64,
+}
+
+/// What a modem did in one step (for the statistics).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ModemTally {
+    /// Bytes it sent.
+    pub bytes_sent: u64,
+    /// Packets of other vehicles on the channel.
+    pub packets_heard: u64,
+    /// Of them, packets lost (a frame not decoded).
+    pub packets_lost: u64,
+    /// Bytes of the packets decoded.
+    pub bytes_received: u64,
+}
+
 /// What made a detection (ground truth, not for an estimator).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Origin {
@@ -89,6 +122,10 @@ pub struct Measurements {
     /// One standard deviation of a detection's range (m) and bearing (rad)
     /// about the truth.
     pub detection_sigmas: (f64, f64),
+    /// Position reports that arrived over a modem, oldest first.
+    pub reports: Vec<Report>,
+    /// What the modem sent and heard in the step.
+    pub modem: ModemTally,
 }
 
 impl Measurements {
@@ -99,6 +136,8 @@ impl Measurements {
         self.fixes.clear();
         self.detections.clear();
         self.origins.clear();
+        self.reports.clear();
+        self.modem = ModemTally::default();
     }
 }
 
@@ -159,6 +198,8 @@ pub enum Sensors {
     Gate(crate::sonar::Gate),
     /// A forward-looking sonar ([`crate::sonar::Fls`]).
     Fls(Box<crate::sonar::Fls>),
+    /// An acoustic modem hearing position reports ([`crate::modem::Modem`]).
+    Modem(Box<crate::modem::Modem>),
     /// Any other sensor.
     Custom(Box<dyn Sensor>),
 }
@@ -170,6 +211,7 @@ impl Sensors {
         match self {
             Sensors::Gate(s) => s,
             Sensors::Fls(s) => s.as_ref(),
+            Sensors::Modem(s) => s.as_ref(),
             Sensors::Custom(s) => s.as_ref(),
         }
     }
@@ -182,6 +224,7 @@ impl Sensor for Sensors {
         match self {
             Sensors::Gate(s) => s.sense(look, out),
             Sensors::Fls(s) => s.sense(look, out),
+            Sensors::Modem(s) => s.sense(look, out),
             Sensors::Custom(s) => s.sense(look, out),
         }
     }
@@ -195,6 +238,7 @@ impl Sensor for Sensors {
         match self {
             Sensors::Gate(s) => s.in_view(truth, own),
             Sensors::Fls(s) => s.in_view(truth, own),
+            Sensors::Modem(s) => s.in_view(truth, own),
             Sensors::Custom(s) => s.in_view(truth, own),
         }
     }
@@ -203,6 +247,7 @@ impl Sensor for Sensors {
         match self {
             Sensors::Gate(s) => s.prepare(others, out),
             Sensors::Fls(s) => s.prepare(others, out),
+            Sensors::Modem(s) => s.prepare(others, out),
             Sensors::Custom(s) => s.prepare(others, out),
         }
     }

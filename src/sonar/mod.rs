@@ -147,6 +147,9 @@ pub enum SonarKind {
     /// A forward-looking sonar: pings, beams, noise, detection probability,
     /// clutter, occlusion ([`Fls`]); the follower tracks its target.
     Fls,
+    /// Not a sonar: position reports over the scenario's acoustic modem
+    /// channel (`[modem]`, [`crate::modem`]), dead-reckoned.
+    Modem,
 }
 
 #[cfg(test)]

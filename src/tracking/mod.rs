@@ -7,16 +7,20 @@
 //!   exact fixes (for the target-frame slot law);
 //! - [`Tracker`]: a constant-velocity Kalman track ([`kalman`]) on every
 //!   contact near the target of an FLS, one named the target, with gating,
-//!   global nearest-neighbour association, M-of-N confirmation, coasting and loss.
+//!   global nearest-neighbour association, M-of-N confirmation, coasting and loss;
+//! - [`DeadReckoning`]: the newest modem report of the target, propagated to
+//!   the present with its velocity.
 //!
 //! [`ContactState`] is the vocabulary of the trace's `contact` column.
 
 mod alpha_beta;
+mod dead_reckoning;
 pub mod kalman;
 mod pass_through;
 pub mod tracker;
 
 pub use alpha_beta::AlphaBeta;
+pub use dead_reckoning::DeadReckoning;
 pub use pass_through::PassThrough;
 pub use tracker::{Estimate, Tracker, TrackerParams};
 
@@ -48,6 +52,10 @@ pub enum ContactState {
     Searching,
     /// FLS: no track, and the vehicle is not searching (it is flown from outside).
     NoTrack,
+    /// Modem: a report of the target arrived this step.
+    Reported,
+    /// Modem: flown on the last report, dead-reckoned.
+    Reckoned,
 }
 
 impl ContactState {
@@ -63,6 +71,8 @@ impl ContactState {
             ContactState::Lost => "lost",
             ContactState::Searching => "searching",
             ContactState::NoTrack => "no-track",
+            ContactState::Reported => "reported",
+            ContactState::Reckoned => "reckoned",
         }
     }
 
@@ -70,7 +80,11 @@ impl ContactState {
     pub fn has_target(self) -> bool {
         matches!(
             self,
-            ContactState::Direct | ContactState::Tracking | ContactState::Coasting
+            ContactState::Direct
+                | ContactState::Tracking
+                | ContactState::Coasting
+                | ContactState::Reported
+                | ContactState::Reckoned
         )
     }
 }
@@ -141,6 +155,8 @@ pub enum Estimators {
     AlphaBeta(AlphaBeta),
     /// See [`Tracker`].
     Tracker(Box<Tracker>),
+    /// See [`DeadReckoning`].
+    DeadReckoning(DeadReckoning),
     /// Any other estimator.
     Custom(Box<dyn Estimator>),
 }
@@ -152,6 +168,7 @@ impl Estimator for Estimators {
             Estimators::PassThrough(e) => e.update(t_s, dt_s, own, m),
             Estimators::AlphaBeta(e) => e.update(t_s, dt_s, own, m),
             Estimators::Tracker(e) => e.update(t_s, dt_s, own, m),
+            Estimators::DeadReckoning(e) => e.update(t_s, dt_s, own, m),
             Estimators::Custom(e) => e.update(t_s, dt_s, own, m),
         }
     }
@@ -162,6 +179,7 @@ impl Estimator for Estimators {
             Estimators::PassThrough(e) => e.estimate(),
             Estimators::AlphaBeta(e) => e.estimate(),
             Estimators::Tracker(e) => e.estimate(),
+            Estimators::DeadReckoning(e) => e.estimate(),
             Estimators::Custom(e) => e.estimate(),
         }
     }
