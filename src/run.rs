@@ -165,11 +165,73 @@ pub struct Summary {
     /// Separation safety over the whole fleet (absent with one vehicle).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separation: Option<SeparationSummary>,
+    /// The modem channel: its use and each broadcaster's traffic (absent
+    /// without a `[modem]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modem: Option<ChannelSummary>,
     /// Final states.
     pub final_states: Vec<FinalState>,
     /// Wall-clock figures (absent when the caller had no clock).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub timing: Option<Timing>,
+}
+
+/// The modem channel over a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelSummary {
+    /// Slot length, s.
+    pub slot_s: f64,
+    /// Time between one broadcaster's slots, s.
+    pub cycle_s: f64,
+    /// A report's time on the air, s.
+    pub airtime_s: f64,
+    /// Share of the time the channel carries a packet.
+    pub utilisation: f64,
+    /// Bytes of one report.
+    pub message_bytes: u32,
+    /// What each broadcaster sent, in slot order.
+    pub broadcasters: Vec<Broadcast>,
+}
+
+/// One broadcaster's traffic.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Broadcast {
+    /// The vehicle.
+    pub name: String,
+    /// Packets sent.
+    pub packets_sent: u64,
+    /// Bytes sent.
+    pub bytes_sent: u64,
+}
+
+/// The channel's figures over `steps` steps of `dt_s`.
+fn channel_summary(
+    sc: &Scenario,
+    names: &[String],
+    steps: u64,
+    dt_s: f64,
+) -> Option<ChannelSummary> {
+    let c = scenario::modem_channel(sc)?;
+    Some(ChannelSummary {
+        slot_s: c.slot_s,
+        cycle_s: c.slot_s * c.broadcasters.len() as f64,
+        airtime_s: c.airtime_s,
+        utilisation: c.utilisation(),
+        message_bytes: c.message_bytes,
+        broadcasters: c
+            .broadcasters
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                let packets = c.packets_sent(i, steps, dt_s);
+                Broadcast {
+                    name: names[v].clone(),
+                    packets_sent: packets,
+                    bytes_sent: packets * u64::from(c.message_bytes),
+                }
+            })
+            .collect(),
+    })
 }
 
 /// A finished run.
@@ -242,6 +304,7 @@ fn summarize(sc: &Scenario, world: &World, stop: StopReason, metrics: &Metrics) 
         waypoints: metrics.waypoints().to_vec(),
         followers: metrics.followers(),
         separation: metrics.separation().map(|s| s.summary(&names)),
+        modem: channel_summary(sc, &names, steps, world.dt_s()),
         final_states: world
             .vehicles()
             .iter()

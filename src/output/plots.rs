@@ -2267,6 +2267,7 @@ mod tests {
             after_convergence: None,
             contact_fraction: 1.0,
             sonar: None,
+            modem: None,
         }
     }
 
@@ -2285,6 +2286,7 @@ mod tests {
             }],
             followers,
             separation: None,
+            modem: None,
             final_states: Vec::new(),
             timing: None,
         }

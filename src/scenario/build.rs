@@ -31,10 +31,7 @@ pub struct Built {
 /// The scenario must have passed [`Scenario::validate`]; what can still fail here
 /// is the control design (an uncontrollable model, no zero pole).
 pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
-    let channel = sc
-        .modem
-        .as_ref()
-        .map(|m| Arc::new(Channel::new(m, super::modem::broadcasters(m, sc))));
+    let channel = super::modem::channel(sc).map(Arc::new);
     let mut vehicles = Vec::with_capacity(sc.vehicles.len());
     let mut followers = Vec::new();
     let mut missions = Vec::new();

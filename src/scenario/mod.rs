@@ -44,6 +44,7 @@ pub use error::{
     ScenarioError,
 };
 pub use load::{Loaded, from_table, load, locate};
+pub use modem::channel as modem_channel;
 pub use names::{
     MAX_NAME_LEN, MAX_VEHICLES, check_scenario_name, check_vehicle_name, scenario_name_from,
 };

@@ -1,7 +1,7 @@
 //! Validation of the modem channel (`[modem]`) and of the followers that use it.
 
 use crate::formation::FollowParams;
-use crate::modem::{ModemParams, Rate, rates::RATES};
+use crate::modem::{Channel, ModemParams, Rate, rates::RATES};
 use crate::spatial::VehicleId;
 
 use super::Scenario;
@@ -102,6 +102,13 @@ pub(super) fn check_channel(m: &ModemParams, sc: &Scenario) -> Result<(), Invali
         }
     }
     Ok(())
+}
+
+/// The channel of a validated scenario's `[modem]` table, if it has one.
+pub fn channel(sc: &Scenario) -> Option<Channel> {
+    sc.modem
+        .as_ref()
+        .map(|m| Channel::new(m, broadcasters(m, sc)))
 }
 
 /// The broadcasters' arena indices in slot order (every vehicle when none
