@@ -299,7 +299,7 @@ fn seed_warning(sw: &Sweep, name: &str) -> Option<String> {
         return None;
     }
     let why = format!(
-        "nothing in {name} draws from simulation.seed (no vehicle has an fls sonar, the only random part of a run)"
+        "nothing in {name} draws from simulation.seed (no vehicle has an fls sonar or a modem, the only random parts of a run)"
     );
     if sw.record.seeds > 1 {
         Some(format!(

@@ -44,6 +44,16 @@ pub const PRESETS: &[Preset] = &[
         toml: include_str!("../../scenarios/wedge-5.toml"),
     },
     Preset {
+        name: "thesis-modem",
+        summary: "the thesis mission, the follower on the leader's position reports over an acoustic modem",
+        toml: include_str!("../../scenarios/thesis-modem.toml"),
+    },
+    Preset {
+        name: "wedge-5-modem",
+        summary: "wedge-5 with every follower on the leader's reports over one shared acoustic modem channel",
+        toml: include_str!("../../scenarios/wedge-5-modem.toml"),
+    },
+    Preset {
         name: "chain-10",
         summary: "ten vehicles in a column, each following the one ahead, on the thesis mission",
         toml: include_str!("../../scenarios/chain-10.toml"),

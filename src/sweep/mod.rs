@@ -104,8 +104,8 @@ pub struct Sweep {
     /// Tables left out of some runs because a varied value made a follower's
     /// sensor another kind than the one they apply to.
     pub dropped: Vec<Dropped>,
-    /// Whether any run draws from its seed: some vehicle has an fls sonar
-    /// (sensor noise and clutter; nothing else in a run is random). When none
+    /// Whether any run draws from its seed: some vehicle has an fls sonar or a
+    /// modem (sensor noise, clutter, packet losses; nothing else in a run is random). When none
     /// does, several seeds of a point give identical runs.
     pub draws_from_seed: bool,
 }
@@ -313,11 +313,13 @@ impl Sweep {
     }
 }
 
-/// True when the scenario draws from its seed: some vehicle has an fls sonar.
+/// True when the scenario draws from its seed: some vehicle has an fls sonar
+/// or a modem (its packet losses).
 fn draws_from_seed(sc: &Scenario) -> bool {
-    sc.vehicles
-        .values()
-        .any(|v| v.sonar.is_some_and(|s| s.kind == SonarKind::Fls))
+    sc.vehicles.values().any(|v| {
+        v.sonar
+            .is_some_and(|s| matches!(s.kind, SonarKind::Fls | SonarKind::Modem))
+    })
 }
 
 /// A run's summary as the table's columns: every field flattened, and per
@@ -644,6 +646,8 @@ mod tests {
         };
         assert!(kind("gate,fls").draws_from_seed, "some runs have an fls");
         assert!(!kind("gate").draws_from_seed, "every run has the gate");
+        let modem = sweep_of("thesis-modem", &[], 2).unwrap();
+        assert!(modem.draws_from_seed, "a modem loses packets at random");
     }
 
     /// The columns a run can have are known before running, for checking
