@@ -11,6 +11,8 @@ use super::error::{Bounds, ErrorKind, Invalid};
 use super::names::{MAX_VEHICLES, check_scenario_name, check_vehicle_name};
 use super::{Scenario, VehicleSpec};
 
+mod modem;
+
 type Check = Result<(), ErrorKind>;
 
 pub(super) fn finite(value: f64) -> Check {
@@ -109,7 +111,7 @@ impl Scenario {
         }
         self.check_follow_graph()?;
         if let Some(m) = &self.modem {
-            super::modem::check_channel(m, self)?;
+            modem::check_channel(m, self)?;
         }
         Ok(())
     }
@@ -232,7 +234,7 @@ impl VehicleSpec {
                     self.check_tracker(t)?;
                     self.check_search(t)
                 } else if s.kind == SonarKind::Modem {
-                    super::modem::check_follower(t, f, sc)?;
+                    modem::check_follower(t, f, sc)?;
                     match self.tracking_key() {
                         Some(k) => Err(t.at(k)(ErrorKind::TrackerWithoutFls)),
                         None => Ok(()),
