@@ -67,6 +67,7 @@ pub mod guidance;
 pub mod metrics;
 pub mod model;
 pub mod modem;
+pub mod navigation;
 pub mod ocean;
 pub mod output;
 pub mod run;

@@ -80,6 +80,10 @@ impl<S> TraceRecorder<S> {
                 Some(Sensors::Fls(f)) => {
                     Some((t * f.rate_hz() + 1.0) * (f.clutter_per_ping() + n.min(16) as f64 + 4.0))
                 }
+                Some(Sensors::Fused(f)) => Some(
+                    (t * f.fls.rate_hz() + 1.0)
+                        * (f.fls.clutter_per_ping() + n.min(16) as f64 + 4.0),
+                ),
                 _ => None,
             })
             .sum();

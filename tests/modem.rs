@@ -127,19 +127,26 @@ fn the_summary_counts_each_broadcasters_bytes_and_the_channels_use() {
     // 32-byte reports at rate 1: one 64-byte frame, 512 bits at 250 bit/s.
     assert_eq!((c.airtime_s, c.slot_s, c.cycle_s), (2.048, 4.0, 8.0));
     assert_eq!(c.utilisation, 2.048 / 4.0);
-    // 8690 steps of 1/16 s: slots at 0, 4, .. 540 s (136); leader 68, follower 68.
+    // Slots every 64 steps of 1/16 s, from step 0: in a run of `steps`
+    // steps, ceil(steps / 64) slots, the leader's the even ones.
+    let slots = s.steps.div_ceil(64);
+    let (lead, foll) = (slots.div_ceil(2), slots / 2);
+    assert!(slots > 100, "{slots}");
     let sent: Vec<(&str, u64, u64)> = c
         .broadcasters
         .iter()
         .map(|b| (b.name.as_str(), b.packets_sent, b.bytes_sent))
         .collect();
-    assert_eq!(sent, [("leader", 68, 2176), ("follower", 68, 2176)]);
+    assert_eq!(
+        sent,
+        [("leader", lead, 32 * lead), ("follower", foll, 32 * foll)]
+    );
     // The follower's own tally agrees, and it heard every leader packet.
     let m = s.followers[0].modem.as_ref().unwrap();
-    assert_eq!(m.bytes_sent, 2176);
-    assert_eq!(m.packets_heard, 68);
-    let lost = (m.packet_loss_fraction * 68.0).round() as u64;
-    assert_eq!(m.bytes_received, (68 - lost) * 32);
+    assert_eq!(m.bytes_sent, 32 * foll);
+    assert_eq!(m.packets_heard, lead);
+    let lost = (m.packet_loss_fraction * lead as f64).round() as u64;
+    assert_eq!(m.bytes_received, (lead - lost) * 32);
     // Reports arrive 2.048 s plus 10-35 m of travel (7-24 ms) late, rounded
     // up to the step.
     let age = m.report_age_mean_s.unwrap();
@@ -211,4 +218,188 @@ fn modem_keys_are_checked_with_their_key_and_line() {
         e.to_string()
             .starts_with(&format!("m.toml:{line}: key 'modem.slot_s'"))
     );
+}
+
+/// Vehicle 1 listening to vehicle 0, `range_m` north of it, for `steps`
+/// steps: (packets heard, packets lost).
+fn listen_at(channel: &Arc<Channel>, range_m: f64, steps: u64, seed: u64) -> (u64, u64) {
+    use shoal::model::{State, VehicleState};
+    use shoal::sensor::{Contact, Look, Measurements, Sensor, TargetTruth};
+    use shoal::spatial::Scene;
+    let poses = [
+        VehicleState {
+            x_m: range_m,
+            ..Default::default()
+        }
+        .pose(),
+        VehicleState::default().pose(),
+    ];
+    let mut modem = Modem::new(Arc::clone(channel), seed, 1);
+    let mut m = Measurements::default();
+    modem.prepare(1, &mut m);
+    let (mut heard, mut lost) = (0, 0);
+    for s in 0..steps {
+        let scene = Scene::scanned(&poses, s as f64 * 0.0625, 0.0625);
+        let target = Some(TargetTruth {
+            id: 0,
+            contact: Contact::between(&poses[1], &poses[0]),
+            in_view: true,
+        });
+        m.clear();
+        modem.sense(
+            &Look {
+                me: 1,
+                scene: &scene,
+                target,
+            },
+            &mut m,
+        );
+        heard += m.modem.packets_heard;
+        lost += m.modem.packets_lost;
+    }
+    (heard, lost)
+}
+
+/// The loss rate over 20 000 packets at each of six ranges against the
+/// configured curve, by hand: a 257-byte report at rate 5 fills two frames,
+/// so P(lost) = 1 - (1 - FER)^2 with FER interpolated in the default table
+/// (0.05 at 0 m, 0.1 at 1 km, 0.5 at 2 km, 1 at 3 km): 0.0975, 0.144375,
+/// 0.19, 0.51, 0.75, 0.9375; each within four binomial standard deviations.
+#[test]
+fn the_loss_rate_over_many_packets_follows_the_configured_curve() {
+    let p = shoal::modem::ModemParams {
+        rate: 5,
+        message_bytes: 257,
+        slot_s: 0.0625,
+        ..Default::default()
+    };
+    let c = Arc::new(Channel::new(&p, vec![0]));
+    assert_eq!(c.frames, 2);
+    let n = 20_000;
+    let by_hand = [
+        (0.0, 0.0975),
+        (500.0, 0.144375),
+        (1000.0, 0.19),
+        (1500.0, 0.51),
+        (2000.0, 0.75),
+        (2500.0, 0.9375),
+    ];
+    for (i, &(range_m, want)) in by_hand.iter().enumerate() {
+        assert!((c.loss_probability(range_m) - want).abs() < 1e-12);
+        let (heard, lost) = listen_at(&c, range_m, n, 40 + i as u64);
+        assert_eq!(heard, n);
+        let frac = lost as f64 / n as f64;
+        let sigma = (want * (1.0 - want) / n as f64).sqrt();
+        assert!(
+            (frac - want).abs() < 4.0 * sigma,
+            "{range_m} m: {frac} vs {want}"
+        );
+    }
+    // Past the table's end no packet survives.
+    assert_eq!(listen_at(&c, 3500.0, 500, 9), (500, 500));
+}
+
+/// A report is sent in whole frames: at rate 1 (64-byte frames, 3 to a
+/// packet) 150 bytes take 3 frames, 8 x 192 / 250 = 6.144 s on the air, and
+/// a packet is lost unless all three frames survive; 193 bytes (more than a
+/// packet) are refused with the key and the reason, as at every rate.
+#[test]
+fn a_report_is_split_into_whole_frames_or_refused_past_a_packet() {
+    let sc = common::preset(
+        "thesis-modem",
+        &["modem.message_bytes=150", "modem.slot_s=7"],
+    );
+    let out = common::run(&sc);
+    let c = out.summary.modem.as_ref().unwrap();
+    assert_eq!((c.airtime_s, c.message_bytes), (6.144, 150));
+    assert!((c.utilisation - 6.144 / 7.0).abs() < 1e-15);
+    let b = &c.broadcasters[0];
+    assert_eq!(b.bytes_sent, 150 * b.packets_sent);
+    let ch = shoal::scenario::modem_channel(&sc).unwrap();
+    assert_eq!(ch.frames, 3);
+    assert!((ch.loss_probability(0.0) - (1.0 - 0.95f64.powi(3))).abs() < 1e-15);
+    // Past a packet, at every rate.
+    for (rate, capacity) in [(0, 32), (1, 192), (2, 192), (3, 512), (4, 512), (5, 2048)] {
+        let ok = load(
+            "thesis-modem",
+            &[
+                &format!("modem.rate={rate}"),
+                &format!("modem.message_bytes={capacity}"),
+                "modem.slot_s=30",
+            ],
+        );
+        assert!(ok.is_ok(), "rate {rate}: {capacity} bytes fit");
+        let e = load(
+            "thesis-modem",
+            &[
+                &format!("modem.rate={rate}"),
+                &format!("modem.message_bytes={}", capacity + 1),
+                "modem.slot_s=30",
+            ],
+        )
+        .unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("modem.message_bytes"));
+        assert!(e.to_string().contains("not split over packets"), "{e}");
+    }
+}
+
+/// A fused follower flies on its sonar's track near and its modem's reports
+/// otherwise: on wedge-5 it tracks with the sonar most of the time, hears its
+/// target's reports, and keeps its slot about as well as the sonar alone.
+#[test]
+fn a_fused_follower_uses_its_sonar_near_and_its_modem_otherwise() {
+    let sets = ["simulation.duration_s=300", "modem.slot_s=3"];
+    let fused = common::run(&common::preset(
+        "wedge-5",
+        &[sets[0], sets[1], "formation.sonar.kind=fused"],
+    ));
+    let fls = common::run(&common::preset("wedge-5", &[sets[0]]));
+    for f in &fused.summary.followers {
+        let m = f
+            .modem
+            .as_ref()
+            .expect("a fused follower's channel statistics");
+        assert!(m.target_reports > 10, "{}", f.name);
+        assert!(f.sonar.is_some());
+    }
+    let contacts = |o: &shoal::run::RunOutput| {
+        let mut by = std::collections::BTreeMap::<&str, usize>::new();
+        for r in o.trace.rows.iter().filter(|r| r.vehicle > 0) {
+            *by.entry(r.telemetry.contact.as_str()).or_default() += 1;
+        }
+        by
+    };
+    let c = contacts(&fused);
+    let all: usize = c.values().sum();
+    let sonar = c.get("tracking").copied().unwrap_or(0) + c.get("coasting").copied().unwrap_or(0);
+    assert!(sonar as f64 > 0.5 * all as f64, "{c:?}");
+    // With the leader behind it, out of its fan (lost-contact), the fused
+    // follower flies on the reports until its sonar has a track.
+    let behind = common::run(&common::preset(
+        "lost-contact",
+        &[
+            "simulation.duration_s=300",
+            "vehicles.follower.sonar.kind=fused",
+            "modem.slot_s=3",
+        ],
+    ));
+    let c = contacts(&behind);
+    let modem = c.get("reported").copied().unwrap_or(0) + c.get("reckoned").copied().unwrap_or(0);
+    assert!(
+        modem > 0 && c.get("tracking").copied().unwrap_or(0) > 0,
+        "{c:?}"
+    );
+    let rms = |o: &shoal::run::RunOutput| {
+        let e: Vec<f64> = o
+            .trace
+            .rows
+            .iter()
+            .filter(|r| r.vehicle > 0 && r.t_s > 60.0)
+            .map(|r| r.telemetry.slot_error_m(r.state.x_m, r.state.y_m))
+            .collect();
+        (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
+    };
+    let (a, b) = (rms(&fused), rms(&fls));
+    assert!(a < 2.0 * b + 0.5, "fused {a} m against fls {b} m");
+    let _ = contacts(&fls);
 }

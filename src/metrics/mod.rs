@@ -404,7 +404,9 @@ impl<S: Sync> Observer<S> for Metrics {
     fn on_measurement(&mut self, m: &MeasurementView<'_>) {
         if let Some(k) = self.follower_slot.get(m.vehicle).copied().flatten() {
             let f = &mut self.followers[k as usize];
-            if let Some(a) = &mut f.sonar {
+            if let Some(a) = &mut f.sonar
+                && m.measurements.pinged
+            {
                 a.on_ping(m);
             }
             if let Some(a) = &mut f.modem {

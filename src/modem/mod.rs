@@ -12,10 +12,12 @@
 //! latest one to the present.
 
 pub mod channel;
+mod fused;
 pub mod rates;
 mod receiver;
 
 pub use channel::{Channel, FrameErrorCurve};
+pub use fused::FusedSensor;
 pub use rates::Rate;
 pub use receiver::Modem;
 

@@ -24,16 +24,18 @@ const IN_FLIGHT: usize = 64;
 /// each of its frames survives a draw against the frame error at the range
 /// when it was sent; its target's decoded reports wait until their arrival
 /// time ([`Channel::arrival_s`]) and are delivered at the first step that
-/// starts at or after it. A report gives the sender's pose at the step it
-/// was sent and its velocity over ground over the step before (the
-/// difference of its positions over `dt`; zero at the first step).
+/// starts at or after it. A report gives the pose the sender believes it is
+/// at when it sends ([`Scene::believed`](crate::spatial::Scene), its own
+/// navigation's estimate) and its believed velocity over ground over the
+/// step before (the difference of its believed positions over `dt`; zero at
+/// the first step). Range, travel time and loss are the true geometry's.
 #[derive(Debug, Clone)]
 pub struct Modem {
     channel: Arc<Channel>,
     rng: ChaCha8Rng,
     next_slot: u64,
     next_step: u64,
-    /// The target's position at the last step, for its velocity.
+    /// The target's believed position at the last step, for its velocity.
     last_target: Option<(VehicleId, f64, f64)>,
     in_flight: VecDeque<(f64, Report)>,
 }
@@ -66,8 +68,8 @@ impl Modem {
             return;
         }
         let own = look.own();
-        let p = &look.scene.poses[from];
-        let range_m = (p.x_m - own.x_m).hypot(p.y_m - own.y_m);
+        let truth = &look.scene.poses[from];
+        let range_m = (truth.x_m - own.x_m).hypot(truth.y_m - own.y_m);
         let fer = c.frame_error.at(range_m);
         // One draw per frame, all drawn, so the stream does not depend on
         // which frame failed.
@@ -86,6 +88,7 @@ impl Modem {
                 self.in_flight.pop_front();
             }
             let t_s = look.scene.t_s;
+            let p = &look.scene.believed[from];
             let report = Report {
                 from,
                 t_s,
@@ -101,14 +104,16 @@ impl Modem {
     }
 }
 
-impl Sensor for Modem {
-    /// Listens every step (delivered, with the step's reports, possibly none).
-    fn sense(&mut self, look: &Look<'_>, out: &mut Measurements) {
+impl Modem {
+    /// The step's slots and the reports that arrive in it, into `out`'s
+    /// reports and tally (not its delivery flag: a fused follower's sonar
+    /// owns that).
+    pub fn hear(&mut self, look: &Look<'_>, out: &mut Measurements) {
         let scene = look.scene;
         let (t_s, dt_s) = (scene.t_s, scene.dt_s);
         let step = (t_s / dt_s).round() as u64;
         let target = look.target.map(|t| {
-            let p = &scene.poses[t.id];
+            let p = &scene.believed[t.id];
             (t.id, p.x_m, p.y_m)
         });
         let velocity = match (self.last_target, target) {
@@ -130,8 +135,15 @@ impl Sensor for Modem {
             out.reports.push(report);
             self.in_flight.pop_front();
         }
+    }
+}
+
+impl Sensor for Modem {
+    /// Listens every step (delivered, with the step's reports, possibly none).
+    fn sense(&mut self, look: &Look<'_>, out: &mut Measurements) {
+        self.hear(look, out);
         out.delivered = true;
-        out.t_s = t_s;
+        out.t_s = look.scene.t_s;
     }
 
     /// It hears the whole fleet through the scene's poses, no neighbour queries.

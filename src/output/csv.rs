@@ -9,6 +9,11 @@ use crate::run::{DetectionRow, TraceRow};
 /// Columns of `trace.csv`, in order. Units are in the names; angles in radians.
 pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudder_rad,speed_mps,waypoint,range_m,bearing_rad,contact,step,range_meas_m,bearing_meas_rad,range_est_m,bearing_est_rad,slot_x_m,slot_y_m";
 
+/// Columns after [`TRACE_COLUMNS`] in a run that keeps beliefs (some vehicle
+/// navigates by dead reckoning or has a modem): where each vehicle believes
+/// it is, and the position reports of its target that reached it in the step.
+pub const BELIEF_COLUMNS: &str = "x_est_m,y_est_m,reports";
+
 /// Columns of `detections.csv`.
 pub const DETECTION_COLUMNS: &str = "t_s,vehicle,range_m,bearing_rad,intensity_db,associated";
 
@@ -24,15 +29,27 @@ fn cell(out: &mut String, v: f64) {
 /// (`waypoint` for followers; `range_m`, `bearing_rad`, `slot_x_m`, `slot_y_m`
 /// for vehicles with no target; the measured and estimated range and bearing
 /// when there is none). `contact` is a
-/// [`ContactState`](crate::tracking::ContactState) word.
+/// [`ContactState`](crate::tracking::ContactState) word. A run that keeps
+/// beliefs has the [`BELIEF_COLUMNS`] after the others.
 pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
+    let beliefs = has_beliefs(rows);
     let mut out = String::with_capacity(rows.len() * 160 + 128);
     out.push_str(TRACE_COLUMNS);
+    if beliefs {
+        out.push(',');
+        out.push_str(BELIEF_COLUMNS);
+    }
     out.push('\n');
     in_pieces(&mut out, rows, 160, |out, rows| {
-        trace_rows(out, rows, names)
+        trace_rows(out, rows, names, beliefs)
     });
     out
+}
+
+/// Whether the rows come from a run that keeps beliefs (own position
+/// estimates recorded).
+pub fn has_beliefs(rows: &[TraceRow]) -> bool {
+    rows.iter().any(|r| !r.telemetry.x_est_m.is_nan())
 }
 
 /// Renders `rows` after the header in `out`: in pieces on all cores for long
@@ -61,7 +78,7 @@ fn in_pieces<R: Sync>(
     }
 }
 
-fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String]) {
+fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String], beliefs: bool) {
     for r in rows {
         let s = &r.state;
         let t = &r.telemetry;
@@ -100,6 +117,11 @@ fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String]) {
         cell(out, t.bearing_est_rad);
         cell(out, t.slot_x_m);
         cell(out, t.slot_y_m);
+        if beliefs {
+            cell(out, t.x_est_m);
+            cell(out, t.y_est_m);
+            let _ = write!(out, ",{}", t.reports);
+        }
         out.push('\n');
     }
 }

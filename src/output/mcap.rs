@@ -17,12 +17,14 @@
 //! - `/vehicles/<name>/pose`: `foxglove.PoseInFrame` in `map`;
 //! - `/vehicles/<name>/state`: `shoal.VehicleState` (position, heading, speed, rudder);
 //! - `/followers/<name>/sonar`: `shoal.FollowerSonar` (range, bearing, contact
-//!   state, slot error, commands);
+//!   state, slot error, commands, modem reports received);
 //! - `/scene/static` (once, at the start): waypoints, mission tracks and every
 //!   vehicle's recorded track as lines;
 //! - `/scene/vehicles` (once): hulls, names and sonar fans, locked to the vehicles' frames;
 //! - `/scene/sonar`: each follower's contact (or the detections of
-//!   `detections.csv` within the last recording interval) and its slot.
+//!   `detections.csv` within the last recording interval), its slot, and a
+//!   pulse (a yellow sphere around it) in a step where a modem report of its
+//!   target arrived (the trace's `reports` column).
 //!
 //! The file also carries the run's `scenario.toml` and `summary.json` as
 //! attachments, and a `shoal` metadata record (scenario name, frames kept,
@@ -200,9 +202,10 @@ fn schemas() -> Vec<(&'static str, Value)> {
             obj(json!({
                 "t_s": num, "range_m": num, "bearing_deg": num, "range_cmd_m": num, "bearing_cmd_deg": num,
                 "slot_error_m": num,
-                "contact": {"type": "integer", "description": "0 none, 1 direct, 2 unseen, 3 tentative, 4 tracking, 5 coasting, 6 lost, 7 searching"},
+                "contact": {"type": "integer", "description": "0 none, 1 direct, 2 unseen, 3 tentative, 4 tracking, 5 coasting, 6 lost, 7 searching, 8 reported, 9 reckoned"},
                 "contact_state": {"type": "string"},
                 "range_meas_m": num, "bearing_meas_deg": num,
+                "reports": {"type": "number", "description": "modem reports of the target received in the step (runs with a modem)"},
             })),
         ),
     ]
@@ -405,6 +408,7 @@ fn follower_sonar(run: &RunDir, v: usize, f: usize) -> m::FollowerSonar<'static>
         contact_state: c.as_str(),
         range_meas_m: m::finite(meas(&tr.range_meas_m)),
         bearing_meas_deg: m::finite(rad_to_deg(meas(&tr.bearing_meas_rad))),
+        reports: tr.reports.as_ref().map(|r| r[f]),
     }
 }
 
@@ -608,6 +612,15 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
         }
         if let Some(s) = run.slot(v, f) {
             spheres.push(m::Sphere::at(s[0], s[1], 0.9, m::Color::rgb(rgb, 0.9)));
+        }
+        // A modem report of the target arrived: a pulse around the follower.
+        if tr.reports.as_ref().is_some_and(|r| r[f] > 0.0) {
+            spheres.push(m::Sphere::at(
+                x,
+                y,
+                4.0,
+                m::Color::rgb([1.0, 0.85, 0.2], 0.45),
+            ));
         }
         entities.push(m::SceneEntity {
             timestamp: m::Time::of(t),

@@ -19,4 +19,7 @@ pub mod sweep_plots;
 pub mod viewers;
 
 pub use atomic::{OutputDir, write_atomic};
-pub use csv::{DETECTION_COLUMNS, TRACE_COLUMNS, write_detections_csv, write_trace_csv};
+pub use csv::{
+    BELIEF_COLUMNS, DETECTION_COLUMNS, TRACE_COLUMNS, has_beliefs, write_detections_csv,
+    write_trace_csv,
+};

@@ -38,11 +38,15 @@ pub enum Contact {
     Lost = 6,
     /// The follower is searching for the target.
     Searching = 7,
+    /// A modem report of the target arrived this step.
+    Reported = 8,
+    /// The follower flies on its last report, dead-reckoned.
+    Reckoned = 9,
 }
 
 impl Contact {
     /// Every state, in code order.
-    pub const ALL: [Contact; 8] = [
+    pub const ALL: [Contact; 10] = [
         Contact::None,
         Contact::Direct,
         Contact::Unseen,
@@ -51,6 +55,8 @@ impl Contact {
         Contact::Coasting,
         Contact::Lost,
         Contact::Searching,
+        Contact::Reported,
+        Contact::Reckoned,
     ];
 
     /// Parses a `contact` cell.
@@ -64,6 +70,8 @@ impl Contact {
             "coasting" => Contact::Coasting,
             "lost" => Contact::Lost,
             "searching" => Contact::Searching,
+            "reported" => Contact::Reported,
+            "reckoned" => Contact::Reckoned,
             _ => return None,
         })
     }
@@ -79,6 +87,8 @@ impl Contact {
             Contact::Coasting => "coasting",
             Contact::Lost => "lost",
             Contact::Searching => "searching",
+            Contact::Reported => "reported",
+            Contact::Reckoned => "reckoned",
         }
     }
 
@@ -86,7 +96,12 @@ impl Contact {
     pub fn held(self) -> bool {
         matches!(
             self,
-            Contact::Direct | Contact::Tentative | Contact::Tracking | Contact::Coasting
+            Contact::Direct
+                | Contact::Tentative
+                | Contact::Tracking
+                | Contact::Coasting
+                | Contact::Reported
+                | Contact::Reckoned
         )
     }
 }
@@ -136,6 +151,9 @@ pub struct Track {
     pub bearing_meas_rad: Option<Vec<f64>>,
     /// Slot `[x_m, y_m]` (columns `slot_x_m`, `slot_y_m`).
     pub slot_m: Option<Vec<[f64; 2]>>,
+    /// Modem reports of its target received in the step (column `reports`,
+    /// when the trace has it).
+    pub reports: Option<Vec<f64>>,
 }
 
 /// One sonar detection from `detections.csv`.
@@ -349,7 +367,7 @@ type Trace = (Vec<u64>, Vec<f64>, Vec<Track>, Vec<String>);
 
 /// The optional numeric columns of `trace.csv`, in the order of a row's
 /// values after `x_m, y_m, psi_rad`.
-const OPTIONAL: [&str; 9] = [
+const OPTIONAL: [&str; 10] = [
     "r_radps",
     "rudder_rad",
     "speed_mps",
@@ -359,6 +377,7 @@ const OPTIONAL: [&str; 9] = [
     "bearing_meas_rad",
     "slot_x_m",
     "slot_y_m",
+    "reports",
 ];
 
 /// Where `trace.csv`'s columns are.
@@ -368,7 +387,7 @@ struct TraceColumns {
     x: usize,
     y: usize,
     psi: usize,
-    optional: [Option<usize>; 9],
+    optional: [Option<usize>; 10],
     contact: Option<usize>,
     step: Option<usize>,
 }
@@ -404,7 +423,7 @@ impl TraceColumns {
 }
 
 /// One parsed row: its frame, vehicle, values and contact.
-type ParsedRow = (usize, usize, [f64; 12], Contact);
+type ParsedRow = (usize, usize, [f64; 13], Contact);
 
 /// The frames seen so far: step numbers and times, by step (or time).
 #[derive(Default)]
@@ -488,7 +507,7 @@ fn parse_row(
             names.len() - 1
         }
     };
-    let mut vals = [f64::NAN; 12];
+    let mut vals = [f64::NAN; 13];
     vals[0] = number(path, line, "x_m", cell(cols.x))?;
     vals[1] = number(path, line, "y_m", cell(cols.y))?;
     vals[2] = number(path, line, "psi_rad", cell(cols.psi))?;
@@ -515,6 +534,7 @@ fn parse_row(
 fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRow>) -> Vec<Track> {
     let nan = || vec![f64::NAN; n];
     let (has_meas, has_slot) = (cols.has_meas(), cols.has_slot());
+    let has_reports = cols.optional[9].is_some();
     let mut tracks: Vec<Track> = (0..vehicles)
         .map(|_| Track {
             x_m: nan(),
@@ -529,6 +549,7 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
             range_meas_m: has_meas.then(nan),
             bearing_meas_rad: has_meas.then(nan),
             slot_m: has_slot.then(|| vec![[f64::NAN; 2]; n]),
+            reports: has_reports.then(nan),
         })
         .collect();
     for (f, v, x, c) in rows {
@@ -548,6 +569,9 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
         }
         if let Some(s) = &mut tr.slot_m {
             s[f] = [x[10], x[11]];
+        }
+        if let Some(r) = &mut tr.reports {
+            r[f] = x[12];
         }
     }
     tracks

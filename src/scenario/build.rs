@@ -8,12 +8,13 @@ use crate::metrics::{FollowerSpec, Metrics, Thresholds};
 use std::sync::Arc;
 
 use crate::model::{SteeringModel, VehicleState};
-use crate::modem::{Channel, Modem};
+use crate::modem::{Channel, FusedSensor, Modem};
+use crate::navigation::Navigation;
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
 use crate::sim::{Actuators, Follow, FollowLaw, Mission, Pilot, Role, Settings, Vehicle, World};
 use crate::sonar::{Fls, Gate, SonarKind};
-use crate::tracking::{AlphaBeta, DeadReckoning, Estimators, PassThrough, Tracker};
+use crate::tracking::{AlphaBeta, DeadReckoning, Estimators, Fused, PassThrough, Tracker};
 
 use super::{Invalid, Scenario, VehicleSpec};
 
@@ -56,6 +57,12 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             let (vehicle, spec) = follower(sc, channel.as_ref(), i, name, v, model, &at)?;
             followers.push(spec);
             vehicle
+        };
+        let vehicle = match sc.navigation_of(v) {
+            Some(p) if !p.is_exact() => {
+                vehicle.with_navigation(Navigation::new(&p, sc.simulation.seed, i))
+            }
+            _ => vehicle,
         };
         let start = VehicleState {
             x_m: v.start.x_m,
@@ -148,7 +155,21 @@ fn follower(
         fls: None,
         modem: None,
     };
-    let (sensor, estimator, search) = if sp.kind == SonarKind::Fls {
+    let (sensor, estimator, search) = if sp.kind == SonarKind::Fused {
+        let channel = channel.expect("validated: a fused follower has a channel");
+        let coast_s = sc.modem.as_ref().map_or(f64::INFINITY, |m| m.coast_s);
+        let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
+        spec.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
+        spec.modem = Some(Arc::clone(channel));
+        let tracker =
+            Tracker::new(&v.tracker.unwrap_or_default()).with_slot(range_cmd, bearing_cmd);
+        let modem = Modem::new(Arc::clone(channel), sc.simulation.seed, i);
+        (
+            Sensors::Fused(Box::new(FusedSensor { fls: sonar, modem })),
+            Estimators::Fused(Box::new(Fused::new(tracker, DeadReckoning::new(coast_s)))),
+            Some(Search::new(&v.search.unwrap_or_default())),
+        )
+    } else if sp.kind == SonarKind::Fls {
         let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
         spec.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
         let tracker =

@@ -59,6 +59,7 @@ impl Scenario {
                 sonar: Some(f.sonar),
                 tracker: f.tracker,
                 search: f.search,
+                navigation: None,
             };
             self.vehicles.insert(m.name, v);
         }

@@ -10,6 +10,7 @@ use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
 use crate::model::SteeringParams;
 use crate::modem::ModemParams;
+use crate::navigation::NavigationParams;
 use crate::ocean::Current;
 use crate::sim::Integrator;
 use crate::sonar::SonarParams;
@@ -49,6 +50,10 @@ pub struct Scenario {
     /// The acoustic modem channel of followers with `sonar.kind = "modem"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modem: Option<ModemParams>,
+    /// Every vehicle's navigation errors (a vehicle's own `navigation` table
+    /// replaces it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavigationParams>,
 }
 
 /// Separation safety: thresholds for the closest-approach statistics and events.
@@ -196,9 +201,17 @@ pub struct VehicleSpec {
     /// The search manoeuvre of an fls follower.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub search: Option<SearchParams>,
+    /// This vehicle's navigation errors (instead of the scenario's `[navigation]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavigationParams>,
 }
 
 impl Scenario {
+    /// The navigation errors of `v`: its own, else the scenario's.
+    pub fn navigation_of(&self, v: &VehicleSpec) -> Option<NavigationParams> {
+        v.navigation.or(self.navigation)
+    }
+
     /// The scenario's name (set by the loader when the file has none).
     pub fn name(&self) -> &str {
         self.name.as_deref().unwrap_or("scenario")

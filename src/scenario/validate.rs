@@ -12,6 +12,7 @@ use super::names::{MAX_VEHICLES, check_scenario_name, check_vehicle_name};
 use super::{Scenario, VehicleSpec};
 
 mod modem;
+mod navigation;
 
 type Check = Result<(), ErrorKind>;
 
@@ -104,10 +105,16 @@ impl Scenario {
                 },
             ));
         }
+        if let Some(n) = &self.navigation {
+            navigation::check(Table("navigation"), n)?;
+        }
         for (name, v) in &self.vehicles {
             let at = format!("vehicles.{name}");
             check_vehicle_name(name).map_err(root.at(&at))?;
             v.validate(Table(&at), name, self)?;
+            if let Some(n) = &v.navigation {
+                navigation::check(Table(&format!("{at}.navigation")), n)?;
+            }
         }
         self.check_follow_graph()?;
         if let Some(m) = &self.modem {
@@ -229,8 +236,11 @@ impl VehicleSpec {
                 self.check_slot_law(t, f)?;
                 let s = self.sonar.unwrap_or_default();
                 check_sonar(t, &s)?;
-                if s.kind == SonarKind::Fls {
+                if s.kind.pings() {
                     check_fls(t, &s, f)?;
+                    if s.kind.hears() {
+                        modem::check_follower(t, f, sc)?;
+                    }
                     self.check_tracker(t)?;
                     self.check_search(t)
                 } else if s.kind == SonarKind::Modem {

@@ -109,6 +109,9 @@ pub enum Origin {
 pub struct Measurements {
     /// Whether the sensor delivered in this step (a ping was sent, a fix read).
     pub delivered: bool,
+    /// Whether a sonar pinged in this step (a fused sensor delivers every
+    /// step, for its modem, and pings at its own rate).
+    pub pinged: bool,
     /// The time the measurements were taken, s (the start of the step that
     /// took them).
     pub t_s: f64,
@@ -137,6 +140,7 @@ impl Measurements {
         self.detections.clear();
         self.origins.clear();
         self.reports.clear();
+        self.pinged = false;
         self.modem = ModemTally::default();
     }
 }
@@ -200,6 +204,8 @@ pub enum Sensors {
     Fls(Box<crate::sonar::Fls>),
     /// An acoustic modem hearing position reports ([`crate::modem::Modem`]).
     Modem(Box<crate::modem::Modem>),
+    /// A forward-looking sonar and a modem ([`crate::modem::FusedSensor`]).
+    Fused(Box<crate::modem::FusedSensor>),
     /// Any other sensor.
     Custom(Box<dyn Sensor>),
 }
@@ -212,6 +218,7 @@ impl Sensors {
             Sensors::Gate(s) => s,
             Sensors::Fls(s) => s.as_ref(),
             Sensors::Modem(s) => s.as_ref(),
+            Sensors::Fused(s) => s.as_ref(),
             Sensors::Custom(s) => s.as_ref(),
         }
     }
@@ -225,6 +232,7 @@ impl Sensor for Sensors {
             Sensors::Gate(s) => s.sense(look, out),
             Sensors::Fls(s) => s.sense(look, out),
             Sensors::Modem(s) => s.sense(look, out),
+            Sensors::Fused(s) => s.sense(look, out),
             Sensors::Custom(s) => s.sense(look, out),
         }
     }
@@ -239,6 +247,7 @@ impl Sensor for Sensors {
             Sensors::Gate(s) => s.in_view(truth, own),
             Sensors::Fls(s) => s.in_view(truth, own),
             Sensors::Modem(s) => s.in_view(truth, own),
+            Sensors::Fused(s) => s.in_view(truth, own),
             Sensors::Custom(s) => s.in_view(truth, own),
         }
     }
@@ -248,6 +257,7 @@ impl Sensor for Sensors {
             Sensors::Gate(s) => s.prepare(others, out),
             Sensors::Fls(s) => s.prepare(others, out),
             Sensors::Modem(s) => s.prepare(others, out),
+            Sensors::Fused(s) => s.prepare(others, out),
             Sensors::Custom(s) => s.prepare(others, out),
         }
     }

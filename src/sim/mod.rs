@@ -36,6 +36,7 @@
 
 mod error;
 mod integrator;
+mod motion;
 mod observer;
 mod pilot;
 mod schedule;

@@ -37,6 +37,13 @@ pub struct Telemetry {
     pub slot_x_m: f64,
     /// Where the follower should be, east, m (NaN for none).
     pub slot_y_m: f64,
+    /// Where the vehicle believes it is (its navigation's estimate), north, m
+    /// (NaN when the world keeps no beliefs: no vehicle navigates or has a modem).
+    pub x_est_m: f64,
+    /// Where the vehicle believes it is, east, m (NaN likewise).
+    pub y_est_m: f64,
+    /// Position reports of its target that reached it this step (a modem).
+    pub reports: u32,
 }
 
 impl Telemetry {
@@ -65,6 +72,9 @@ impl Default for Telemetry {
             target_in_fov: false,
             slot_x_m: f64::NAN,
             slot_y_m: f64::NAN,
+            x_est_m: f64::NAN,
+            y_est_m: f64::NAN,
+            reports: 0,
         }
     }
 }

@@ -137,7 +137,14 @@ impl Follow {
             if est.dropped {
                 search.start_lost(t_s);
             }
-            if !matches!(est.contact, ContactState::Tracking | ContactState::Coasting) {
+            // A fused follower on its modem's reports flies its law too.
+            if !matches!(
+                est.contact,
+                ContactState::Tracking
+                    | ContactState::Coasting
+                    | ContactState::Reported
+                    | ContactState::Reckoned
+            ) {
                 out.command = search.command(t_s, own, est.last_known.as_ref());
                 out.contact = match (est.contact, search.phase) {
                     (ContactState::Tentative, _) => ContactState::Tentative,

@@ -5,6 +5,7 @@
 use crate::control::Command;
 use crate::formation::SlotGeometry;
 use crate::model::{Dynamics, Input};
+use crate::navigation::Navigation;
 use crate::sensor::{Measurements, Sensors};
 use crate::spatial::VehicleId;
 use crate::tracking::{Estimator, Estimators, NO_ESTIMATE, TargetEstimate};
@@ -75,6 +76,8 @@ pub struct Vehicle<D: Dynamics> {
     pub estimator: Option<Estimators>,
     /// Its actuators' limits.
     pub actuators: Actuators,
+    /// Its dead reckoning of its own position (None: it knows where it is).
+    pub navigation: Option<Navigation>,
     pub(super) work: Work,
 }
 
@@ -89,6 +92,7 @@ impl<D: Dynamics> Vehicle<D> {
             sensor: None,
             estimator: None,
             actuators: Actuators::default(),
+            navigation: None,
             work: Work::default(),
         }
     }
@@ -114,6 +118,12 @@ impl<D: Dynamics> Vehicle<D> {
     /// With these actuator limits.
     pub fn with_actuators(mut self, actuators: Actuators) -> Self {
         self.actuators = actuators;
+        self
+    }
+
+    /// With this dead reckoning of its own position.
+    pub fn with_navigation(mut self, navigation: Navigation) -> Self {
+        self.navigation = Some(navigation);
         self
     }
 

@@ -16,6 +16,8 @@ use super::stages::observe::Missions;
 use super::stages::{actuate, command, estimate, observe, sense};
 use super::vehicle::Vehicle;
 
+pub(super) use super::motion::{Derived, Motions};
+
 /// The fixed-step clock.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Clock {
@@ -43,32 +45,6 @@ impl Clock {
         self.step += 1;
         self.t_s = self.time_at(self.step);
     }
-}
-
-/// Every vehicle's motion, by id.
-#[derive(Debug, Clone)]
-pub(super) struct Motions<S> {
-    /// States now.
-    pub states: Vec<S>,
-    /// The lagged-Euler memory (the last step's rates).
-    pub lags: Vec<S>,
-    /// Poses of the states now.
-    pub poses: Vec<Pose>,
-    /// Velocities over ground now (with the last step's input), when a slot
-    /// needs them; else zero.
-    pub velocities: Vec<(f64, f64)>,
-    /// States at the start of the step just taken (what observers see).
-    pub start_states: Vec<S>,
-    /// Their poses.
-    pub start_poses: Vec<Pose>,
-}
-
-/// What the world derives from its vehicles, recomputed whenever one changes
-/// ([`World::vehicle_mut`], [`World::set_command`]), never patched.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Derived {
-    /// Some follower's slot moves with its target's course over ground.
-    pub needs_velocity: bool,
 }
 
 /// How a world steps: its integrator, its water and its clock.
@@ -113,6 +89,7 @@ impl<D: Dynamics> World<D> {
                 velocities: vec![(0.0, 0.0); n],
                 start_states: states.clone(),
                 start_poses: poses.clone(),
+                believed: poses.clone(),
                 states,
                 poses,
             },
@@ -129,6 +106,8 @@ impl<D: Dynamics> World<D> {
             neighbours: Neighbours::new(0.0),
             derived: Derived {
                 needs_velocity: false,
+                navigated: false,
+                believes: false,
             },
             sensed: false,
         };
@@ -173,7 +152,12 @@ impl<D: Dynamics> World<D> {
                         .velocity_over_ground(&m.states[i], p, &self.inputs[i], c);
             }
         }
-        self.derived = Derived { needs_velocity };
+        let (navigated, believes) = self.derive_beliefs();
+        self.derived = Derived {
+            needs_velocity,
+            navigated,
+            believes,
+        };
     }
 
     /// The vehicles, in arena order.
@@ -258,12 +242,13 @@ impl<D: Dynamics> World<D> {
         self.neighbours.rebuild(&self.motion.poses);
         let scene = self
             .neighbours
-            .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s);
+            .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s)
+            .believing(self.motion.believed(self.derived.navigated));
         schedule::each(&mut self.vehicles, |first, vehicles| {
             let poses = &scene.poses[first..first + vehicles.len()];
             for (k, (v, own)) in vehicles.iter_mut().zip(poses).enumerate() {
                 sense::run(first + k, own, v, &scene);
-                estimate::run(own, v, &scene);
+                estimate::run(&scene.believed[first + k], v, &scene);
             }
         });
         self.sensed = true;
@@ -285,6 +270,7 @@ impl<D: Dynamics> World<D> {
         std::mem::swap(&mut m.states, &mut m.start_states);
         std::mem::swap(&mut m.poses, &mut m.start_poses);
         let finite = self.advance(t_s);
+        self.navigate();
         self.sensed = false;
         let missions = self.observe(obs, t_s);
         self.clock.tick();
@@ -309,8 +295,10 @@ impl<D: Dynamics> World<D> {
         }
         let scene = self
             .neighbours
-            .scene(&self.motion.poses, t_s, self.clock.dt_s);
+            .scene(&self.motion.poses, t_s, self.clock.dt_s)
+            .believing(self.motion.believed(self.derived.navigated));
         let velocities = &self.motion.velocities;
+        let believes = self.derived.believes;
         schedule::each3(
             &mut self.vehicles,
             &mut self.inputs,
@@ -320,13 +308,17 @@ impl<D: Dynamics> World<D> {
                 let each = vehicles.iter_mut().zip(poses).zip(inputs).zip(telemetry);
                 for (k, (((v, own), input), tel)) in each.enumerate() {
                     let me = first + k;
+                    let belief = &scene.believed[me];
                     if !sensed {
                         sense::run(me, own, v, &scene);
-                        estimate::run(own, v, &scene);
+                        estimate::run(belief, v, &scene);
                     }
-                    command::run(me, own, v, &scene);
+                    command::run(me, belief, v, &scene);
                     actuate::run(v, input);
                     observe::record(own, v, input, &scene, velocities, tel);
+                    if believes {
+                        observe::record_belief(belief, v, tel);
+                    }
                 }
             },
         );
@@ -355,6 +347,7 @@ impl<D: Dynamics> World<D> {
     pub fn scene(&self) -> Scene<'_> {
         self.neighbours
             .scene(&self.motion.poses, self.time_s(), self.clock.dt_s)
+            .believing(self.believed_poses())
     }
 }
 

@@ -418,6 +418,7 @@ impl Sensor for Fls {
             out,
         );
         out.delivered = true;
+        out.pinged = true;
         out.t_s = t_s;
         out.detection_sigmas = self.measurement_sigmas();
     }

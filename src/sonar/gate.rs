@@ -29,7 +29,7 @@ impl Gate {
     pub fn new(p: &SonarParams) -> Gate {
         match p.kind {
             SonarKind::Ideal => Gate::Ideal,
-            SonarKind::Gate | SonarKind::Fls | SonarKind::Modem => Gate::Fan {
+            SonarKind::Gate | SonarKind::Fls | SonarKind::Modem | SonarKind::Fused => Gate::Fan {
                 cos_half_fov: (deg_to_rad(p.fov_deg) / 2.0).cos(),
                 min_range_m: p.min_range_m,
                 max_range_m: p.max_range_m,

@@ -106,7 +106,7 @@ impl Default for SonarParams {
 impl Serialize for SonarParams {
     fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let fls = self.kind == SonarKind::Fls;
+        let fls = self.kind.pings();
         let mut st = ser.serialize_struct("SonarParams", if fls { 19 } else { 4 })?;
         st.serialize_field("kind", &self.kind)?;
         st.serialize_field("fov_deg", &self.fov_deg)?;
@@ -150,6 +150,21 @@ pub enum SonarKind {
     /// Not a sonar: position reports over the scenario's acoustic modem
     /// channel (`[modem]`, [`crate::modem`]), dead-reckoned.
     Modem,
+    /// An fls and a modem: the sonar's track near, the modem's reports far
+    /// and while the sonar has none ([`crate::tracking::Fused`]).
+    Fused,
+}
+
+impl SonarKind {
+    /// Whether the kind has a forward-looking sonar that pings (fls, fused).
+    pub fn pings(self) -> bool {
+        matches!(self, SonarKind::Fls | SonarKind::Fused)
+    }
+
+    /// Whether the kind hears position reports over the modem (modem, fused).
+    pub fn hears(self) -> bool {
+        matches!(self, SonarKind::Modem | SonarKind::Fused)
+    }
 }
 
 #[cfg(test)]

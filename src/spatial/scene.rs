@@ -58,6 +58,7 @@ impl Neighbours {
     pub fn scene<'a>(&'a self, poses: &'a [Pose], t_s: f64, dt_s: f64) -> Scene<'a> {
         Scene {
             poses,
+            believed: poses,
             grid: self.gridded(poses.len()).then_some(&self.grid),
             t_s,
             dt_s,
@@ -70,6 +71,9 @@ impl Neighbours {
 pub struct Scene<'a> {
     /// Every vehicle's pose, by id.
     pub poses: &'a [Pose],
+    /// Every vehicle's pose as it believes it to be (its navigation's
+    /// estimate, [`crate::navigation`]; the true pose when it has none), by id.
+    pub believed: &'a [Pose],
     grid: Option<&'a Grid>,
     /// Time at the start of the step, s.
     pub t_s: f64,
@@ -82,10 +86,17 @@ impl<'a> Scene<'a> {
     pub fn scanned(poses: &'a [Pose], t_s: f64, dt_s: f64) -> Scene<'a> {
         Scene {
             poses,
+            believed: poses,
             grid: None,
             t_s,
             dt_s,
         }
+    }
+
+    /// The same scene with these believed poses (one per vehicle).
+    pub fn believing(self, believed: &'a [Pose]) -> Scene<'a> {
+        debug_assert_eq!(believed.len(), self.poses.len());
+        Scene { believed, ..self }
     }
 
     /// Every vehicle within `r_m` of (x, y) with its distance, m: through the

@@ -314,11 +314,12 @@ impl Sweep {
 }
 
 /// True when the scenario draws from its seed: some vehicle has an fls sonar
-/// or a modem (its packet losses).
+/// or a modem (its packet losses), or navigates with errors.
 fn draws_from_seed(sc: &Scenario) -> bool {
     sc.vehicles.values().any(|v| {
         v.sonar
-            .is_some_and(|s| matches!(s.kind, SonarKind::Fls | SonarKind::Modem))
+            .is_some_and(|s| matches!(s.kind, SonarKind::Fls | SonarKind::Modem | SonarKind::Fused))
+            || sc.navigation_of(v).is_some_and(|n| !n.is_exact())
     })
 }
 

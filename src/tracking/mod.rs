@@ -9,18 +9,22 @@
 //!   contact near the target of an FLS, one named the target, with gating,
 //!   global nearest-neighbour association, M-of-N confirmation, coasting and loss;
 //! - [`DeadReckoning`]: the newest modem report of the target, propagated to
-//!   the present with its velocity.
+//!   the present with its velocity;
+//! - [`Fused`]: a tracker's target near, the modem's dead reckoning far and
+//!   while the tracker has none.
 //!
 //! [`ContactState`] is the vocabulary of the trace's `contact` column.
 
 mod alpha_beta;
 mod dead_reckoning;
+mod fused;
 pub mod kalman;
 mod pass_through;
 pub mod tracker;
 
 pub use alpha_beta::AlphaBeta;
 pub use dead_reckoning::DeadReckoning;
+pub use fused::Fused;
 pub use pass_through::PassThrough;
 pub use tracker::{Estimate, Tracker, TrackerParams};
 
@@ -157,6 +161,8 @@ pub enum Estimators {
     Tracker(Box<Tracker>),
     /// See [`DeadReckoning`].
     DeadReckoning(DeadReckoning),
+    /// See [`Fused`].
+    Fused(Box<Fused>),
     /// Any other estimator.
     Custom(Box<dyn Estimator>),
 }
@@ -169,6 +175,7 @@ impl Estimator for Estimators {
             Estimators::AlphaBeta(e) => e.update(t_s, dt_s, own, m),
             Estimators::Tracker(e) => e.update(t_s, dt_s, own, m),
             Estimators::DeadReckoning(e) => e.update(t_s, dt_s, own, m),
+            Estimators::Fused(e) => e.update(t_s, dt_s, own, m),
             Estimators::Custom(e) => e.update(t_s, dt_s, own, m),
         }
     }
@@ -180,6 +187,7 @@ impl Estimator for Estimators {
             Estimators::AlphaBeta(e) => e.estimate(),
             Estimators::Tracker(e) => e.estimate(),
             Estimators::DeadReckoning(e) => e.estimate(),
+            Estimators::Fused(e) => e.estimate(),
             Estimators::Custom(e) => e.estimate(),
         }
     }

@@ -679,8 +679,20 @@ impl Estimator for Tracker {
     /// Every track's prediction moves to `t_s` (the target's is dropped when it
     /// has coasted past `coast_s`); a ping's detections are then associated.
     fn update(&mut self, t_s: f64, _dt_s: f64, own: &Pose, m: &Measurements) {
+        self.update_pinged(t_s, own, m, m.delivered);
+    }
+
+    fn estimate(&self) -> &TargetEstimate {
+        &self.out
+    }
+}
+
+impl Tracker {
+    /// [`Estimator::update`] with the ping said apart from the delivery (a
+    /// fused sensor delivers every step and pings at its own rate).
+    pub fn update_pinged(&mut self, t_s: f64, own: &Pose, m: &Measurements, pinged: bool) {
         let dropped = self.predict(t_s);
-        let used = if m.delivered {
+        let used = if pinged {
             let (sr, sb) = m.detection_sigmas;
             self.on_ping(t_s, own, &m.detections, sr, sb)
         } else {
@@ -703,10 +715,6 @@ impl Estimator for Tracker {
             used,
             estimated: relative,
         };
-    }
-
-    fn estimate(&self) -> &TargetEstimate {
-        &self.out
     }
 }
 

@@ -60,6 +60,27 @@ fn html_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// Modem reports each vehicle received since the replay's previous frame,
+/// frame-major (None when the trace has no `reports` column).
+fn reports(run: &RunDir, frames: &[usize]) -> Option<Vec<f64>> {
+    let cols: Vec<Option<&Vec<f64>>> = run.tracks.iter().map(|t| t.reports.as_ref()).collect();
+    if cols.iter().all(Option::is_none) {
+        return None;
+    }
+    let mut out = Vec::with_capacity(frames.len() * cols.len());
+    let mut from = 0;
+    for &f in frames {
+        for c in &cols {
+            let n = c.map_or(0.0, |c| {
+                c[from..=f].iter().filter(|x| x.is_finite()).sum::<f64>()
+            });
+            out.push(n);
+        }
+        from = f + 1;
+    }
+    Some(out)
+}
+
 /// The frames the replay keeps: every `stride`-th, and always the last.
 pub fn replay_frames(run: &RunDir, budgets: Budgets) -> Vec<usize> {
     let n = run.frames();
@@ -137,6 +158,7 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
             "y": frame_major(&|v, f| run.slot(v, f).map_or(f64::NAN, |s| s[1])),
         })),
         "detections": detections,
+        "reports": reports(run, &frames).map(|r| encode::f32_base64(r.into_iter())),
         "plots": plots(run, budgets),
         "summary": run.summary,
     })

@@ -22,6 +22,7 @@
   var SLOT = D.slot ? { x: f32(D.slot.x), y: f32(D.slot.y) } : null;
   var DET = D.detections ? { t: f32(D.detections.t), v: u32(D.detections.v), r: f32(D.detections.r), b: f32(D.detections.b), a: u8(D.detections.a) } : null;
   var STATES = D.contact_states;
+  var REPORTS = D.reports ? f32(D.reports) : null;
   var T0 = T[0], T1 = T[NF - 1];
   var FRAME_DT = NF > 1 ? (T1 - T0) / (NF - 1) : 1;
   var PING_S = D.frame_dt_s || FRAME_DT;
@@ -289,8 +290,13 @@
     // else the true target position whenever the sensor held it.
     if (BIG) g.beginPath();
     followers.forEach(function (v) {
-      var c = CON[fr.i * NV + v], held = c === 1 || (c >= 3 && c <= 5);
+      var c = CON[fr.i * NV + v], held = c === 1 || (c >= 3 && c <= 5) || c >= 8;
       var p = pose(v, fr), q = null;
+      // A modem report of the target arrived since the last frame: a pulse.
+      if (REPORTS && REPORTS[fr.i * NV + v] > 0 && !BIG) {
+        g.strokeStyle = 'rgba(250,204,21,0.8)'; g.lineWidth = 2;
+        g.beginPath(); g.arc(sx(p[1]), sy(p[0]), Math.max(14, 1.5 * HULL_M * S.scale), 0, 2 * Math.PI); g.stroke();
+      }
       if (MEAS) {
         var k = fr.i * NV + v;
         if (MEAS.r[k] === MEAS.r[k]) q = detectionPoint(p, MEAS.r[k], MEAS.b[k]);

@@ -136,6 +136,7 @@ pub struct FollowerSonar<'a> {
     pub contact_state: &'a str,
     pub range_meas_m: Option<f64>,
     pub bearing_meas_deg: Option<f64>,
+    pub reports: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]

@@ -11,7 +11,6 @@ use crate::output::plots::{self, PlotInput};
 use crate::output::sonar_plots::{self, SonarPlotInput};
 use crate::run::RunOutput;
 use crate::scenario::Scenario;
-use crate::sonar::SonarKind;
 
 /// Followers whose sonar gets its own plots (the first ones in the fleet): a
 /// thousand-vehicle fleet would otherwise write two thousand figures.
@@ -22,7 +21,7 @@ pub const SONAR_PLOTS_MAX: usize = 6;
 pub fn has_fls(sc: &Scenario) -> bool {
     sc.vehicles
         .values()
-        .any(|v| v.sonar.is_some_and(|s| s.kind == SonarKind::Fls))
+        .any(|v| v.sonar.is_some_and(|s| s.kind.pings()))
 }
 
 /// What the run's plots need besides the trace.
@@ -63,7 +62,7 @@ pub fn sonar_plot_inputs<'a>(sc: &'a Scenario, r: &'a RunOutput) -> Vec<SonarPlo
         .filter_map(|(i, (name, v))| {
             let s = v.sonar.as_ref()?;
             let f = v.follow.as_ref()?;
-            (s.kind == SonarKind::Fls).then(|| SonarPlotInput {
+            s.kind.pings().then(|| SonarPlotInput {
                 title: sc.name(),
                 name: name.as_str(),
                 vehicle: i as u32,

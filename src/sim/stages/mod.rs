@@ -7,5 +7,6 @@ pub(super) mod actuate;
 pub(super) mod advance;
 pub(super) mod command;
 pub(super) mod estimate;
+pub(super) mod navigate;
 pub(super) mod observe;
 pub(super) mod sense;

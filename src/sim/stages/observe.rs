@@ -45,6 +45,19 @@ pub(in crate::sim) fn record<D: Dynamics>(
     tel.bearing_est_rad = est.map_or(f64::NAN, |c| ssa(c.bearing_rad));
 }
 
+/// The record of what vehicle `v` believes of itself at `belief`, and the
+/// reports it received (in a world that keeps beliefs).
+#[inline]
+pub(in crate::sim) fn record_belief<D: Dynamics>(
+    belief: &Pose,
+    v: &Vehicle<D>,
+    tel: &mut Telemetry,
+) {
+    tel.x_est_m = belief.x_m;
+    tel.y_est_m = belief.y_m;
+    tel.reports = v.work.measurements.reports.len() as u32;
+}
+
 /// Where the world's missions stand after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(in crate::sim) enum Missions {
