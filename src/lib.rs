@@ -68,6 +68,8 @@ pub mod guidance;
 pub mod metrics;
 pub mod model;
 pub mod obstacle;
+pub mod modem;
+pub mod navigation;
 pub mod ocean;
 pub mod output;
 pub mod run;

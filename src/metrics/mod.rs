@@ -4,12 +4,14 @@
 
 mod depth;
 mod effort;
+mod modem;
 mod separation;
 
 pub use depth::{DepthStats, DepthSummary};
 pub use effort::{
     CommandStats, EffortSpec, EffortStats, EffortSummary, JUMP_MPS, REVERSAL_DEG, StraightLegs,
 };
+pub use modem::{ModemAcc, ModemSummary};
 pub use separation::{Encounter, Separation, SeparationSummary, Thresholds};
 
 use effort::{EffortAcc, Legs};
@@ -41,6 +43,8 @@ pub struct FollowerSpec {
     pub bearing_cmd_rad: f64,
     /// For an FLS follower: its target's arena index, ping rate (Hz) and step (s).
     pub fls: Option<(usize, f64, f64)>,
+    /// For a modem follower: its channel.
+    pub modem: Option<std::sync::Arc<crate::modem::Channel>>,
 }
 
 /// Online statistics of one follower's range and bearing.
@@ -65,6 +69,7 @@ struct FollowerAcc {
     steps: u64,
     steps_in_contact: u64,
     sonar: Option<SonarAcc>,
+    modem: Option<ModemAcc>,
 }
 
 /// Per-follower summary figures.
@@ -94,6 +99,9 @@ pub struct FollowerSummary {
     /// Sensor and tracker statistics of an FLS follower.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sonar: Option<SonarSummary>,
+    /// Channel statistics of a modem follower.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modem: Option<ModemSummary>,
 }
 
 /// Range and bearing statistics over a stretch of the run.
@@ -220,6 +228,7 @@ impl Metrics {
                     sonar: spec
                         .fls
                         .map(|(target, rate, dt)| SonarAcc::new(target, rate, dt)),
+                    modem: spec.modem.clone().map(ModemAcc::new),
                     spec,
                     initial_range_m: f64::NAN,
                     initial_bearing_rad: f64::NAN,
@@ -353,6 +362,7 @@ impl Metrics {
                         0.0
                     },
                     sonar: f.sonar.as_ref().map(SonarAcc::summary),
+                    modem: f.modem.as_ref().map(ModemAcc::summary),
                 }
             })
             .collect()
@@ -495,10 +505,16 @@ impl<S: Sync> Observer<S> for Metrics {
     }
 
     fn on_measurement(&mut self, m: &MeasurementView<'_>) {
-        if let Some(k) = self.follower_slot.get(m.vehicle).copied().flatten()
-            && let Some(a) = &mut self.followers[k as usize].sonar
-        {
-            a.on_ping(m);
+        if let Some(k) = self.follower_slot.get(m.vehicle).copied().flatten() {
+            let f = &mut self.followers[k as usize];
+            if let Some(a) = &mut f.sonar
+                && m.measurements.pinged
+            {
+                a.on_ping(m);
+            }
+            if let Some(a) = &mut f.modem {
+                a.on_listen(m);
+            }
         }
     }
 

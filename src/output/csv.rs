@@ -15,6 +15,10 @@ pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudde
 pub const COMMAND_COLUMNS: &str = "rudder_cmd_rad,speed_cmd_mps,thrust_n";
 /// The columns a run with a vertical plane adds to `trace.csv`, after the others.
 pub const VERTICAL_COLUMNS: &str = "z_m,theta_rad,w_mps,q_radps,stern_rad,depth_cmd_m";
+/// Columns after [`TRACE_COLUMNS`] in a run that keeps beliefs (some vehicle
+/// navigates by dead reckoning or has a modem): where each vehicle believes
+/// it is, and the position reports of its target that reached it in the step.
+pub const BELIEF_COLUMNS: &str = "x_est_m,y_est_m,reports";
 
 /// Columns of `detections.csv`.
 pub const DETECTION_COLUMNS: &str = "t_s,vehicle,range_m,bearing_rad,intensity_db,associated";
@@ -35,26 +39,33 @@ fn cell(out: &mut String, v: f64) {
 ///
 /// A run with physical actuators (whose rows record the commands) has the
 /// [`COMMAND_COLUMNS`] after those, empty where they do not apply (a thrust
-/// for a vehicle without propulsion); a run of ideal actuators has exactly
-/// [`TRACE_COLUMNS`], as before they existed.
+/// for a vehicle without propulsion); a run that keeps beliefs has the
+/// [`BELIEF_COLUMNS`] after the others. A run with neither has exactly
+/// [`TRACE_COLUMNS`].
 pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
-    let commands = rows.iter().any(|r| r.telemetry.rudder_cmd_rad.is_finite());
+    let commands = has_commands(rows);
+    let beliefs = has_beliefs(rows);
     let mut out = String::with_capacity(rows.len() * 160 + 128);
     out.push_str(TRACE_COLUMNS);
     if commands {
         out.push(',');
         out.push_str(COMMAND_COLUMNS);
     }
+    if beliefs {
+        out.push(',');
+        out.push_str(BELIEF_COLUMNS);
+    }
     out.push('\n');
     in_pieces(&mut out, rows, 160, |out, rows| {
-        trace_rows(out, rows, names, commands)
+        trace_rows(out, rows, names, commands, beliefs)
     });
     out
 }
 
 /// Renders the trace of a run with a vertical plane: the columns of
 /// [`write_trace_csv`] (with the [`COMMAND_COLUMNS`] when its actuators are
-/// physical), then [`VERTICAL_COLUMNS`] (`vertical[k]` is row k's), then
+/// physical and the [`BELIEF_COLUMNS`] when it keeps beliefs), then
+/// [`VERTICAL_COLUMNS`] (`vertical[k]` is row k's), then
 /// `altitude_m` when the run has a seabed (its altitudes are numbers).
 pub fn write_trace_csv_vertical(
     rows: &[TraceRow],
@@ -62,12 +73,17 @@ pub fn write_trace_csv_vertical(
     names: &[String],
 ) -> String {
     assert_eq!(rows.len(), vertical.len(), "a vertical row per trace row");
-    let commands = rows.iter().any(|r| r.telemetry.rudder_cmd_rad.is_finite());
+    let commands = has_commands(rows);
+    let beliefs = has_beliefs(rows);
     let mut out = String::with_capacity(rows.len() * 240 + 192);
     out.push_str(TRACE_COLUMNS);
     if commands {
         out.push(',');
         out.push_str(COMMAND_COLUMNS);
+    }
+    if beliefs {
+        out.push(',');
+        out.push_str(BELIEF_COLUMNS);
     }
     out.push(',');
     out.push_str(VERTICAL_COLUMNS);
@@ -77,7 +93,7 @@ pub fn write_trace_csv_vertical(
     }
     out.push('\n');
     for (r, v) in rows.iter().zip(vertical) {
-        trace_rows(&mut out, std::slice::from_ref(r), names, commands);
+        trace_rows(&mut out, std::slice::from_ref(r), names, commands, beliefs);
         out.pop();
         let t = &r.telemetry;
         let _ = write!(
@@ -91,6 +107,18 @@ pub fn write_trace_csv_vertical(
         out.push('\n');
     }
     out
+}
+
+/// Whether the rows come from a run with physical actuators (the commands
+/// recorded).
+fn has_commands(rows: &[TraceRow]) -> bool {
+    rows.iter().any(|r| r.telemetry.rudder_cmd_rad.is_finite())
+}
+
+/// Whether the rows come from a run that keeps beliefs (own position
+/// estimates recorded).
+pub fn has_beliefs(rows: &[TraceRow]) -> bool {
+    rows.iter().any(|r| !r.telemetry.x_est_m.is_nan())
 }
 
 /// Renders `rows` after the header in `out`: in pieces on all cores for long
@@ -119,7 +147,13 @@ fn in_pieces<R: Sync>(
     }
 }
 
-fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String], commands: bool) {
+fn trace_rows(
+    out: &mut String,
+    rows: &[TraceRow],
+    names: &[String],
+    commands: bool,
+    beliefs: bool,
+) {
     for r in rows {
         let s = &r.state;
         let t = &r.telemetry;
@@ -162,6 +196,11 @@ fn trace_rows(out: &mut String, rows: &[TraceRow], names: &[String], commands: b
             cell(out, t.rudder_cmd_rad);
             cell(out, t.speed_cmd_mps);
             cell(out, t.thrust_n);
+        }
+        if beliefs {
+            cell(out, t.x_est_m);
+            cell(out, t.y_est_m);
+            let _ = write!(out, ",{}", t.reports);
         }
         out.push('\n');
     }

@@ -22,5 +22,6 @@ pub mod viewers;
 
 pub use atomic::{OutputDir, write_atomic};
 pub use csv::{
-    COMMAND_COLUMNS, DETECTION_COLUMNS, TRACE_COLUMNS, write_detections_csv, write_trace_csv,
+    BELIEF_COLUMNS, COMMAND_COLUMNS, DETECTION_COLUMNS, TRACE_COLUMNS, has_beliefs,
+    write_detections_csv, write_trace_csv,
 };

@@ -2335,6 +2335,7 @@ mod tests {
             after_convergence: None,
             contact_fraction: 1.0,
             sonar: None,
+            modem: None,
         }
     }
 
@@ -2376,6 +2377,7 @@ mod tests {
             }],
             followers,
             separation: None,
+            modem: None,
             final_states: Vec::new(),
             effort: Vec::new(),
             timing: None,

@@ -38,11 +38,15 @@ pub enum Contact {
     Lost = 6,
     /// The follower is searching for the target.
     Searching = 7,
+    /// A modem report of the target arrived this step.
+    Reported = 8,
+    /// The follower flies on its last report, dead-reckoned.
+    Reckoned = 9,
 }
 
 impl Contact {
     /// Every state, in code order.
-    pub const ALL: [Contact; 8] = [
+    pub const ALL: [Contact; 10] = [
         Contact::None,
         Contact::Direct,
         Contact::Unseen,
@@ -51,6 +55,8 @@ impl Contact {
         Contact::Coasting,
         Contact::Lost,
         Contact::Searching,
+        Contact::Reported,
+        Contact::Reckoned,
     ];
 
     /// Parses a `contact` cell.
@@ -64,6 +70,8 @@ impl Contact {
             "coasting" => Contact::Coasting,
             "lost" => Contact::Lost,
             "searching" => Contact::Searching,
+            "reported" => Contact::Reported,
+            "reckoned" => Contact::Reckoned,
             _ => return None,
         })
     }
@@ -79,6 +87,8 @@ impl Contact {
             Contact::Coasting => "coasting",
             Contact::Lost => "lost",
             Contact::Searching => "searching",
+            Contact::Reported => "reported",
+            Contact::Reckoned => "reckoned",
         }
     }
 
@@ -86,7 +96,12 @@ impl Contact {
     pub fn held(self) -> bool {
         matches!(
             self,
-            Contact::Direct | Contact::Tentative | Contact::Tracking | Contact::Coasting
+            Contact::Direct
+                | Contact::Tentative
+                | Contact::Tracking
+                | Contact::Coasting
+                | Contact::Reported
+                | Contact::Reckoned
         )
     }
 }
@@ -141,6 +156,9 @@ pub struct Track {
     pub rudder_cmd_rad: Option<Vec<f64>>,
     /// Commanded speed, m/s (column `speed_cmd_mps`).
     pub speed_cmd_mps: Option<Vec<f64>>,
+    /// Modem reports of its target received in the step (column `reports`,
+    /// when the trace has it).
+    pub reports: Option<Vec<f64>>,
 }
 
 /// One sonar detection from `detections.csv`.
@@ -354,7 +372,7 @@ type Trace = (Vec<u64>, Vec<f64>, Vec<Track>, Vec<String>);
 
 /// The optional numeric columns of `trace.csv`, in the order of a row's
 /// values after `x_m, y_m, psi_rad`.
-const OPTIONAL: [&str; 11] = [
+const OPTIONAL: [&str; 12] = [
     "r_radps",
     "rudder_rad",
     "speed_mps",
@@ -366,6 +384,7 @@ const OPTIONAL: [&str; 11] = [
     "slot_y_m",
     "rudder_cmd_rad",
     "speed_cmd_mps",
+    "reports",
 ];
 
 /// Where `trace.csv`'s columns are.
@@ -375,7 +394,7 @@ struct TraceColumns {
     x: usize,
     y: usize,
     psi: usize,
-    optional: [Option<usize>; 11],
+    optional: [Option<usize>; 12],
     contact: Option<usize>,
     step: Option<usize>,
 }
@@ -416,7 +435,7 @@ impl TraceColumns {
 }
 
 /// One parsed row: its frame, vehicle, values and contact.
-type ParsedRow = (usize, usize, [f64; 14], Contact);
+type ParsedRow = (usize, usize, [f64; 15], Contact);
 
 /// The frames seen so far: step numbers and times, by step (or time).
 #[derive(Default)]
@@ -500,7 +519,7 @@ fn parse_row(
             names.len() - 1
         }
     };
-    let mut vals = [f64::NAN; 14];
+    let mut vals = [f64::NAN; 15];
     vals[0] = number(path, line, "x_m", cell(cols.x))?;
     vals[1] = number(path, line, "y_m", cell(cols.y))?;
     vals[2] = number(path, line, "psi_rad", cell(cols.psi))?;
@@ -528,6 +547,7 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
     let nan = || vec![f64::NAN; n];
     let (has_meas, has_slot) = (cols.has_meas(), cols.has_slot());
     let (has_rudder_cmd, has_speed_cmd) = cols.has_commands();
+    let has_reports = cols.optional[11].is_some();
     let mut tracks: Vec<Track> = (0..vehicles)
         .map(|_| Track {
             x_m: nan(),
@@ -544,6 +564,7 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
             slot_m: has_slot.then(|| vec![[f64::NAN; 2]; n]),
             rudder_cmd_rad: has_rudder_cmd.then(nan),
             speed_cmd_mps: has_speed_cmd.then(nan),
+            reports: has_reports.then(nan),
         })
         .collect();
     for (f, v, x, c) in rows {
@@ -569,6 +590,9 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
         }
         if let Some(u) = &mut tr.speed_cmd_mps {
             u[f] = x[13];
+        }
+        if let Some(r) = &mut tr.reports {
+            r[f] = x[14];
         }
     }
     tracks

@@ -9,15 +9,18 @@ use crate::metrics::{
     EffortSpec, FollowerSpec, Metrics, ObstacleAcc, StraightLegs, Thresholds,
 };
 use crate::model::{Fin, FinParams, SteeringModel, Surge, THESIS_SPEED_MPS, VehicleState};
+use crate::modem::{Channel, FusedSensor, Modem};
+use crate::navigation::Navigation;
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
 use crate::sim::{
     Actuators, Follow, FollowLaw, Mission, Pilot, Propulsion, Role, Settings, Vehicle, World,
 };
 use crate::sonar::{Fls, Gate, SonarKind};
-use crate::tracking::{AlphaBeta, Estimators, PassThrough, Tracker};
+use crate::tracking::{AlphaBeta, DeadReckoning, Estimators, Fused, PassThrough, Tracker};
 
 use super::{Invalid, Scenario, VehicleSpec};
+use std::sync::Arc;
 
 /// A scenario ready to run.
 #[derive(Debug)]
@@ -33,6 +36,7 @@ pub struct Built {
 /// The scenario must have passed [`Scenario::validate`]; what can still fail here
 /// is the control design (an uncontrollable model, no zero pole).
 pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
+    let channel = super::modem::channel(sc).map(Arc::new);
     let mut vehicles = Vec::with_capacity(sc.vehicles.len());
     let mut followers = Vec::new();
     let mut missions = Vec::new();
@@ -63,7 +67,7 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             }
             (vehicle, limit)
         } else {
-            let (vehicle, spec, limit) = follower(sc, i, name, v, model, &at)?;
+            let (vehicle, spec, limit) = follower(sc, channel.as_ref(), i, name, v, model, &at)?;
             followers.push(spec);
             (vehicle, limit)
         };
@@ -78,6 +82,12 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             servo: vehicle.actuators.fin.is_some(),
             propulsion: vehicle.propulsion.is_some(),
         });
+        let vehicle = match sc.navigation_of(v) {
+            Some(p) if !p.is_exact() => {
+                vehicle.with_navigation(Navigation::new(&p, sc.simulation.seed, i))
+            }
+            _ => vehicle,
+        };
         let start = VehicleState {
             x_m: v.start.x_m,
             y_m: v.start.y_m,
@@ -185,6 +195,7 @@ fn autopilot(
 /// the statistics need to know of it, and the rudder limit of its law, rad.
 fn follower(
     sc: &Scenario,
+    channel: Option<&Arc<Channel>>,
     i: usize,
     name: &str,
     v: &VehicleSpec,
@@ -228,9 +239,24 @@ fn follower(
         range_cmd_m: range_cmd,
         bearing_cmd_rad: bearing_cmd,
         fls: None,
+        modem: None,
     };
     let mut avoidance = None;
-    let (sensor, estimator, search) = if sp.kind == SonarKind::Fls {
+    let (sensor, estimator, search) = if sp.kind == SonarKind::Fused {
+        let channel = channel.expect("validated: a fused follower has a channel");
+        let coast_s = sc.modem.as_ref().map_or(f64::INFINITY, |m| m.coast_s);
+        let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
+        spec.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
+        spec.modem = Some(Arc::clone(channel));
+        let tracker =
+            Tracker::new(&v.tracker.unwrap_or_default()).with_slot(range_cmd, bearing_cmd);
+        let modem = Modem::new(Arc::clone(channel), sc.simulation.seed, i);
+        (
+            Sensors::Fused(Box::new(FusedSensor { fls: sonar, modem })),
+            Estimators::Fused(Box::new(Fused::new(tracker, DeadReckoning::new(coast_s)))),
+            Some(Search::new(&v.search.unwrap_or_default())),
+        )
+    } else if sp.kind == SonarKind::Fls {
         let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
         if let (Some(a), Some(ap)) = (v.avoid_obstacles.filter(|a| a.enabled), heading_autopilot) {
             avoidance = Some(Avoidance::new(a, sonar.beams(), ap));
@@ -242,6 +268,19 @@ fn follower(
             Sensors::Fls(Box::new(sonar)),
             Estimators::Tracker(Box::new(tracker)),
             Some(Search::new(&v.search.unwrap_or_default())),
+        )
+    } else if sp.kind == SonarKind::Modem {
+        let channel = channel.expect("validated: a modem follower has a channel");
+        let coast_s = sc.modem.as_ref().map_or(f64::INFINITY, |m| m.coast_s);
+        spec.modem = Some(Arc::clone(channel));
+        (
+            Sensors::Modem(Box::new(Modem::new(
+                Arc::clone(channel),
+                sc.simulation.seed,
+                i,
+            ))),
+            Estimators::DeadReckoning(DeadReckoning::new(coast_s)),
+            None,
         )
     } else {
         let estimator = match f.frame {

@@ -71,6 +71,7 @@ impl Scenario {
                 propulsion: f.propulsion,
                 depth: depth.clone(),
                 avoid_obstacles: f.avoid_obstacles,
+                navigation: None,
             };
             self.vehicles.insert(m.name, v);
         }

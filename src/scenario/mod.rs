@@ -31,6 +31,7 @@ mod error;
 mod expand;
 mod load;
 mod locate;
+mod modem;
 mod names;
 mod obstacles;
 mod overrides;
@@ -46,6 +47,7 @@ pub use error::{
     ScenarioError,
 };
 pub use load::{Loaded, from_table, load, locate};
+pub use modem::channel as modem_channel;
 pub use names::{
     MAX_NAME_LEN, MAX_VEHICLES, check_scenario_name, check_vehicle_name, scenario_name_from,
 };

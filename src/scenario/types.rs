@@ -10,6 +10,8 @@ use crate::formation::SearchParams;
 use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
 use crate::model::{FinParams, PropulsionParams, SteeringParams};
+use crate::modem::ModemParams;
+use crate::navigation::NavigationParams;
 use crate::obstacle::{FieldParams, ObstacleSpec};
 use crate::ocean::Current;
 use crate::sim::Integrator;
@@ -56,6 +58,13 @@ pub struct Scenario {
     /// A field of rocks drawn from a seed (`[obstacle_field]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle_field: Option<FieldParams>,
+    /// The acoustic modem channel of followers with `sonar.kind = "modem"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modem: Option<ModemParams>,
+    /// Every vehicle's navigation errors (a vehicle's own `navigation` table
+    /// replaces it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavigationParams>,
 }
 
 /// Separation safety: thresholds for the closest-approach statistics and events.
@@ -231,9 +240,17 @@ pub struct VehicleSpec {
     /// Obstacle avoidance from the vehicle's own sonar.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub avoid_obstacles: Option<AvoidParams>,
+    /// This vehicle's navigation errors (instead of the scenario's `[navigation]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavigationParams>,
 }
 
 impl Scenario {
+    /// The navigation errors of `v`: its own, else the scenario's.
+    pub fn navigation_of(&self, v: &VehicleSpec) -> Option<NavigationParams> {
+        v.navigation.or(self.navigation)
+    }
+
     /// The scenario's name (set by the loader when the file has none).
     pub fn name(&self) -> &str {
         self.name.as_deref().unwrap_or("scenario")

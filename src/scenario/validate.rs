@@ -11,6 +11,9 @@ use super::error::{Bounds, ErrorKind, Invalid};
 use super::names::{MAX_VEHICLES, check_scenario_name, check_vehicle_name};
 use super::{Scenario, VehicleSpec};
 
+mod modem;
+mod navigation;
+
 type Check = Result<(), ErrorKind>;
 
 pub(super) fn finite(value: f64) -> Check {
@@ -30,7 +33,7 @@ pub(super) fn positive(value: f64) -> Check {
     }
 }
 
-fn non_negative(value: f64) -> Check {
+pub(super) fn non_negative(value: f64) -> Check {
     finite(value)?;
     if value >= 0.0 {
         Ok(())
@@ -39,7 +42,7 @@ fn non_negative(value: f64) -> Check {
     }
 }
 
-fn at_most(value: f64, max: f64) -> Check {
+pub(super) fn at_most(value: f64, max: f64) -> Check {
     if value <= max {
         Ok(())
     } else {
@@ -102,14 +105,24 @@ impl Scenario {
                 },
             ));
         }
+        if let Some(n) = &self.navigation {
+            navigation::check(Table("navigation"), n)?;
+        }
         for (name, v) in &self.vehicles {
             let at = format!("vehicles.{name}");
             check_vehicle_name(name).map_err(root.at(&at))?;
             v.validate(Table(&at), name, self)?;
+            if let Some(n) = &v.navigation {
+                navigation::check(Table(&format!("{at}.navigation")), n)?;
+            }
         }
         self.check_depth()?;
         self.check_obstacles()?;
-        self.check_follow_graph()
+        self.check_follow_graph()?;
+        if let Some(m) = &self.modem {
+            modem::check_channel(m, self)?;
+        }
+        Ok(())
     }
 
     fn check_metrics(&self) -> Result<(), Invalid> {
@@ -234,10 +247,19 @@ impl VehicleSpec {
                 self.check_slot_law(t, f)?;
                 let s = self.sonar.unwrap_or_default();
                 check_sonar(t, &s)?;
-                if s.kind == SonarKind::Fls {
+                if s.kind.pings() {
                     check_fls(t, &s, f)?;
+                    if s.kind.hears() {
+                        modem::check_follower(t, f, sc)?;
+                    }
                     self.check_tracker(t)?;
                     self.check_search(t)
+                } else if s.kind == SonarKind::Modem {
+                    modem::check_follower(t, f, sc)?;
+                    match self.tracking_key() {
+                        Some(k) => Err(t.at(k)(ErrorKind::TrackerWithoutFls)),
+                        None => Ok(()),
+                    }
                 } else if f.speed_heading == SpeedHeading::Track {
                     Err(t.at("follow.speed_heading")(ErrorKind::TrackWithoutFls))
                 } else if let Some(k) = self.tracking_key() {

@@ -48,6 +48,7 @@
 
 mod error;
 mod integrator;
+mod motion;
 mod observer;
 mod obstacles;
 mod pilot;

@@ -53,6 +53,13 @@ pub struct Telemetry {
     pub stern_rad: f64,
     /// Depth commanded this step, m (0 without a vertical plane).
     pub depth_cmd_m: f64,
+    /// Where the vehicle believes it is (its navigation's estimate), north, m
+    /// (NaN when the world keeps no beliefs: no vehicle navigates or has a modem).
+    pub x_est_m: f64,
+    /// Where the vehicle believes it is, east, m (NaN likewise).
+    pub y_est_m: f64,
+    /// Position reports of its target that reached it this step (a modem).
+    pub reports: u32,
 }
 
 impl Telemetry {
@@ -87,6 +94,9 @@ impl Default for Telemetry {
             slot_y_m: f64::NAN,
             stern_rad: 0.0,
             depth_cmd_m: 0.0,
+            x_est_m: f64::NAN,
+            y_est_m: f64::NAN,
+            reports: 0,
         }
     }
 }

@@ -7,6 +7,7 @@ use crate::avoidance::Avoidance;
 use crate::control::Command;
 use crate::formation::SlotGeometry;
 use crate::model::{Dynamics, Fin, Input, Surge, SurgeState};
+use crate::navigation::Navigation;
 use crate::sensor::{Measurements, Sensors};
 use crate::spatial::VehicleId;
 use crate::tracking::{Estimator, Estimators, NO_ESTIMATE, TargetEstimate};
@@ -136,6 +137,8 @@ pub struct Vehicle<D: Dynamics> {
     pub propulsion: Option<Propulsion>,
     /// Its obstacle avoidance, fed by its own sonar.
     pub avoidance: Option<Box<Avoidance>>,
+    /// Its dead reckoning of its own position (None: it knows where it is).
+    pub navigation: Option<Navigation>,
     pub(super) work: Work,
 }
 
@@ -152,6 +155,7 @@ impl<D: Dynamics> Vehicle<D> {
             actuators: Actuators::default(),
             propulsion: None,
             avoidance: None,
+            navigation: None,
             work: Work::default(),
         }
     }
@@ -168,6 +172,7 @@ impl<D: Dynamics> Vehicle<D> {
             actuators: self.actuators,
             propulsion: self.propulsion,
             avoidance: self.avoidance,
+            navigation: self.navigation,
             work: self.work,
         }
     }
@@ -225,6 +230,12 @@ impl<D: Dynamics> Vehicle<D> {
     /// propulsion), m/s.
     pub fn speed_mps(&self) -> Option<f64> {
         self.propulsion.as_ref().map(Propulsion::speed_mps)
+    }
+
+    /// With this dead reckoning of its own position.
+    pub fn with_navigation(mut self, navigation: Navigation) -> Self {
+        self.navigation = Some(navigation);
+        self
     }
 
     /// The measurements its sensor delivered in the current step (empty before

@@ -16,6 +16,8 @@ use super::stages::observe::Missions;
 use super::stages::{estimate, sense};
 use super::vehicle::Vehicle;
 
+pub(super) use super::motion::{Derived, Motions};
+
 /// The fixed-step clock.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Clock {
@@ -43,35 +45,6 @@ impl Clock {
         self.step += 1;
         self.t_s = self.time_at(self.step);
     }
-}
-
-/// Every vehicle's motion, by id.
-#[derive(Debug, Clone)]
-pub(super) struct Motions<S> {
-    /// States now.
-    pub states: Vec<S>,
-    /// The lagged-Euler memory (the last step's rates).
-    pub lags: Vec<S>,
-    /// Poses of the states now.
-    pub poses: Vec<Pose>,
-    /// Velocities over ground now (with the last step's input), when a slot
-    /// needs them; else zero.
-    pub velocities: Vec<(f64, f64)>,
-    /// States at the start of the step just taken (what observers see).
-    pub start_states: Vec<S>,
-    /// Their poses.
-    pub start_poses: Vec<Pose>,
-}
-
-/// What the world derives from its vehicles, recomputed whenever one changes
-/// ([`World::vehicle_mut`], [`World::set_command`]), never patched.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Derived {
-    /// Some follower's slot moves with its target's course over ground.
-    pub needs_velocity: bool,
-    /// Some vehicle has an actuator with dynamics (a fin servo, propulsion):
-    /// the step runs the actuators' dynamics and records the commands.
-    pub physical: bool,
 }
 
 /// How a world steps: its integrator, its water and its clock.
@@ -118,6 +91,7 @@ impl<D: Dynamics> World<D> {
                 velocities: vec![(0.0, 0.0); n],
                 start_states: states.clone(),
                 start_poses: poses.clone(),
+                believed: poses.clone(),
                 states,
                 poses,
             },
@@ -134,6 +108,8 @@ impl<D: Dynamics> World<D> {
             neighbours: Neighbours::new(0.0),
             derived: Derived {
                 needs_velocity: false,
+                navigated: false,
+                believes: false,
                 physical: false,
             },
             obstacles: None,
@@ -182,9 +158,12 @@ impl<D: Dynamics> World<D> {
                 m.velocities[i] = v.dynamics.velocity_over_ground(&m.states[i], p, &input, c);
             }
         }
+        let (navigated, believes) = self.derive_beliefs();
         let physical = self.vehicles.iter().any(Vehicle::is_physical);
         self.derived = Derived {
             needs_velocity,
+            navigated,
+            believes,
             physical,
         };
     }
@@ -278,12 +257,13 @@ impl<D: Dynamics> World<D> {
         let scene = self
             .neighbours
             .scene(&self.motion.poses, self.clock.t_s, self.clock.dt_s)
-            .with_obstacles(self.obstacles.as_deref());
+            .with_obstacles(self.obstacles.as_deref())
+            .believing(self.motion.believed(self.derived.navigated));
         schedule::each(&mut self.vehicles, |first, vehicles| {
             let poses = &scene.poses[first..first + vehicles.len()];
             for (k, (v, own)) in vehicles.iter_mut().zip(poses).enumerate() {
                 sense::run(first + k, own, v, &scene);
-                estimate::run(own, v, &scene);
+                estimate::run(&scene.believed[first + k], v, &scene);
             }
         });
         self.sensed = true;
@@ -309,6 +289,7 @@ impl<D: Dynamics> World<D> {
         std::mem::swap(&mut m.states, &mut m.start_states);
         std::mem::swap(&mut m.poses, &mut m.start_poses);
         let finite = self.advance(t_s);
+        self.navigate();
         self.sensed = false;
         let missions = self.observe(obs, t_s);
         self.clock.tick();
@@ -360,6 +341,7 @@ impl<D: Dynamics> World<D> {
         self.neighbours
             .scene(&self.motion.poses, self.time_s(), self.clock.dt_s)
             .with_obstacles(self.obstacles.as_deref())
+            .believing(self.believed_poses())
     }
 }
 

@@ -7,6 +7,7 @@ pub(super) mod actuate;
 pub(super) mod advance;
 pub(super) mod command;
 pub(super) mod estimate;
+pub(super) mod navigate;
 pub(super) mod observe;
 pub(super) mod sense;
 
@@ -29,8 +30,10 @@ impl<D: Dynamics> World<D> {
         let scene = self
             .neighbours
             .scene(&self.motion.poses, t_s, self.clock.dt_s)
-            .with_obstacles(self.obstacles.as_deref());
+            .with_obstacles(self.obstacles.as_deref())
+            .believing(self.motion.believed(self.derived.navigated));
         let velocities = &self.motion.velocities;
+        let believes = self.derived.believes;
         schedule::each3(
             &mut self.vehicles,
             &mut self.inputs,
@@ -40,11 +43,12 @@ impl<D: Dynamics> World<D> {
                 let each = vehicles.iter_mut().zip(poses).zip(inputs).zip(telemetry);
                 for (k, (((v, own), input), tel)) in each.enumerate() {
                     let me = first + k;
+                    let belief = &scene.believed[me];
                     if !sensed {
                         sense::run(me, own, v, &scene);
-                        estimate::run(own, v, &scene);
+                        estimate::run(belief, v, &scene);
                     }
-                    command::run(me, own, v, &scene);
+                    command::run(me, belief, v, &scene);
                     if PHYSICAL {
                         actuate::physical(v, input);
                         observe::record_commands(v, tel);
@@ -52,6 +56,9 @@ impl<D: Dynamics> World<D> {
                         actuate::run(v, input);
                     }
                     observe::record(own, v, input, &scene, velocities, tel);
+                    if believes {
+                        observe::record_belief(belief, v, tel);
+                    }
                 }
             },
         );
