@@ -269,6 +269,7 @@ mod tests {
         let mut cmd = Command {
             rudder_rad: 0.0,
             speed_mps: 1.5,
+            stern_rad: 0.0,
         };
         let h = a.steer(&own, 0.0, &mut cmd);
         // Needed: 6 + 1.5 * 20 = 36 m. To starboard, a path clears the wall's

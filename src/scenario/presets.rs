@@ -62,6 +62,8 @@ pub const PRESETS: &[Preset] = &[
         name: "wedge-5-physical",
         summary: "wedge-5 with fin servos, surge dynamics from thrust and a smoothed slot law (docs/actuators.md)",
         toml: include_str!("../../scenarios/wedge-5-physical.toml"),
+    },
+    Preset {
         name: "thesis-modem",
         summary: "the thesis mission, the follower on the leader's position reports over an acoustic modem",
         toml: include_str!("../../scenarios/thesis-modem.toml"),

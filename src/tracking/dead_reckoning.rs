@@ -70,6 +70,8 @@ impl Estimator for DeadReckoning {
             bearing_rad: crate::angle::atan2(dy, dx) - own.psi_rad,
             dx_m: dx,
             dy_m: dy,
+            // A report carries a horizontal position only.
+            dz_m: 0.0,
         };
         self.out.state = Some(e);
         self.out.lost = lost;
