@@ -17,8 +17,11 @@
 //! 3. hits: each detection adds 1 to the cell it falls in (at most
 //!    `MAX_EVIDENCE`);
 //! 4. cells below `DROP` are forgotten; cells of at least `occupied`
-//!    evidence that have held at least 1 for `persist_s` are the map's
-//!    obstacles.
+//!    evidence that have been hit for `persist_s` without a break are the
+//!    map's obstacles. A break is a hit on a cell below `RESTART` (3/4): a
+//!    cell seen empty has been halved below it, while forgetting alone takes
+//!    a hit's 1 there only after `tau ln(4/3)` (15 s at 60 s), so the decay
+//!    between two pings of a rock does not restart the count.
 //!
 //! Clutter is a single hit in a random cell, cleared by the next ping; a rock
 //! face returns in every ping, for as long as it is in view. Another vehicle
@@ -31,6 +34,9 @@ use crate::model::Pose;
 use crate::obstacle::echo::Beams;
 use crate::sensor::Detection;
 
+/// Evidence below which a new hit starts a cell's persistence over (see 4.
+/// above).
+const RESTART: f64 = 0.75;
 /// Slots on a side of the toroidal table.
 const SIDE: usize = 256;
 /// Most cells the map holds.
@@ -202,7 +208,7 @@ impl EvidenceMap {
             match self.slots[slot] {
                 k if k > 0 && self.cells[k as usize - 1].at == at => {
                     let c = &mut self.cells[k as usize - 1];
-                    if c.evidence < 1.0 {
+                    if c.evidence < RESTART {
                         c.since_s = t_s;
                     }
                     c.evidence = (c.evidence + 1.0).min(MAX_EVIDENCE);
