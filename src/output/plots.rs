@@ -2286,6 +2286,7 @@ mod tests {
             followers,
             separation: None,
             final_states: Vec::new(),
+            depth: None,
             timing: None,
         }
     }
