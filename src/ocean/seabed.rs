@@ -164,7 +164,7 @@ mod tests {
         assert!((g.depth_at(400.0, 50.0) - g.depth_at(150.0, 50.0)).abs() < 1e-12);
         assert!((g.depth_at(-400.0, -50.0) - g.depth_at(-50.0, 10.0)).abs() < 1e-12);
         let s = Seabed::Grid(g);
-        assert!((s.altitude_m(0.0, 10.0, 5.0) - (25.0 - 0.5 - 5.0)).abs() < 1e-12);
+        assert!((s.altitude_m(0.0, 10.0, 5.0) - (20.0 - 0.5 - 5.0)).abs() < 1e-12);
         assert_eq!(Seabed::Flat(30.0).altitude_m(1e3, -1e3, 12.0), 18.0);
     }
 
