@@ -2380,9 +2380,9 @@ mod tests {
             modem: None,
             final_states: Vec::new(),
             effort: Vec::new(),
+            depth: None,
             timing: None,
             obstacles: None,
-            depth: None,
         }
     }
 
