@@ -219,6 +219,26 @@ fn bad_obstacles_are_named_by_key_and_line() {
             9,
             ErrorKind::NotPositive { value: -1.0 },
         ),
+        // Past 1,000 km from the origin (a vertex of 1.5e301 m once made the
+        // obstacle index's cells infinite and the run never ended).
+        (
+            "polygon = [[0.0, 1.5e301], [300.0, 15.0], [300.0, 21.0], [0.0, 21.0]]",
+            "obstacles[0].polygon",
+            9,
+            ErrorKind::AboveMax {
+                value: 1.5e301,
+                max: 1e6,
+            },
+        ),
+        (
+            "circle = { x_m = -2e6, y_m = 0.0, r_m = 1.0 }",
+            "obstacles[0].circle.x_m",
+            9,
+            ErrorKind::AboveMax {
+                value: 2e6,
+                max: 1e6,
+            },
+        ),
     ];
     let wall = "polygon = [[40.0, -60.0], [42.0, -60.0], [42.0, 60.0], [40.0, 60.0]]";
     for (text, key, line, kind) in cases {

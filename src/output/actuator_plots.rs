@@ -18,6 +18,28 @@ type PlotResult = Result<(), Box<dyn std::error::Error>>;
 /// follower).
 const DRAWN: usize = 2;
 
+/// Draws `actuators.png` and `.svg` into `dir` when the run recorded
+/// commands; returns the figure's name if it did.
+pub(crate) fn write_actuators(
+    dir: &std::path::Path,
+    p: &PlotInput<'_>,
+) -> Result<Option<String>, Box<dyn std::error::Error>> {
+    if !recorded(p) {
+        return Ok(None);
+    }
+    super::plots::register_font();
+    let colours = Colours::of_run(p);
+    let turn = super::plots::turn_window(p);
+    super::plots::draw_png_svg(
+        dir,
+        "actuators",
+        (1000, 1000),
+        &|r| draw(r, p, &colours, turn),
+        &|r| draw(r, p, &colours, turn),
+    )?;
+    Ok(Some("actuators".into()))
+}
+
 /// Whether the run recorded commands (some vehicle has physical actuators).
 pub(crate) fn recorded(p: &PlotInput<'_>) -> bool {
     p.series

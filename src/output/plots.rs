@@ -169,7 +169,7 @@ impl Colours {
     }
 
     /// The colouring of a run's plots.
-    fn of_run(p: &PlotInput<'_>) -> Colours {
+    pub(crate) fn of_run(p: &PlotInput<'_>) -> Colours {
         let names: Vec<String> = p.series.iter().map(|s| s.name.clone()).collect();
         let mut targets = vec![None; names.len()];
         for f in &p.summary.followers {
@@ -371,16 +371,6 @@ pub fn write_all(dir: &Path, p: &PlotInput<'_>) -> Result<Vec<String>, Box<dyn E
         both("slot_errors", (1000, 450), &|r| slot_errors(r, p), &|r| {
             slot_errors(r, p)
         })?;
-    }
-    // Physical actuators: commanded against applied.
-    if super::actuator_plots::recorded(p) {
-        let turn = turn_window(p);
-        both(
-            "actuators",
-            (1000, 1000),
-            &|r| super::actuator_plots::draw(r, p, c, turn),
-            &|r| super::actuator_plots::draw(r, p, c, turn),
-        )?;
     }
     // Close-ups with a current: a straight leg and a turn.
     if p.current != (0.0, 0.0) {
@@ -1935,7 +1925,7 @@ fn straight_window(p: &PlotInput<'_>) -> Option<(f64, f64)> {
 }
 
 /// From just before the second waypoint arrival to after the turn.
-fn turn_window(p: &PlotInput<'_>) -> Option<(f64, f64)> {
+pub(crate) fn turn_window(p: &PlotInput<'_>) -> Option<(f64, f64)> {
     let times = &p.summary.waypoints.first()?.reached_s;
     let t = *times.get(1).or(times.first())?;
     Some(((t - 10.0).max(0.0), t + 30.0))

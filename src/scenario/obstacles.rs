@@ -12,6 +12,23 @@ use super::error::{ErrorKind, Invalid};
 use super::validate::{Table, finite, positive};
 use super::{Scenario, VehicleSpec};
 
+/// How far from the origin an obstacle may lie, m (1,000 km: far beyond any
+/// mission, near enough that the obstacle index's cells stay finite).
+pub const MAX_OBSTACLE_COORD_M: f64 = 1e6;
+
+/// A finite coordinate within [`MAX_OBSTACLE_COORD_M`] of the origin.
+fn coordinate(value: f64) -> Result<(), ErrorKind> {
+    finite(value)?;
+    if value.abs() <= MAX_OBSTACLE_COORD_M {
+        Ok(())
+    } else {
+        Err(ErrorKind::AboveMax {
+            value: value.abs(),
+            max: MAX_OBSTACLE_COORD_M,
+        })
+    }
+}
+
 fn non_negative(value: f64) -> Result<(), ErrorKind> {
     finite(value)?;
     if value >= 0.0 {
@@ -37,7 +54,7 @@ impl Scenario {
                 ("area.y_min_m", a.y_min_m),
                 ("area.y_max_m", a.y_max_m),
             ] {
-                finite(v).map_err(t.at(key))?;
+                coordinate(v).map_err(t.at(key))?;
             }
             for (key, lo, hi, hi_key) in [
                 ("area.x_min_m", a.x_min_m, a.x_max_m, "x_max_m"),
@@ -128,9 +145,10 @@ fn check_obstacle(at: &str, o: &ObstacleSpec) -> Result<(), Invalid> {
             }));
         }
         (Some(c), None) => {
-            finite(c.x_m).map_err(t.at("circle.x_m"))?;
-            finite(c.y_m).map_err(t.at("circle.y_m"))?;
+            coordinate(c.x_m).map_err(t.at("circle.x_m"))?;
+            coordinate(c.y_m).map_err(t.at("circle.y_m"))?;
             positive(c.r_m).map_err(t.at("circle.r_m"))?;
+            coordinate(c.r_m).map_err(t.at("circle.r_m"))?;
         }
         (None, Some(p)) => {
             let at = t.at("polygon");
@@ -144,6 +162,7 @@ fn check_obstacle(at: &str, o: &ObstacleSpec) -> Result<(), Invalid> {
                         point: *v,
                     }));
                 }
+                coordinate(v[0]).and(coordinate(v[1])).map_err(t.at("polygon"))?;
             }
             if obstacle::self_intersects(p) || obstacle::signed_area2(p).abs() < 1e-9 {
                 return Err(at(ErrorKind::PolygonNotSimple));

@@ -92,7 +92,9 @@ pub fn write_plots(
     sc: &Scenario,
     r: &RunOutput,
 ) -> Result<Vec<String>, Box<dyn Error>> {
-    let mut written = plots::write_all(dir, &plot_input(sc, r))?;
+    let input = plot_input(sc, r);
+    let mut written = plots::write_all(dir, &input)?;
+    written.extend(super::super::actuator_plots::write_actuators(dir, &input)?);
     written.extend(super::super::depth_plots::write_depth_plots(
         dir,
         sc.name(),
