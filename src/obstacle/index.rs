@@ -65,7 +65,7 @@ const MAX_CELLS_PER_PIECE: f64 = 8.0;
 #[inline]
 fn floor_i64(v: f64) -> i64 {
     let i = v as i64;
-    if (i as f64) > v { i - 1 } else { i }
+    if (i as f64) > v { i.saturating_sub(1) } else { i }
 }
 
 /// Distance from `p` to the segment `a`-`b`.
@@ -228,8 +228,8 @@ impl Obstacles {
         }
         let c = |x: f64, y: f64| {
             (
-                floor_i64(x * self.inv_cell) - self.origin.0,
-                floor_i64(y * self.inv_cell) - self.origin.1,
+                floor_i64(x * self.inv_cell).saturating_sub(self.origin.0),
+                floor_i64(y * self.inv_cell).saturating_sub(self.origin.1),
             )
         };
         let (a, b) = (c(lo.0, lo.1), c(hi.0, hi.1));
@@ -268,15 +268,15 @@ impl Obstacles {
             return None;
         }
         let pc = (
-            floor_i64(x * self.inv_cell) - self.origin.0,
-            floor_i64(y * self.inv_cell) - self.origin.1,
+            floor_i64(x * self.inv_cell).saturating_sub(self.origin.0),
+            floor_i64(y * self.inv_cell).saturating_sub(self.origin.1),
         );
         let (rows, cols) = (self.rows as i64, self.cols as i64);
         // Chebyshev distance in cells from the point's cell to the grid.
-        let out_r = (-pc.0).max(pc.0 - (rows - 1)).max(0);
-        let out_c = (-pc.1).max(pc.1 - (cols - 1)).max(0);
+        let out_r = pc.0.saturating_neg().max(pc.0.saturating_sub(rows - 1)).max(0);
+        let out_c = pc.1.saturating_neg().max(pc.1.saturating_sub(cols - 1)).max(0);
         let k0 = out_r.max(out_c);
-        let k_max = k0 + rows.max(cols);
+        let k_max = k0.saturating_add(rows.max(cols));
         let mut best = f64::INFINITY;
         let mut best_piece = usize::MAX;
         for k in k0..=k_max {
@@ -299,13 +299,17 @@ impl Obstacles {
             if k == 0 {
                 visit(pc.0, pc.1);
             } else {
-                for c in pc.1 - k..=pc.1 + k {
-                    visit(pc.0 - k, c);
-                    visit(pc.0 + k, c);
+                // The ring's cells inside the grid only: a point far outside
+                // it costs a ring's width, not its length.
+                let (r_lo, r_hi) = (pc.0.saturating_sub(k), pc.0.saturating_add(k));
+                let (c_lo, c_hi) = (pc.1.saturating_sub(k), pc.1.saturating_add(k));
+                for c in c_lo.max(0)..=c_hi.min(cols - 1) {
+                    visit(r_lo, c);
+                    visit(r_hi, c);
                 }
-                for r in pc.0 - k + 1..=pc.0 + k - 1 {
-                    visit(r, pc.1 - k);
-                    visit(r, pc.1 + k);
+                for r in (r_lo + 1).max(0)..=(r_hi - 1).min(rows - 1) {
+                    visit(r, c_lo);
+                    visit(r, c_hi);
                 }
             }
             // Anything in a farther ring is at least k cells away.
