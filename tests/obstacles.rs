@@ -431,7 +431,11 @@ fn the_pier_column_goes_round_the_pierhead_only_with_avoidance() {
     }
     for f in &on.summary.followers {
         let s = f.sonar.as_ref().unwrap();
-        assert!(s.obstacle_detections.unwrap() > 1000, "{}: sees the pier", f.name);
+        assert!(
+            s.obstacle_detections.unwrap() > 1000,
+            "{}: sees the pier",
+            f.name
+        );
         assert_eq!(s.obstacle_associations, Some(0), "{}", f.name);
         assert!(s.track_losses.is_empty(), "{}", f.name);
     }

@@ -165,8 +165,7 @@ impl SonarAcc {
         s.false_detections += clutter;
         s.target_detections += target;
         self.obstacle.0 += obstacle;
-        s.other_vehicle_detections +=
-            m.origins.len() as u64 - clutter - target - bottom - obstacle;
+        s.other_vehicle_detections += m.origins.len() as u64 - clutter - target - bottom - obstacle;
         if bottom > 0 {
             *s.bottom_detections.get_or_insert(0) += bottom;
         }

@@ -65,7 +65,11 @@ const MAX_CELLS_PER_PIECE: f64 = 8.0;
 #[inline]
 fn floor_i64(v: f64) -> i64 {
     let i = v as i64;
-    if (i as f64) > v { i.saturating_sub(1) } else { i }
+    if (i as f64) > v {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
 }
 
 /// Distance from `p` to the segment `a`-`b`.
@@ -273,8 +277,14 @@ impl Obstacles {
         );
         let (rows, cols) = (self.rows as i64, self.cols as i64);
         // Chebyshev distance in cells from the point's cell to the grid.
-        let out_r = pc.0.saturating_neg().max(pc.0.saturating_sub(rows - 1)).max(0);
-        let out_c = pc.1.saturating_neg().max(pc.1.saturating_sub(cols - 1)).max(0);
+        let out_r =
+            pc.0.saturating_neg()
+                .max(pc.0.saturating_sub(rows - 1))
+                .max(0);
+        let out_c =
+            pc.1.saturating_neg()
+                .max(pc.1.saturating_sub(cols - 1))
+                .max(0);
         let k0 = out_r.max(out_c);
         let k_max = k0.saturating_add(rows.max(cols));
         let mut best = f64::INFINITY;

@@ -2349,7 +2349,10 @@ mod tests {
         assert!(clip_to_window(&wall, (100.0, 200.0), (-25.0, 25.0)).is_empty());
         // One wholly inside: itself.
         let rock = [(10.0, 0.0), (11.0, 1.0), (10.0, 2.0)];
-        assert_eq!(clip_to_window(&rock, (0.0, 50.0), (-5.0, 5.0)), rock.to_vec());
+        assert_eq!(
+            clip_to_window(&rock, (0.0, 50.0), (-5.0, 5.0)),
+            rock.to_vec()
+        );
     }
 
     fn summary(followers: Vec<FollowerSummary>) -> Summary {

@@ -5,9 +5,7 @@ use crate::avoidance::Avoidance;
 use crate::control::SlidingModeHeading;
 use crate::formation::{RangeBearingFollower, Search, SlotFollower, SlotFrame};
 use crate::guidance::LosGuidance;
-use crate::metrics::{
-    EffortSpec, FollowerSpec, Metrics, ObstacleAcc, StraightLegs, Thresholds,
-};
+use crate::metrics::{EffortSpec, FollowerSpec, Metrics, ObstacleAcc, StraightLegs, Thresholds};
 use crate::model::{Fin, FinParams, SteeringModel, Surge, THESIS_SPEED_MPS, VehicleState};
 use crate::modem::{Channel, FusedSensor, Modem};
 use crate::navigation::Navigation;

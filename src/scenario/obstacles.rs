@@ -162,7 +162,9 @@ fn check_obstacle(at: &str, o: &ObstacleSpec) -> Result<(), Invalid> {
                         point: *v,
                     }));
                 }
-                coordinate(v[0]).and(coordinate(v[1])).map_err(t.at("polygon"))?;
+                coordinate(v[0])
+                    .and(coordinate(v[1]))
+                    .map_err(t.at("polygon"))?;
             }
             if obstacle::self_intersects(p) || obstacle::signed_area2(p).abs() < 1e-9 {
                 return Err(at(ErrorKind::PolygonNotSimple));
