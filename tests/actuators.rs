@@ -23,7 +23,7 @@ fn time_to_reach(rows: &[TraceRow], level: f64) -> f64 {
     w[0].t_s + (level - u0) / (u1 - u0) * (w[1].t_s - w[0].t_s)
 }
 
-/// The leader of thesis-physical on its first, straight leg, starting at
+/// The leader of thesis-corrected on its first, straight leg, starting at
 /// `u0` with the mission speed `uc`, its speed controller's gain `k`.
 fn leader_leg(u0: f64, uc: f64, k: f64) -> Vec<TraceRow> {
     let sets = [
@@ -33,7 +33,7 @@ fn leader_leg(u0: f64, uc: f64, k: f64) -> Vec<TraceRow> {
         "simulation.duration_s=40".to_string(),
     ];
     let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-    rows_of(&run(&preset("thesis-physical", &sets)), 0)
+    rows_of(&run(&preset("thesis-corrected", &sets)), 0)
 }
 
 #[test]
@@ -123,9 +123,9 @@ fn surge_bound_mps2(u_max: f64) -> f64 {
 }
 
 #[test]
-fn thesis_physical_changes_speed_no_faster_than_surge_allows() {
-    let out = run(&preset("thesis-physical", &[]));
-    let before = run(&preset("thesis-corrected", &[]));
+fn thesis_corrected_changes_speed_no_faster_than_surge_allows() {
+    let out = run(&preset("thesis-corrected", &[]));
+    let before = run(&preset("thesis-corrected-ideal", &[]));
     let rows = rows_of(&out, 1);
     let dt = rows[1].t_s - rows[0].t_s;
     let u_max = rows
@@ -175,11 +175,22 @@ fn wedge_5_physical_keeps_its_rudders_off_the_limit_and_steady_on_straight_legs(
         assert!(s.rudder_reversals_per_s < 0.5, "{}: {s:?}", e.name);
         // Today's: a third of the time at the limit, near 3 reversals a second.
         assert!(i.rudder_at_limit_percent > 25.0 && i.rudder_reversals_per_s > 2.5);
-        // No follower loses its slot (a wrong track would put it metres off).
-        let f = out.summary.followers[k - 1]
-            .after_convergence
-            .as_ref()
-            .unwrap();
-        assert!(f.slot_error_rms_straight_m.unwrap() < 1.0, "{f:?}");
+        // And it holds its slot on straight legs no worse than today's
+        // ideal follower does.
+        let slot = |o: &shoal::run::RunOutput| {
+            o.summary.followers[k - 1]
+                .after_convergence
+                .as_ref()
+                .unwrap()
+                .slot_error_rms_straight_m
+                .unwrap()
+        };
+        assert!(
+            slot(&out) <= slot(&before),
+            "{}: {} m against {} m",
+            e.name,
+            slot(&out),
+            slot(&before)
+        );
     }
 }

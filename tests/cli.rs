@@ -130,7 +130,12 @@ fn presets_show_check_and_model() {
     let tmp = tempfile::tempdir().unwrap();
     let o = shoal(&["presets"], tmp.path());
     let list = String::from_utf8(o.stdout).unwrap();
-    for p in ["thesis", "thesis-current", "thesis-corrected"] {
+    for p in [
+        "thesis",
+        "thesis-current",
+        "thesis-corrected",
+        "thesis-corrected-ideal",
+    ] {
         assert!(list.lines().any(|l| l.starts_with(p)), "{list}");
     }
     let o = shoal(&["show", "thesis"], tmp.path());

@@ -2,7 +2,9 @@
 //! files the code before the core was reshaped into its stage pipeline wrote
 //! (commit edfa019, `shoal run PRESET --no-plots`, and the variants below with
 //! their `--set`s). The reference is that earlier implementation, not this
-//! one: a change that moves any value by one ulp fails here.
+//! one: a change that moves any value by one ulp fails here. (The preset that
+//! was then `thesis-corrected` is `thesis-corrected-ideal` now; the name
+//! `thesis-corrected` went to the same mission with physical actuators.)
 
 use sha2::{Digest, Sha256};
 use shoal::output::{write_detections_csv, write_trace_csv};
@@ -24,7 +26,7 @@ const GOLDEN: &[(&str, &[&str], &str, Option<&str>)] = &[
         None,
     ),
     (
-        "thesis-corrected",
+        "thesis-corrected-ideal",
         &[],
         "e40a961dbe202c21d92902856b0071db6a7de21325202b71d4fe2009684e1557",
         None,
@@ -75,7 +77,7 @@ const GOLDEN: &[(&str, &[&str], &str, Option<&str>)] = &[
     // rudder reach yaw rates of 35 rad/s, which the divergence envelope now
     // stops; the corrected mission saturates its rudder and stays physical.)
     (
-        "thesis-corrected",
+        "thesis-corrected-ideal",
         &[
             "vehicles.follower.model.speed_dependence=scaled",
             "vehicles.leader.model.speed_dependence=scaled",

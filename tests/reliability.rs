@@ -65,6 +65,7 @@ fn the_envelope_admits_every_preset() {
         "thesis",
         "thesis-current",
         "thesis-corrected",
+        "thesis-corrected-ideal",
         "thesis-sonar",
         "lost-contact",
     ] {

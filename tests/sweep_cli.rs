@@ -787,7 +787,7 @@ fn sweep_varies_the_actuators_and_tabulates_the_effort() {
     let out = tmp.path().join("a");
     ok(&[
         "sweep",
-        "thesis-physical",
+        "thesis-corrected",
         "--out",
         path(&out),
         "--vary",

@@ -25,13 +25,13 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "thesis-corrected",
-        summary: "the thesis mission with the appendix's departures corrected (docs/fidelity.md)",
+        summary: "the thesis mission with the appendix's departures corrected and physical actuators: fin servos, surge from thrust, a continuous speed law (docs/fidelity.md, docs/actuators.md)",
         toml: include_str!("../../scenarios/thesis-corrected.toml"),
     },
     Preset {
-        name: "thesis-physical",
-        summary: "thesis-corrected with fin servos, surge dynamics from thrust and a continuous speed law (docs/actuators.md)",
-        toml: include_str!("../../scenarios/thesis-physical.toml"),
+        name: "thesis-corrected-ideal",
+        summary: "thesis-corrected with the appendix's ideal actuators: rudder applied at once, speed set directly (docs/fidelity.md)",
+        toml: include_str!("../../scenarios/thesis-corrected-ideal.toml"),
     },
     Preset {
         name: "thesis-sonar",
