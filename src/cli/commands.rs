@@ -235,6 +235,7 @@ pub fn check(args: &ScenarioArgs) -> Result<(), Failure> {
         sc.simulation.dt_s,
         sc.simulation.max_steps()
     );
+    say!("  {}", super::steering_set::summary(sc));
     super::trace_size::print_trace_size(sc);
     for w in scenario::step_too_long(sc) {
         eprintln!("warning: {w}");
@@ -310,6 +311,10 @@ pub fn model(args: &ScenarioArgs) -> Result<(), Failure> {
 /// Mass, inertia, A, B and the open-loop poles.
 fn print_model(m: &SteeringModel) {
     let p = &m.params;
+    say!(
+        "  steering coefficients: {}",
+        super::steering_set::describe(p)
+    );
     say!(
         "  mass m = W/g = {:.6} kg, Iz = {} kg m^2, V = {} m/s, mass matrix {:?}, speed dependence {:?}",
         p.mass_kg(),

@@ -6,6 +6,7 @@ mod commands;
 mod model_depth;
 mod report;
 mod signals;
+mod steering_set;
 mod summary;
 mod sweep;
 mod trace_size;

@@ -25,7 +25,7 @@ pub use depth::{DepthState, Remus3d};
 pub use dynamics::{Breach, Dynamics, Input, Pose, State};
 pub use fin::{Fin, FinParams};
 pub use kinematics::kinematics;
-pub use remus::{MassMatrix, SpeedDependence, SteeringParams, THESIS_SPEED_MPS};
+pub use remus::{MassMatrix, SpeedDependence, SteeringParams, SteeringSet, THESIS_SPEED_MPS};
 pub use steering::{Envelope, SteadyTurn, SteeringDerivative, SteeringModel};
 pub use surge::{Propelled, PropulsionParams, Surge, SurgeState, WithSurge};
 pub use vertical::{SteadyDive, VerticalModel, VerticalParams};

@@ -34,10 +34,41 @@ pub enum SpeedDependence {
     Scaled,
 }
 
+/// Which published set a vehicle's steering coefficients start from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SteeringSet {
+    /// The thesis's Table 2 and appendix ([`SteeringParams::REMUS100`]).
+    #[default]
+    Thesis,
+    /// Prestero 2001's horizontal plane linearised at the model's speed
+    /// ([`SteeringParams::prestero_at`]).
+    Prestero,
+}
+
+impl SteeringSet {
+    /// The set's parameters for a model linearised at `speed_mps`: the
+    /// thesis's as the appendix gives them (built at 1.543 m/s; the speed
+    /// is left for the caller to set), Prestero's linearised at `speed_mps`.
+    pub fn params(self, speed_mps: f64) -> SteeringParams {
+        match self {
+            SteeringSet::Thesis => SteeringParams::REMUS100,
+            SteeringSet::Prestero => SteeringParams::prestero_at(speed_mps),
+        }
+    }
+}
+
 /// A vehicle's horizontal-plane parameters, SI units throughout.
+///
+/// In a scenario (`[vehicles.NAME.model]`) `coefficients` picks the set
+/// ([`SteeringSet`], the thesis's by default), linearised at `speed_mps` when
+/// it is Prestero's (the key's value, else 1.543 m/s); then every other key
+/// given replaces the set's value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(from = "spec::SteeringSpec")]
 pub struct SteeringParams {
+    /// The set the coefficients were taken from before any key replaced one.
+    pub coefficients: SteeringSet,
     /// Weight W, N (appendix: 2.99e2).
     pub weight_n: f64,
     /// Gravity g, m/s^2 (9.81); mass m = W/g.
@@ -77,6 +108,7 @@ pub struct SteeringParams {
 impl SteeringParams {
     /// REMUS 100 as the thesis appendix defines it.
     pub const REMUS100: SteeringParams = SteeringParams {
+        coefficients: SteeringSet::Thesis,
         weight_n: 2.99e02,
         gravity_mps2: 9.81,
         inertia_z_kgm2: 3.45,
@@ -107,6 +139,7 @@ impl SteeringParams {
     /// Prestero's horizontal set linearised at `u` m/s.
     pub const fn prestero_at(u: f64) -> SteeringParams {
         SteeringParams {
+            coefficients: SteeringSet::Prestero,
             speed_mps: u,
             y_v: -2.86e1 * u,
             y_r: 5.22 * u,
@@ -124,9 +157,9 @@ impl SteeringParams {
         self.weight_n / self.gravity_mps2
     }
 
-    /// Checks physical sense; returns the offending field and why.
-    pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        let fields: [(&'static str, f64); 15] = [
+    /// The numeric fields, by key.
+    pub fn numbers(&self) -> [(&'static str, f64); 15] {
+        [
             ("weight_n", self.weight_n),
             ("gravity_mps2", self.gravity_mps2),
             ("inertia_z_kgm2", self.inertia_z_kgm2),
@@ -142,8 +175,32 @@ impl SteeringParams {
             ("y_delta", self.y_delta),
             ("n_delta", self.n_delta),
             ("delta_divisor", self.delta_divisor),
-        ];
-        for (k, v) in fields {
+        ]
+    }
+
+    /// The keys whose values differ from those of the set the coefficients
+    /// were taken from (at this model's speed).
+    pub fn replaced(&self) -> Vec<&'static str> {
+        let base = self.coefficients.params(self.speed_mps);
+        let mut out: Vec<&'static str> = self
+            .numbers()
+            .iter()
+            .zip(base.numbers())
+            .filter(|(a, b)| a.1.to_bits() != b.1.to_bits())
+            .map(|(a, _)| a.0)
+            .collect();
+        if self.mass_matrix != base.mass_matrix {
+            out.push("mass_matrix");
+        }
+        if self.speed_dependence != base.speed_dependence {
+            out.push("speed_dependence");
+        }
+        out
+    }
+
+    /// Checks physical sense; returns the offending field and why.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        for (k, v) in self.numbers() {
             if !v.is_finite() {
                 return Err((k, format!("must be a finite number, got {v}")));
             }
@@ -170,3 +227,5 @@ impl Default for SteeringParams {
         Self::REMUS100
     }
 }
+
+mod spec;
