@@ -88,7 +88,7 @@ fn obstacle_ping(c: &mut Criterion) {
     g.bench_function("faces_of_200_rocks", |b| {
         b.iter(|| {
             echo::faces(&rocks, (0.0, 0.0), (1.0, 0.0), &beams, area, &mut hits);
-            hits.len()
+            hits.echoes().map(|e| e.ts_db).sum::<f64>()
         })
     });
     g.finish();

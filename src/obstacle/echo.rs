@@ -25,7 +25,7 @@
 //! concrete are rougher and harder than Mackenzie's deep-sea floor (-27 dB).
 
 use super::Obstacles;
-use super::index::Prim;
+use super::index::{Piece, Prim};
 
 /// Vertical beam width the echo's insonified height assumes, rad (20 degrees).
 pub const VERTICAL_BEAM_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
@@ -47,16 +47,29 @@ pub struct Beams {
     pub cell_m: f64,
 }
 
-/// The nearest face echo of each beam of one ping.
+/// The nearest face echo of each beam of one ping. A beam keeps its nearest
+/// face's range and what its target strength needs; the strength (a
+/// logarithm) is worked out for that face alone, when the echoes are read.
 #[derive(Debug, Clone, Default)]
 pub struct BeamHits {
     range: Vec<f64>,
-    ts: Vec<f64>,
-    obstacle: Vec<u32>,
+    patch: Vec<Patch>,
     stamp: Vec<u32>,
     now: u32,
     /// The beams holding an echo, in the order first hit.
     touched: Vec<u32>,
+    /// The fan of the ping the echoes are of.
+    beams: Option<Beams>,
+}
+
+/// What a face's target strength in one beam needs ([`face_ts`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Patch {
+    cos_i: f64,
+    chord_m: f64,
+    backscatter_db: f64,
+    height_m: f64,
+    obstacle: u32,
 }
 
 /// One beam's face echo.
@@ -77,11 +90,11 @@ impl BeamHits {
     pub const fn new() -> BeamHits {
         BeamHits {
             range: Vec::new(),
-            ts: Vec::new(),
-            obstacle: Vec::new(),
+            patch: Vec::new(),
             stamp: Vec::new(),
             now: 0,
             touched: Vec::new(),
+            beams: None,
         }
     }
 
@@ -89,15 +102,15 @@ impl BeamHits {
     pub fn reserve(&mut self, beams: usize) {
         if self.range.len() < beams {
             self.range.resize(beams, 0.0);
-            self.ts.resize(beams, 0.0);
-            self.obstacle.resize(beams, 0);
+            self.patch.resize(beams, Patch::default());
             self.stamp.resize(beams, 0);
         }
         self.touched.reserve(beams);
     }
 
-    fn begin(&mut self, beams: usize) {
-        self.reserve(beams);
+    fn begin(&mut self, beams: &Beams) {
+        self.reserve(beams.beams as usize);
+        self.beams = Some(*beams);
         self.touched.clear();
         self.now = self.now.wrapping_add(1);
         if self.now == 0 {
@@ -106,8 +119,10 @@ impl BeamHits {
         }
     }
 
+    /// Offers a face at `range_m` in `beam`: kept if the beam holds no
+    /// nearer one (of two at one range, the first offered).
     #[inline]
-    fn offer(&mut self, beam: u32, range_m: f64, ts_db: f64, obstacle: u32) {
+    fn offer(&mut self, beam: u32, range_m: f64, patch: Patch) {
         let b = beam as usize;
         if self.stamp[b] != self.now {
             self.stamp[b] = self.now;
@@ -116,17 +131,22 @@ impl BeamHits {
             return;
         }
         self.range[b] = range_m;
-        self.ts[b] = ts_db;
-        self.obstacle[b] = obstacle;
+        self.patch[b] = patch;
     }
 
     /// The echoes found, one per beam touched.
     pub fn echoes(&self) -> impl Iterator<Item = FaceEcho> + '_ {
-        self.touched.iter().map(|&b| FaceEcho {
-            beam: b,
-            range_m: self.range[b as usize],
-            ts_db: self.ts[b as usize],
-            obstacle: self.obstacle[b as usize],
+        let beams = self.beams;
+        self.touched.iter().map(move |&b| {
+            let (range_m, p) = (self.range[b as usize], self.patch[b as usize]);
+            FaceEcho {
+                beam: b,
+                range_m,
+                ts_db: beams.map_or(f64::NAN, |f| {
+                    face_ts(&f, range_m, p.cos_i, p.chord_m, p.backscatter_db, p.height_m)
+                }),
+                obstacle: p.obstacle,
+            }
         })
     }
 
@@ -164,9 +184,76 @@ fn beam_index(b: &Beams, theta: f64) -> i64 {
     ((theta + b.half_fov_rad) / b.beam_width_rad).floor() as i64
 }
 
+/// The sonar's frame: its position (north, east, m) and heading (cos, sin).
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    own: (f64, f64),
+    trig: (f64, f64),
+}
+
+impl Frame {
+    /// A world point's offset in the sonar's frame: ahead, right.
+    #[inline]
+    fn local(&self, p: (f64, f64)) -> (f64, f64) {
+        let (dx, dy) = (p.0 - self.own.0, p.1 - self.own.1);
+        let (c, s) = self.trig;
+        (dx * c + dy * s, -dx * s + dy * c)
+    }
+}
+
+/// A cheap test that a piece cannot echo in the fan, before its bearings are
+/// worked out: a circle farther than the farthest range plus its radius, or a
+/// piece wholly beyond one of the fan's edges. For a fan of at most 180
+/// degrees the fan is the intersection of the two half-planes its edges
+/// bound (`p . n >= 0`, `n` each edge's inward normal), so a piece wholly
+/// outside one of them spans no beam. Both tests keep a margin (1e-6 m plus
+/// a relative 1e-9) far above rounding: what they drop would give no echo.
+#[derive(Debug, Clone, Copy)]
+struct Cull {
+    /// Inward normals of the port and starboard edges, in (ahead, right);
+    /// None for a fan wider than 180 degrees.
+    normals: Option<[(f64, f64); 2]>,
+    max_range_m: f64,
+}
+
+impl Cull {
+    fn new(b: &Beams) -> Cull {
+        let (sh, ch) = b.half_fov_rad.sin_cos();
+        Cull {
+            normals: (b.half_fov_rad <= std::f64::consts::FRAC_PI_2)
+                .then_some([(sh, ch), (sh, -ch)]),
+            max_range_m: b.max_range_m,
+        }
+    }
+
+    /// Whether the points `q` (in the sonar's frame), grown by `r`, lie
+    /// wholly beyond one edge.
+    #[inline]
+    fn beyond_an_edge(&self, q: &[(f64, f64)], r: f64) -> bool {
+        let Some(normals) = self.normals else {
+            return false;
+        };
+        normals.iter().any(|n| {
+            q.iter().all(|p| {
+                let tol = 1e-6 + 1e-9 * (p.0.abs() + p.1.abs() + r);
+                p.0 * n.0 + p.1 * n.1 < -(r + tol)
+            })
+        })
+    }
+
+    /// Whether a circle of radius `r` centred at `q` is surely out of reach.
+    #[inline]
+    fn circle_out(&self, q: (f64, f64), r: f64) -> bool {
+        let reach = self.max_range_m + r;
+        q.0 * q.0 + q.1 * q.1 > reach * reach * (1.0 + 1e-9) || self.beyond_an_edge(&[q], r)
+    }
+}
+
 /// The face echoes of a ping from a sonar at `own` (north, east, m) with
 /// heading (cos, sin) `trig`, over the obstacles in the box `area` of offsets
-/// from it (the fan's bounding box), into `hits`.
+/// from it (the fan's bounding box), into `hits`. Each piece the index gives
+/// is first put through [`Cull`]; those left are worked out beam by beam over
+/// the beams their bearings span ([`piece_echoes`]).
 pub fn faces(
     obstacles: &Obstacles,
     own: (f64, f64),
@@ -175,114 +262,148 @@ pub fn faces(
     area: ((f64, f64), (f64, f64)),
     hits: &mut BeamHits,
 ) {
-    hits.begin(beams.beams as usize);
+    hits.begin(beams);
     let (lo, hi) = area;
-    let (c, s) = trig;
-    // World offset to the sonar's frame: ahead, right.
-    let local = |x: f64, y: f64| {
-        let (dx, dy) = (x - own.0, y - own.1);
-        (dx * c + dy * s, -dx * s + dy * c)
-    };
-    let last = beams.beams as i64 - 1;
+    let frame = Frame { own, trig };
+    let cull = Cull::new(beams);
     obstacles.for_each_in_box(
         (own.0 + lo.0, own.1 + lo.1),
         (own.0 + hi.0, own.1 + hi.1),
-        |p| {
-            match p.prim {
-                Prim::Circle { c: centre, r } => {
-                    let (ax, ry) = local(centre.0, centre.1);
-                    let d = ax.hypot(ry);
-                    if d <= r || d - r > beams.max_range_m {
-                        return;
-                    }
-                    let beta = ry.atan2(ax);
-                    let alpha = (r / d).asin();
-                    let (b0, b1) = (
-                        beam_index(beams, beta - alpha),
-                        beam_index(beams, beta + alpha),
-                    );
-                    if b1 < 0 || b0 > last {
-                        return;
-                    }
-                    for b in b0.max(0)..=b1.min(last) {
-                        let t0 = -beams.half_fov_rad + b as f64 * beams.beam_width_rad;
-                        let t1 = t0 + beams.beam_width_rad;
-                        let (range, cos_i) = if beta >= t0 && beta <= t1 {
-                            (d - r, 1.0)
-                        } else {
-                            let te = if beta < t0 { t0 } else { t1 };
-                            let (sd, cd) = (te - beta).sin_cos();
-                            let off = d * sd;
-                            if off.abs() >= r {
-                                continue;
-                            }
-                            let h = (r * r - off * off).sqrt();
-                            (d * cd - h, h / r)
-                        };
-                        if range < beams.min_range_m || range > beams.max_range_m {
-                            continue;
-                        }
-                        let ts =
-                            face_ts(beams, range, cos_i, 2.0 * r, p.backscatter_db, p.height_m);
-                        hits.offer(b as u32, range, ts, p.obstacle);
-                    }
+        |p| match p.prim {
+            Prim::Circle { c, r } => {
+                let q = frame.local(c);
+                if !cull.circle_out(q, r) {
+                    circle_echoes(p, q, r, beams, hits);
                 }
-                Prim::Segment { a, b: e } => {
-                    let (mut a, mut e) = (local(a.0, a.1), local(e.0, e.1));
-                    // Faces are seen ahead only (validation keeps an fls fan with
-                    // obstacles within 180 degrees): clip to ahead > 0.
-                    const AHEAD: f64 = 1e-6;
-                    if a.0 < AHEAD && e.0 < AHEAD {
-                        return;
-                    }
-                    if a.0 < AHEAD || e.0 < AHEAD {
-                        let t = (AHEAD - a.0) / (e.0 - a.0);
-                        let q = (AHEAD, a.1 + t * (e.1 - a.1));
-                        if a.0 < AHEAD {
-                            a = q;
-                        } else {
-                            e = q;
-                        }
-                    }
-                    let (ux, uy) = (e.0 - a.0, e.1 - a.1);
-                    let len = ux.hypot(uy);
-                    if len <= 0.0 {
-                        return;
-                    }
-                    let (ux, uy) = (ux / len, uy / len);
-                    let along = a.0 * ux + a.1 * uy;
-                    let f = (a.0 - along * ux, a.1 - along * uy);
-                    let pd = f.0.hypot(f.1);
-                    if pd < 1e-9 || pd > beams.max_range_m {
-                        return;
-                    }
-                    let theta_f = f.1.atan2(f.0);
-                    let (ta, tb) = (a.1.atan2(a.0), e.1.atan2(e.0));
-                    let (lo_t, hi_t) = if ta <= tb { (ta, tb) } else { (tb, ta) };
-                    let (b0, b1) = (beam_index(beams, lo_t), beam_index(beams, hi_t));
-                    if b1 < 0 || b0 > last {
-                        return;
-                    }
-                    for b in b0.max(0)..=b1.min(last) {
-                        let t0 = (-beams.half_fov_rad + b as f64 * beams.beam_width_rad).max(lo_t);
-                        let t1 =
-                            (-beams.half_fov_rad + (b + 1) as f64 * beams.beam_width_rad).min(hi_t);
-                        if t1 < t0 {
-                            continue;
-                        }
-                        let te = theta_f.clamp(t0, t1);
-                        let cos_i = (te - theta_f).cos();
-                        let range = pd / cos_i;
-                        if range < beams.min_range_m || range > beams.max_range_m {
-                            continue;
-                        }
-                        let ts = face_ts(beams, range, cos_i, len, p.backscatter_db, p.height_m);
-                        hits.offer(b as u32, range, ts, p.obstacle);
-                    }
+            }
+            Prim::Segment { a, b } => {
+                let (a, b) = (frame.local(a), frame.local(b));
+                if !cull.beyond_an_edge(&[a, b], 0.0) {
+                    segment_echoes(p, a, b, beams, hits);
                 }
             }
         },
     );
+}
+
+/// One piece's echoes, without the cull (what [`faces`] gives for a piece it
+/// keeps).
+#[cfg(test)]
+fn piece_echoes(p: &Piece, frame: Frame, beams: &Beams, hits: &mut BeamHits) {
+    match p.prim {
+        Prim::Circle { c, r } => circle_echoes(p, frame.local(c), r, beams, hits),
+        Prim::Segment { a, b } => segment_echoes(p, frame.local(a), frame.local(b), beams, hits),
+    }
+}
+
+/// A circle's echoes, its centre at (`ax` ahead, `ry` right) of the sonar.
+#[inline]
+fn circle_echoes(p: &Piece, (ax, ry): (f64, f64), r: f64, beams: &Beams, hits: &mut BeamHits) {
+    let last = beams.beams as i64 - 1;
+    let d = ax.hypot(ry);
+    if d <= r || d - r > beams.max_range_m {
+        return;
+    }
+    let beta = ry.atan2(ax);
+    let alpha = (r / d).asin();
+    let (b0, b1) = (
+        beam_index(beams, beta - alpha),
+        beam_index(beams, beta + alpha),
+    );
+    if b1 < 0 || b0 > last {
+        return;
+    }
+    for b in b0.max(0)..=b1.min(last) {
+        let t0 = -beams.half_fov_rad + b as f64 * beams.beam_width_rad;
+        let t1 = t0 + beams.beam_width_rad;
+        let (range, cos_i) = if beta >= t0 && beta <= t1 {
+            (d - r, 1.0)
+        } else {
+            let te = if beta < t0 { t0 } else { t1 };
+            let (sd, cd) = (te - beta).sin_cos();
+            let off = d * sd;
+            if off.abs() >= r {
+                continue;
+            }
+            let h = (r * r - off * off).sqrt();
+            (d * cd - h, h / r)
+        };
+        if range < beams.min_range_m || range > beams.max_range_m {
+            continue;
+        }
+        hits.offer(b as u32, range, patch(p, cos_i, 2.0 * r));
+    }
+}
+
+/// A segment's echoes, its ends at `a` and `e` (ahead, right) of the sonar.
+#[inline]
+fn segment_echoes(
+    p: &Piece,
+    mut a: (f64, f64),
+    mut e: (f64, f64),
+    beams: &Beams,
+    hits: &mut BeamHits,
+) {
+    let last = beams.beams as i64 - 1;
+    // Faces are seen ahead only (validation keeps an fls fan with
+    // obstacles within 180 degrees): clip to ahead > 0.
+    const AHEAD: f64 = 1e-6;
+    if a.0 < AHEAD && e.0 < AHEAD {
+        return;
+    }
+    if a.0 < AHEAD || e.0 < AHEAD {
+        let t = (AHEAD - a.0) / (e.0 - a.0);
+        let q = (AHEAD, a.1 + t * (e.1 - a.1));
+        if a.0 < AHEAD {
+            a = q;
+        } else {
+            e = q;
+        }
+    }
+    let (ux, uy) = (e.0 - a.0, e.1 - a.1);
+    let len = ux.hypot(uy);
+    if len <= 0.0 {
+        return;
+    }
+    let (ux, uy) = (ux / len, uy / len);
+    let along = a.0 * ux + a.1 * uy;
+    let f = (a.0 - along * ux, a.1 - along * uy);
+    let pd = f.0.hypot(f.1);
+    if pd < 1e-9 || pd > beams.max_range_m {
+        return;
+    }
+    let theta_f = f.1.atan2(f.0);
+    let (ta, tb) = (a.1.atan2(a.0), e.1.atan2(e.0));
+    let (lo_t, hi_t) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+    let (b0, b1) = (beam_index(beams, lo_t), beam_index(beams, hi_t));
+    if b1 < 0 || b0 > last {
+        return;
+    }
+    for b in b0.max(0)..=b1.min(last) {
+        let t0 = (-beams.half_fov_rad + b as f64 * beams.beam_width_rad).max(lo_t);
+        let t1 = (-beams.half_fov_rad + (b + 1) as f64 * beams.beam_width_rad).min(hi_t);
+        if t1 < t0 {
+            continue;
+        }
+        let te = theta_f.clamp(t0, t1);
+        let cos_i = (te - theta_f).cos();
+        let range = pd / cos_i;
+        if range < beams.min_range_m || range > beams.max_range_m {
+            continue;
+        }
+        hits.offer(b as u32, range, patch(p, cos_i, len));
+    }
+}
+
+#[inline]
+fn patch(p: &Piece, cos_i: f64, chord_m: f64) -> Patch {
+    Patch {
+        cos_i,
+        chord_m,
+        backscatter_db: p.backscatter_db,
+        height_m: p.height_m,
+        obstacle: p.obstacle,
+    }
 }
 
 #[cfg(test)]
@@ -315,6 +436,111 @@ mod tests {
         let mut v: Vec<_> = hits.echoes().collect();
         v.sort_by_key(|e| e.beam);
         v
+    }
+
+    /// The echoes of a ping as `faces` gives them, with every bit.
+    fn bits(hits: &BeamHits) -> Vec<(u32, u64, u64, u32)> {
+        hits.echoes()
+            .map(|e| (e.beam, e.range_m.to_bits(), e.ts_db.to_bits(), e.obstacle))
+            .collect()
+    }
+
+    #[test]
+    fn the_cull_drops_only_pieces_that_give_no_echo() {
+        // Rocks spread round the sonar and rocks just touching the fan's
+        // edges and its farthest range (within 1e-7 m of tangency, on both
+        // sides), a wall, for fans of 120 and 180 degrees and many headings:
+        // `faces` gives the same echoes, bit for bit and in the same order,
+        // as every piece of the index's query worked out without the cull.
+        let mut seed = 12345u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut kept, mut culled) = (0usize, 0usize);
+        for fov_deg in [120.0f64, 180.0] {
+            let b = Beams {
+                half_fov_rad: (fov_deg / 2.0).to_radians(),
+                ..beams()
+            };
+            for trial in 0..40 {
+                let psi = next() * std::f64::consts::TAU;
+                let (c, s) = (psi.cos(), psi.sin());
+                let own = (next() * 50.0 - 25.0, next() * 50.0 - 25.0);
+                // A world point at `ahead`, `right` of the sonar.
+                let at = |ahead: f64, right: f64| {
+                    (own.0 + ahead * c - right * s, own.1 + ahead * s + right * c)
+                };
+                let mut v = Vec::new();
+                for _ in 0..60 {
+                    let (x, y) = (next() * 300.0 - 150.0, next() * 300.0 - 150.0);
+                    v.push(Obstacle::circle(own.0 + x, own.1 + y, 0.5 + next() * 4.0));
+                }
+                for _ in 0..40 {
+                    // Tangent to an edge ray (or to the farthest range), a hair in or out.
+                    let r = 0.5 + next() * 4.0;
+                    let dist = 5.0 + next() * 110.0;
+                    let side = if next() < 0.5 { -1.0 } else { 1.0 };
+                    let hair = (next() - 0.5) * 2e-7;
+                    let t = side * b.half_fov_rad;
+                    let o = if next() < 0.8 {
+                        // Along the edge, offset outward by r + hair.
+                        let (n0, n1) = (-t.sin() * side, t.cos() * side);
+                        let (e0, e1) = (dist * t.cos(), dist * t.sin());
+                        at(e0 + n0 * (r + hair), e1 + n1 * (r + hair))
+                    } else {
+                        let d = b.max_range_m + r + hair;
+                        let beta = (next() - 0.5) * 2.0 * b.half_fov_rad;
+                        at(d * beta.cos(), d * beta.sin())
+                    };
+                    v.push(Obstacle::circle(o.0, o.1, r));
+                }
+                let (p, q) = (at(30.0 + trial as f64, -80.0), at(45.0, 90.0));
+                let (p2, q2) = (at(31.0 + trial as f64, -80.0), at(46.0, 90.0));
+                v.push(Obstacle::polygon(vec![
+                    [p.0, p.1],
+                    [q.0, q.1],
+                    [q2.0, q2.1],
+                    [p2.0, p2.1],
+                ]));
+                let o = Obstacles::new(v);
+                let frame = Frame { own, trig: (c, s) };
+                let area = ((-120.0, -120.0), (120.0, 120.0));
+                let mut hits = BeamHits::new();
+                faces(&o, own, (c, s), &b, area, &mut hits);
+                let mut all = BeamHits::new();
+                all.begin(&b);
+                let (lo, hi) = area;
+                o.for_each_in_box(
+                    (own.0 + lo.0, own.1 + lo.1),
+                    (own.0 + hi.0, own.1 + hi.1),
+                    |p| {
+                        let before = all.len();
+                        piece_echoes(p, frame, &b, &mut all);
+                        let echoes = all.len() > before;
+                        let out = match p.prim {
+                            Prim::Circle { c, r } => {
+                                Cull::new(&b).circle_out(frame.local(c), r)
+                            }
+                            Prim::Segment { a, b: e } => Cull::new(&b)
+                                .beyond_an_edge(&[frame.local(a), frame.local(e)], 0.0),
+                        };
+                        assert!(!(out && echoes), "{p:?} culled but echoes");
+                        if out {
+                            culled += 1;
+                        } else {
+                            kept += 1;
+                        }
+                    },
+                );
+                assert_eq!(bits(&hits), bits(&all), "fov {fov_deg}, trial {trial}");
+                assert!(!hits.is_empty());
+            }
+        }
+        // Both sides of the cull are exercised.
+        assert!(culled > 1000 && kept > 1000, "culled {culled}, kept {kept}");
     }
 
     #[test]
