@@ -10,7 +10,10 @@
 //! Frames: `map` is east-north-up (x east, y north, z up, as Foxglove and
 //! REP-103 expect), so a top-down view shows north up and east right. Each
 //! vehicle has a frame named after it (x forward, y to port), placed by `/tf`
-//! with yaw = pi/2 - psi. Log time = simulated time (ns from t = 0).
+//! with yaw = pi/2 - psi. In a run with a vertical plane the vehicles sit at
+//! z = -depth (the thesis's z is down, the map's up) and their frames are
+//! pitched too: `q = q_z(pi/2 - psi) q_y(-theta)`, theta positive nose up
+//! ([`messages::Quat::heading_pitch`]). Log time = simulated time (ns from t = 0).
 //!
 //! Topics (one message per kept frame unless noted):
 //! - `/tf`: `foxglove.FrameTransforms`, `map` -> every vehicle;
@@ -78,6 +81,16 @@ fn enu(x_m: f64, y_m: f64) -> Value {
     json!({"x": y_m, "y": x_m, "z": 0.0})
 }
 
+/// ENU position of a point given north, east and depth (positive down), m.
+fn enu_depth(x_m: f64, y_m: f64, z_m: f64) -> Value {
+    json!({"x": y_m, "y": x_m, "z": 0.0 - z_m})
+}
+
+/// A vehicle's depth at a frame, m (0 in a run without a vertical plane).
+fn depth_of(run: &RunDir, v: usize, f: usize) -> f64 {
+    run.tracks[v].depth.as_ref().map_or(0.0, |d| d.z_m[f])
+}
+
 fn identity_pose() -> Value {
     json!({"position": {"x": 0.0, "y": 0.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}})
 }
@@ -138,8 +151,8 @@ fn sphere(x_m: f64, y_m: f64, size: f64, c: Value) -> Value {
 }
 
 /// JSON Schemas for what is written (field names and types of Foxglove's
-/// schemas for the `foxglove.*` names).
-fn schemas() -> Vec<(&'static str, Value)> {
+/// schemas for the `foxglove.*` names); `depth`: the run has a vertical plane.
+fn schemas(depth: bool) -> Vec<(&'static str, Value)> {
     let num = json!({"type": "number"});
     let time = json!({"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}});
     let vec3 = json!({"type": "object", "properties": {"x": num, "y": num, "z": num}});
@@ -192,13 +205,24 @@ fn schemas() -> Vec<(&'static str, Value)> {
                 "entities": arr(&entity),
             })),
         ),
-        (
-            "shoal.VehicleState",
-            obj(json!({
+        ("shoal.VehicleState", {
+            let mut state = obj(json!({
                 "t_s": num, "x_m": num, "y_m": num, "heading_deg": num, "yaw_rate_degps": num,
                 "speed_mps": num, "rudder_deg": num,
-            })),
-        ),
+            }));
+            if depth {
+                let props = state["properties"].as_object_mut().expect("an object");
+                for (k, d) in [
+                    ("depth_m", "depth, m, positive down"),
+                    ("pitch_deg", "pitch, deg, positive nose up"),
+                    ("depth_cmd_m", "commanded depth, m"),
+                    ("altitude_m", "height over the seabed, m (null without one)"),
+                ] {
+                    props.insert(k.into(), json!({"type": "number", "description": d}));
+                }
+            }
+            state
+        }),
         (
             "shoal.FollowerSonar",
             obj(json!({
@@ -285,7 +309,7 @@ impl Channels {
         run: &RunDir,
     ) -> Result<Channels, mcap::McapError> {
         let mut ids = BTreeMap::new();
-        for (name, schema) in schemas() {
+        for (name, schema) in schemas(run.has_depth()) {
             let text = serde_json::to_vec(&schema).expect("schema serialises");
             ids.insert(name, w.add_schema(name, "jsonschema", &text)?);
         }
@@ -349,9 +373,15 @@ fn write_frame<'a>(
         if !(x.is_finite() && y.is_finite() && psi.is_finite()) {
             continue;
         }
-        let pose = m::Pose {
-            position: m::Vec3::enu(x, y),
-            orientation: m::Quat::heading(psi),
+        let pose = match &tr.depth {
+            Some(d) if d.z_m[f].is_finite() && d.theta_rad[f].is_finite() => m::Pose {
+                position: m::Vec3::enu_depth(x, y, d.z_m[f]),
+                orientation: m::Quat::heading_pitch(psi, d.theta_rad[f]),
+            },
+            _ => m::Pose {
+                position: m::Vec3::enu(x, y),
+                orientation: m::Quat::heading(psi),
+            },
         };
         transforms.push(m::FrameTransform {
             timestamp: stamp,
@@ -374,6 +404,12 @@ fn write_frame<'a>(
             yaw_rate_degps: m::finite(rad_to_deg(tr.r_radps[f])),
             speed_mps: m::finite(tr.speed_mps[f]),
             rudder_deg: m::finite(rad_to_deg(tr.rudder_rad[f])),
+            vertical: tr.depth.as_ref().map(|d| m::VerticalState {
+                depth_m: m::finite(d.z_m[f]),
+                pitch_deg: m::finite(rad_to_deg(d.theta_rad[f])),
+                depth_cmd_m: m::finite(d.depth_cmd_m[f]),
+                altitude_m: d.altitude_m.as_ref().and_then(|a| m::finite(a[f])),
+            }),
         };
         out.put(ch.state[v], t, &state)?;
         if let Some(c) = ch.sonar[v] {
@@ -450,7 +486,12 @@ fn write_description(
             ("frame_stride".to_string(), stride.to_string()),
             (
                 "frame_map".to_string(),
-                "ENU: x east, y north, z up".to_string(),
+                if run.has_depth() {
+                    "ENU: x east, y north, z up (z = -depth)"
+                } else {
+                    "ENU: x east, y north, z up"
+                }
+                .to_string(),
             ),
         ]),
     })
@@ -485,7 +526,10 @@ fn static_scene(run: &RunDir, t0: f64) -> Value {
         let pts: Vec<Value> = (0..run.frames())
             .step_by(step)
             .filter(|&f| tr.x_m[f].is_finite() && tr.y_m[f].is_finite())
-            .map(|f| enu(tr.x_m[f], tr.y_m[f]))
+            .map(|f| match &tr.depth {
+                Some(d) => enu_depth(tr.x_m[f], tr.y_m[f], d.z_m[f]),
+                None => enu(tr.x_m[f], tr.y_m[f]),
+            })
             .collect();
         entities.push(entity(
             t0,
@@ -585,7 +629,10 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
         let mut spheres = Vec::new();
         let mut lines = Vec::new();
         let (x, y, psi) = (tr.x_m[f], tr.y_m[f], tr.psi_rad[f]);
+        let z = depth_of(run, v, f);
         let at = |r: f64, b: f64| (x + r * (psi + b).cos(), y + r * (psi + b).sin());
+        // The contact at its target's depth; detections at the follower's.
+        let zt = info.target.map_or(z, |g| depth_of(run, g, f));
         // The contact: measured range/bearing if recorded, else the true target
         // position while the sensor holds it.
         // (A geometric sensor has the measured columns but leaves them empty.)
@@ -601,7 +648,13 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
             _ => None,
         };
         if let Some((cx, cy)) = contact {
-            spheres.push(m::Sphere::at(cx, cy, 1.2, m::Color::rgb([1.0; 3], 0.9)));
+            spheres.push(m::Sphere::at(
+                cx,
+                cy,
+                zt,
+                1.2,
+                m::Color::rgb([1.0; 3], 0.9),
+            ));
             lines.push(m::Line {
                 kind: 0,
                 pose: m::Pose {
@@ -610,7 +663,7 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
                 },
                 thickness: 1.0,
                 scale_invariant: true,
-                points: vec![m::Vec3::enu(x, y), m::Vec3::enu(cx, cy)],
+                points: vec![m::Vec3::enu_depth(x, y, z), m::Vec3::enu_depth(cx, cy, zt)],
                 color: m::Color::rgb(rgb, 0.6),
                 colors: [],
                 indices: [],
@@ -628,16 +681,26 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
             } else {
                 m::Color::rgb([0.7, 0.75, 0.8], 0.6)
             };
-            spheres.push(m::Sphere::at(dx, dy, 0.8, c));
+            spheres.push(m::Sphere::at(dx, dy, z, 0.8, c));
         }
         if let Some(s) = run.slot(v, f) {
-            spheres.push(m::Sphere::at(s[0], s[1], 0.9, m::Color::rgb(rgb, 0.9)));
+            // At the depth the follower is commanded to, in a depth run.
+            let zs = tr.depth.as_ref().map_or(0.0, |d| d.depth_cmd_m[f]);
+            let zs = if zs.is_finite() { zs } else { z };
+            spheres.push(m::Sphere::at(
+                s[0],
+                s[1],
+                zs,
+                0.9,
+                m::Color::rgb(rgb, 0.9),
+            ));
         }
         // A modem report of the target arrived: a pulse around the follower.
         if tr.reports.as_ref().is_some_and(|r| r[f] > 0.0) {
             spheres.push(m::Sphere::at(
                 x,
                 y,
+                z,
                 4.0,
                 m::Color::rgb([1.0, 0.85, 0.2], 0.45),
             ));

@@ -40,7 +40,7 @@ pub enum Contact {
     Searching = 7,
     /// A modem report of the target arrived this step.
     Reported = 8,
-    /// The follower flies on its last report, dead-reckoned.
+    /// The follower flies on its report filter's estimate, predicted to now.
     Reckoned = 9,
 }
 
@@ -159,6 +159,21 @@ pub struct Track {
     /// Modem reports of its target received in the step (column `reports`,
     /// when the trace has it).
     pub reports: Option<Vec<f64>>,
+    /// The vertical plane (a run with depth tables), when the trace has its columns.
+    pub depth: Option<DepthTrack>,
+}
+
+/// One vehicle's vertical-plane columns, one entry per frame.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DepthTrack {
+    /// Depth, m, positive down (column `z_m`).
+    pub z_m: Vec<f64>,
+    /// Pitch, rad, positive nose up (column `theta_rad`).
+    pub theta_rad: Vec<f64>,
+    /// Commanded depth, m (column `depth_cmd_m`; NaN without it).
+    pub depth_cmd_m: Vec<f64>,
+    /// Height over the seabed, m (column `altitude_m`, a run with a seabed).
+    pub altitude_m: Option<Vec<f64>>,
 }
 
 /// One sonar detection from `detections.csv`.
@@ -358,6 +373,11 @@ impl RunDir {
         (p[0].is_finite() && p[1].is_finite()).then_some(p)
     }
 
+    /// Whether the run has a vertical plane (its trace has depth and pitch).
+    pub fn has_depth(&self) -> bool {
+        self.tracks.iter().any(|t| t.depth.is_some())
+    }
+
     /// Distance from the follower to its slot, m (NaN when it has none).
     pub fn slot_error_m(&self, v: usize, frame: usize) -> f64 {
         let tr = &self.tracks[v];
@@ -372,7 +392,7 @@ type Trace = (Vec<u64>, Vec<f64>, Vec<Track>, Vec<String>);
 
 /// The optional numeric columns of `trace.csv`, in the order of a row's
 /// values after `x_m, y_m, psi_rad`.
-const OPTIONAL: [&str; 12] = [
+const OPTIONAL: [&str; 16] = [
     "r_radps",
     "rudder_rad",
     "speed_mps",
@@ -385,6 +405,10 @@ const OPTIONAL: [&str; 12] = [
     "rudder_cmd_rad",
     "speed_cmd_mps",
     "reports",
+    "z_m",
+    "theta_rad",
+    "depth_cmd_m",
+    "altitude_m",
 ];
 
 /// Where `trace.csv`'s columns are.
@@ -394,7 +418,7 @@ struct TraceColumns {
     x: usize,
     y: usize,
     psi: usize,
-    optional: [Option<usize>; 12],
+    optional: [Option<usize>; 16],
     contact: Option<usize>,
     step: Option<usize>,
 }
@@ -432,10 +456,15 @@ impl TraceColumns {
     fn has_commands(&self) -> (bool, bool) {
         (self.optional[9].is_some(), self.optional[10].is_some())
     }
+
+    /// Depth and pitch present (a run with a vertical plane).
+    fn has_depth(&self) -> bool {
+        self.optional[12].is_some() && self.optional[13].is_some()
+    }
 }
 
 /// One parsed row: its frame, vehicle, values and contact.
-type ParsedRow = (usize, usize, [f64; 15], Contact);
+type ParsedRow = (usize, usize, [f64; 19], Contact);
 
 /// The frames seen so far: step numbers and times, by step (or time).
 #[derive(Default)]
@@ -519,7 +548,7 @@ fn parse_row(
             names.len() - 1
         }
     };
-    let mut vals = [f64::NAN; 15];
+    let mut vals = [f64::NAN; 19];
     vals[0] = number(path, line, "x_m", cell(cols.x))?;
     vals[1] = number(path, line, "y_m", cell(cols.y))?;
     vals[2] = number(path, line, "psi_rad", cell(cols.psi))?;
@@ -548,6 +577,8 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
     let (has_meas, has_slot) = (cols.has_meas(), cols.has_slot());
     let (has_rudder_cmd, has_speed_cmd) = cols.has_commands();
     let has_reports = cols.optional[11].is_some();
+    let has_depth = cols.has_depth();
+    let has_altitude = has_depth && cols.optional[15].is_some();
     let mut tracks: Vec<Track> = (0..vehicles)
         .map(|_| Track {
             x_m: nan(),
@@ -565,6 +596,12 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
             rudder_cmd_rad: has_rudder_cmd.then(nan),
             speed_cmd_mps: has_speed_cmd.then(nan),
             reports: has_reports.then(nan),
+            depth: has_depth.then(|| DepthTrack {
+                z_m: nan(),
+                theta_rad: nan(),
+                depth_cmd_m: nan(),
+                altitude_m: has_altitude.then(nan),
+            }),
         })
         .collect();
     for (f, v, x, c) in rows {
@@ -593,6 +630,14 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
         }
         if let Some(r) = &mut tr.reports {
             r[f] = x[14];
+        }
+        if let Some(d) = &mut tr.depth {
+            d.z_m[f] = x[15];
+            d.theta_rad[f] = x[16];
+            d.depth_cmd_m[f] = x[17];
+            if let Some(a) = &mut d.altitude_m {
+                a[f] = x[18];
+            }
         }
     }
     tracks

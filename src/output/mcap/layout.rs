@@ -7,7 +7,8 @@ use crate::output::run_dir::RunDir;
 /// A Foxglove layout for `run.mcap` (`foxglove-layout.json`, imported from
 /// Foxglove's layout menu): a top-down 3D panel on `map` with the scene
 /// topics, and plot panels of range, bearing, slot error, contact state,
-/// speed and rudder (at most eight series each).
+/// speed and rudder (at most eight series each), and in a run with a vertical
+/// plane a plot of depth.
 pub fn foxglove_layout(run: &RunDir) -> String {
     const MAX_SERIES: usize = 8;
     let followers: Vec<&str> = run
@@ -64,7 +65,7 @@ pub fn foxglove_layout(run: &RunDir) -> String {
     for t in ["/scene/static", "/scene/vehicles", "/scene/sonar"] {
         topics.insert(t.into(), json!({"visible": true}));
     }
-    let layout = json!({
+    let mut layout = json!({
         "configById": {
             "3D!shoal-scene": {
                 "followTf": "map",
@@ -105,6 +106,13 @@ pub fn foxglove_layout(run: &RunDir) -> String {
             },
         },
     });
+    if run.has_depth() {
+        layout["configById"]["Plot!shoal-depth"] =
+            plot("Depth (m, positive down)", state("depth_m"), &all);
+        let row = &mut layout["layout"]["second"]["second"]["second"];
+        let rudder = row["second"].take();
+        row["second"] = json!({"direction": "row", "first": rudder, "second": "Plot!shoal-depth"});
+    }
     serde_json::to_string_pretty(&layout).expect("layout serialises")
 }
 

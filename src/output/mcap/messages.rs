@@ -38,6 +38,16 @@ impl Vec3 {
             z: 0.0,
         }
     }
+
+    /// ENU point from north, east and depth (positive down), m: z up = -depth
+    /// (`0 - depth`, so a point at the surface has z = +0, as [`Vec3::enu`]).
+    pub fn enu_depth(x_m: f64, y_m: f64, z_m: f64) -> Vec3 {
+        Vec3 {
+            x: y_m,
+            y: x_m,
+            z: 0.0 - z_m,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, Serialize)]
@@ -63,6 +73,25 @@ impl Quat {
             y: 0.0,
             z: (yaw / 2.0).sin(),
             w: (yaw / 2.0).cos(),
+        }
+    }
+
+    /// ENU orientation of a body frame x forward, y to port, z up, for
+    /// heading psi (clockwise from north) and pitch theta (positive nose up,
+    /// the NED convention): yaw = pi/2 - psi about the map's z, then a
+    /// rotation of -theta about the body's y (port; a positive rotation about
+    /// it puts the nose down), `q = q_z(yaw) q_y(-theta)`:
+    /// `(x, y, z, w) = (-s_z s_y, c_z s_y, s_z c_y, c_z c_y)` with
+    /// `s_z = sin(yaw/2)`, `c_z = cos(yaw/2)`, `s_y = sin(-theta/2)`, `c_y = cos(theta/2)`.
+    pub fn heading_pitch(psi_rad: f64, theta_rad: f64) -> Quat {
+        let yaw = std::f64::consts::FRAC_PI_2 - psi_rad;
+        let (sz, cz) = (yaw / 2.0).sin_cos();
+        let (sy, cy) = (-theta_rad / 2.0).sin_cos();
+        Quat {
+            x: -sz * sy,
+            y: cz * sy,
+            z: sz * cy,
+            w: cz * cy,
         }
     }
 }
@@ -122,6 +151,22 @@ pub struct VehicleState {
     pub yaw_rate_degps: Option<f64>,
     pub speed_mps: Option<f64>,
     pub rudder_deg: Option<f64>,
+    /// The vertical plane, in a run with one (absent otherwise).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub vertical: Option<VerticalState>,
+}
+
+/// A vehicle's vertical plane at a frame (`shoal.VehicleState` of a depth run).
+#[derive(Debug, Serialize)]
+pub struct VerticalState {
+    /// Depth, m, positive down.
+    pub depth_m: Option<f64>,
+    /// Pitch, degrees, positive nose up.
+    pub pitch_deg: Option<f64>,
+    /// Commanded depth, m.
+    pub depth_cmd_m: Option<f64>,
+    /// Height over the seabed, m (null without a seabed).
+    pub altitude_m: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -147,10 +192,11 @@ pub struct Sphere {
 }
 
 impl Sphere {
-    pub fn at(x_m: f64, y_m: f64, size: f64, color: Color) -> Sphere {
+    /// A sphere at north, east and depth (positive down), m.
+    pub fn at(x_m: f64, y_m: f64, z_m: f64, size: f64, color: Color) -> Sphere {
         Sphere {
             pose: Pose {
-                position: Vec3::enu(x_m, y_m),
+                position: Vec3::enu_depth(x_m, y_m, z_m),
                 orientation: Quat::IDENTITY,
             },
             size: Vec3 {
