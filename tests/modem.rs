@@ -15,7 +15,7 @@ use shoal::run::TraceRecorder;
 use shoal::scenario::{self, ErrorKind, Override, ScenarioError};
 use shoal::sensor::Sensors;
 use shoal::sim::{MeasurementView, Observer, StepView};
-use shoal::tracking::{DeadReckoning, Estimators};
+use shoal::tracking::{Estimators, ReportFilter, ReportModel};
 
 fn load(name: &str, sets: &[&str]) -> Result<scenario::Loaded, ScenarioError> {
     let p = scenario::preset(name).unwrap();
@@ -23,8 +23,9 @@ fn load(name: &str, sets: &[&str]) -> Result<scenario::Loaded, ScenarioError> {
     scenario::load(p.toml, &format!("preset {name}"), name, &o)
 }
 
-/// With no airtime, no travel time, no loss and a report every step, the
-/// modem follower and its dead reckoning fly the ideal sensor's trace.
+/// With no airtime, no travel time, no loss, no report noise and a report
+/// every step, the modem follower and its report filter fly the ideal
+/// sensor's trace.
 #[test]
 fn an_ideal_channel_reporting_every_step_flies_the_ideal_sensor_trace() {
     let sc = common::preset("thesis", &["vehicles.follower.sonar.kind=ideal"]);
@@ -34,7 +35,13 @@ fn an_ideal_channel_reporting_every_step_flies_the_ideal_sensor_trace() {
         let mut f = modem.vehicle_mut(1);
         let channel = Arc::new(Channel::ideal(vec![0], sc.simulation.dt_s));
         f.sensor = Some(Sensors::Modem(Box::new(Modem::new(channel, 1, 1))));
-        f.estimator = Some(Estimators::DeadReckoning(DeadReckoning::new(1.0)));
+        let model = ReportModel {
+            position_sd_m: 0.0,
+            velocity_sd_mps: 0.0,
+            accel_psd_m2_per_s3: 0.01,
+            coast_s: 1.0,
+        };
+        f.estimator = Some(Estimators::ReportFilter(Box::new(ReportFilter::new(model))));
     }
     let record = |w: &mut shoal::sim::World| {
         let mut rec = TraceRecorder::new(1, w.max_steps(), 2);
@@ -202,6 +209,16 @@ fn modem_keys_are_checked_with_their_key_and_line() {
             value: 10.0
         }
     );
+    // The report filter's noise: sds at least 0, the acceleration PSD above 0.
+    let e = load("thesis-modem", &["modem.report_position_sd_m=-0.1"]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("modem.report_position_sd_m"));
+    assert_eq!(e.kind, ErrorKind::Negative { value: -0.1 });
+    let e = load("thesis-modem", &["modem.report_velocity_sd_mps=nan"]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("modem.report_velocity_sd_mps"));
+    let e = load("thesis-modem", &["modem.target_accel_psd_m2_per_s3=0"]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("modem.target_accel_psd_m2_per_s3"));
+    assert_eq!(e.kind, ErrorKind::NotPositive { value: 0.0 });
+    assert!(load("thesis-modem", &["modem.report_position_sd_m=0"]).is_ok());
     let e = load("thesis", &["vehicles.follower.sonar.kind=modem"]).unwrap_err();
     assert_eq!(e.kind, ErrorKind::ModemWithoutChannel);
     assert_eq!(e.key.as_deref(), Some("vehicles.follower.sonar.kind"));

@@ -128,9 +128,7 @@ fn seed_warning(sw: &Sweep, name: &str) -> Option<String> {
     if sw.draws_from_seed {
         return None;
     }
-    let why = format!(
-        "nothing in {name} draws from simulation.seed (no vehicle has an fls sonar, the only random part of a run)"
-    );
+    let why = shoal::sweep::seed_unused(name);
     if sw.record.seeds > 1 {
         Some(format!(
             "warning: --seeds {}: {why}, so the {} seeds of each point are identical runs (--seeds 1 gives the same results)",

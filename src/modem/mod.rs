@@ -8,8 +8,8 @@
 //! its WHOI Micro-Modem rate ([`rates`]), travels `range / c`, and each of its
 //! frames is lost with a probability interpolated in range from a table. A
 //! follower's [`Modem`] sensor hears the packets and delivers its target's
-//! reports when they arrive; [`crate::tracking::DeadReckoning`] propagates the
-//! latest one to the present.
+//! reports when they arrive; [`crate::tracking::ReportFilter`] filters them
+//! and propagates the estimate to the present.
 
 pub mod channel;
 mod fused;
@@ -46,6 +46,27 @@ pub struct ModemParams {
     pub coast_s: f64,
     /// Frame error probability against range.
     pub frame_error: FrameErrorSpec,
+    /// The follower's filter: standard deviation of a report's position about
+    /// the sender's navigated track, per axis, m.
+    pub report_position_sd_m: f64,
+    /// The follower's filter: standard deviation of a report's velocity, per
+    /// axis, m/s.
+    pub report_velocity_sd_mps: f64,
+    /// The follower's filter: power spectral density of the target's
+    /// acceleration, per axis, m^2/s^3.
+    pub target_accel_psd_m2_per_s3: f64,
+}
+
+impl ModemParams {
+    /// The report filter's model of a follower on this channel.
+    pub fn report_model(&self) -> crate::tracking::ReportModel {
+        crate::tracking::ReportModel {
+            position_sd_m: self.report_position_sd_m,
+            velocity_sd_mps: self.report_velocity_sd_mps,
+            accel_psd_m2_per_s3: self.target_accel_psd_m2_per_s3,
+            coast_s: self.coast_s,
+        }
+    }
 }
 
 /// The frame error table: probabilities at ranges, interpolated linearly
@@ -80,6 +101,9 @@ impl Default for ModemParams {
             broadcasters: Vec::new(),
             coast_s: 30.0,
             frame_error: FrameErrorSpec::default(),
+            report_position_sd_m: 0.1,
+            report_velocity_sd_mps: 0.05,
+            target_accel_psd_m2_per_s3: 0.01,
         }
     }
 }

@@ -15,7 +15,7 @@ use crate::sim::{
     Actuators, Follow, FollowLaw, Mission, Pilot, Propulsion, Role, Settings, Vehicle, World,
 };
 use crate::sonar::{Fls, Gate, SonarKind};
-use crate::tracking::{AlphaBeta, DeadReckoning, Estimators, Fused, PassThrough, Tracker};
+use crate::tracking::{AlphaBeta, Estimators, Fused, PassThrough, ReportFilter, Tracker};
 
 use super::{Invalid, Scenario, VehicleSpec};
 use std::sync::Arc;
@@ -242,7 +242,7 @@ fn follower(
     let mut avoidance = None;
     let (sensor, estimator, search) = if sp.kind == SonarKind::Fused {
         let channel = channel.expect("validated: a fused follower has a channel");
-        let coast_s = sc.modem.as_ref().map_or(f64::INFINITY, |m| m.coast_s);
+        let filter = ReportFilter::new(sc.modem.as_ref().expect("validated").report_model());
         let sonar = Fls::new(&sp, sc.simulation.dt_s, sc.simulation.seed, i);
         spec.fls = Some((target, sonar.rate_hz(), sc.simulation.dt_s));
         spec.modem = Some(Arc::clone(channel));
@@ -251,7 +251,7 @@ fn follower(
         let modem = Modem::new(Arc::clone(channel), sc.simulation.seed, i);
         (
             Sensors::Fused(Box::new(FusedSensor { fls: sonar, modem })),
-            Estimators::Fused(Box::new(Fused::new(tracker, DeadReckoning::new(coast_s)))),
+            Estimators::Fused(Box::new(Fused::new(tracker, filter))),
             Some(Search::new(&v.search.unwrap_or_default())),
         )
     } else if sp.kind == SonarKind::Fls {
@@ -269,7 +269,7 @@ fn follower(
         )
     } else if sp.kind == SonarKind::Modem {
         let channel = channel.expect("validated: a modem follower has a channel");
-        let coast_s = sc.modem.as_ref().map_or(f64::INFINITY, |m| m.coast_s);
+        let filter = ReportFilter::new(sc.modem.as_ref().expect("validated").report_model());
         spec.modem = Some(Arc::clone(channel));
         (
             Sensors::Modem(Box::new(Modem::new(
@@ -277,7 +277,7 @@ fn follower(
                 sc.simulation.seed,
                 i,
             ))),
-            Estimators::DeadReckoning(DeadReckoning::new(coast_s)),
+            Estimators::ReportFilter(Box::new(filter)),
             None,
         )
     } else {

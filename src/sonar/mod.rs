@@ -166,7 +166,8 @@ pub enum SonarKind {
     /// clutter, occlusion ([`Fls`]); the follower tracks its target.
     Fls,
     /// Not a sonar: position reports over the scenario's acoustic modem
-    /// channel (`[modem]`, [`crate::modem`]), dead-reckoned.
+    /// channel (`[modem]`, [`crate::modem`]), filtered
+    /// ([`crate::tracking::ReportFilter`]).
     Modem,
     /// An fls and a modem: the sonar's track near, the modem's reports far
     /// and while the sonar has none ([`crate::tracking::Fused`]).

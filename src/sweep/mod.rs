@@ -313,6 +313,21 @@ impl Sweep {
     }
 }
 
+/// The parts of a run that draw from `simulation.seed`, as the front ends'
+/// warnings name them: what [`Sweep::draws_from_seed`] looks for (an fls
+/// sonar's noise and clutter, a modem's packet losses, a vehicle's drawn
+/// navigation errors).
+pub const RANDOM_PARTS: [&str; 3] = ["an fls sonar", "a modem", "navigation errors"];
+
+/// Why seeds change nothing in scenario `name` (no vehicle has any of the
+/// [`RANDOM_PARTS`]), for the front ends' seed warnings.
+pub fn seed_unused(name: &str) -> String {
+    let [a, b, c] = RANDOM_PARTS;
+    format!(
+        "nothing in {name} draws from simulation.seed (no vehicle has {a}, {b} or {c}, the only random parts of a run)"
+    )
+}
+
 /// True when the scenario draws from its seed: some vehicle has an fls sonar
 /// or a modem (its packet losses), or navigates with errors.
 fn draws_from_seed(sc: &Scenario) -> bool {
@@ -649,6 +664,12 @@ mod tests {
         assert!(!kind("gate").draws_from_seed, "every run has the gate");
         let modem = sweep_of("thesis-modem", &[], 2).unwrap();
         assert!(modem.draws_from_seed, "a modem loses packets at random");
+        let drift = sweep_of("thesis", &["navigation.speed_scale_sd=0.01"], 2).unwrap();
+        assert!(drift.draws_from_seed, "navigation errors are drawn");
+        assert_eq!(
+            seed_unused("thesis"),
+            "nothing in thesis draws from simulation.seed (no vehicle has an fls sonar, a modem or navigation errors, the only random parts of a run)"
+        );
     }
 
     /// The columns a run can have are known before running, for checking

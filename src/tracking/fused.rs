@@ -1,9 +1,9 @@
 //! A fused follower's estimator: its sonar's track near, its modem's
-//! dead-reckoned reports far away and while the sonar has no track.
+//! report filter far away and while the sonar has no track.
 //!
 //! ```text
 //! sonar target track confirmed (tracking, coasting)  -> the sonar's estimate
-//! else a modem report held and not past its coast    -> the modem's (reported, reckoned)
+//! else a modem report taken and not past its coast   -> the modem's (reported, reckoned)
 //! else                                               -> the sonar's (tentative, no track: search)
 //! ```
 //!
@@ -17,19 +17,19 @@
 use crate::model::Pose;
 use crate::sensor::Measurements;
 
-use super::{ContactState, DeadReckoning, Estimator, TargetEstimate, Tracker};
+use super::{ContactState, Estimator, ReportFilter, TargetEstimate, Tracker};
 
-/// The sonar's tracker and the modem's dead reckoning, one of them used.
+/// The sonar's tracker and the modem's report filter, one of them used.
 #[derive(Debug, Clone)]
 pub struct Fused {
     tracker: Box<Tracker>,
-    modem: DeadReckoning,
+    modem: ReportFilter,
     out: TargetEstimate,
 }
 
 impl Fused {
-    /// The fused estimator of this tracker and dead reckoning.
-    pub fn new(tracker: Tracker, modem: DeadReckoning) -> Fused {
+    /// The fused estimator of this tracker and report filter.
+    pub fn new(tracker: Tracker, modem: ReportFilter) -> Fused {
         Fused {
             tracker: Box::new(tracker),
             modem,
@@ -42,8 +42,8 @@ impl Fused {
         &self.tracker
     }
 
-    /// The modem's dead reckoning.
-    pub fn modem(&self) -> &DeadReckoning {
+    /// The modem's report filter.
+    pub fn modem(&self) -> &ReportFilter {
         &self.modem
     }
 }

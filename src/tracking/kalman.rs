@@ -87,26 +87,59 @@ impl CvKalman {
         if t == 0.0 {
             return;
         }
-        // F P F' by its structure: rows 0-1 gain t rows 2-3, then columns likewise.
-        let p = &mut self.p;
-        for i in 0..2 {
-            for j in 0..4 {
-                p[(i, j)] += t * p[(i + 2, j)];
-            }
-        }
-        for j in 0..2 {
-            for i in 0..4 {
-                p[(i, j)] += t * p[(i, j + 2)];
-            }
-        }
-        let (a, b, c) = (self.q * t * t * t / 3.0, self.q * t * t / 2.0, self.q * t);
-        for k in 0..2 {
-            p[(k, k)] += a;
-            p[(k, k + 2)] += b;
-            p[(k + 2, k)] += b;
-            p[(k + 2, k + 2)] += c;
-        }
+        propagate_covariance(&mut self.p, self.q, t);
         self.t_cov_s = self.t_s;
+    }
+
+    /// A filter at state `x` with covariance `p` at `t_s`, acceleration
+    /// noise PSD `q` (m^2/s^3).
+    pub fn at(t_s: f64, x: Vector4<f64>, p: Matrix4<f64>, q: f64) -> CvKalman {
+        CvKalman {
+            x,
+            t_s,
+            p,
+            t_cov_s: t_s,
+            q,
+        }
+    }
+
+    /// The mean and covariance `dt` seconds after the filter's (covariance
+    /// current), the filter unchanged: `x' = F x`, `P' = F P F' + Q(dt)`.
+    pub fn predicted(&self, dt: f64) -> (Vector4<f64>, Matrix4<f64>) {
+        let mut x = self.x;
+        x[0] += x[2] * dt;
+        x[1] += x[3] * dt;
+        let mut p = self.p;
+        if dt != 0.0 {
+            propagate_covariance(&mut p, self.q, dt);
+        }
+        (x, p)
+    }
+
+    /// The Kalman update with a measurement `z` of the whole state (`H = I`)
+    /// with covariance `r` (covariance current). With `S = P + R` the gain is
+    /// `K = P S^-1 = I - R S^-1`, so
+    ///
+    /// ```text
+    /// x+ = x + K (z - x) = z + R S^-1 (x - z)
+    /// P+ = (I - K) P     = R - R S^-1 R
+    /// ```
+    ///
+    /// written in `R` so that a noise-free measurement (`R = 0`, `K = I`) is
+    /// taken exactly: `x+ = z`, `P+ = 0`. A singular `S` (neither the
+    /// prediction nor the measurement uncertain along some direction) takes
+    /// the measurement: `x+ = z`, `P+ = R`.
+    pub fn update_state(&mut self, z: &Vector4<f64>, r: &Matrix4<f64>) {
+        let Some(si) = (self.p + r).try_inverse() else {
+            self.x = *z;
+            self.p = *r;
+            return;
+        };
+        let rsi = r * si;
+        self.x = z + rsi * (self.x - z);
+        self.p = r - rsi * r;
+        let pt = self.p.transpose();
+        self.p = (self.p + pt) * 0.5;
     }
 
     /// Squared Mahalanobis distance of a fix from the prediction (covariance
@@ -136,6 +169,28 @@ impl CvKalman {
         self.p -= k * hp;
         let pt = self.p.transpose();
         self.p = (self.p + pt) * 0.5;
+    }
+}
+
+/// `P = F P F' + Q(t)` in place, `F` and `Q` of the module's equations.
+fn propagate_covariance(p: &mut Matrix4<f64>, q: f64, t: f64) {
+    // F P F' by its structure: rows 0-1 gain t rows 2-3, then columns likewise.
+    for i in 0..2 {
+        for j in 0..4 {
+            p[(i, j)] += t * p[(i + 2, j)];
+        }
+    }
+    for j in 0..2 {
+        for i in 0..4 {
+            p[(i, j)] += t * p[(i, j + 2)];
+        }
+    }
+    let (a, b, c) = (q * t * t * t / 3.0, q * t * t / 2.0, q * t);
+    for k in 0..2 {
+        p[(k, k)] += a;
+        p[(k, k + 2)] += b;
+        p[(k + 2, k)] += b;
+        p[(k + 2, k + 2)] += c;
     }
 }
 

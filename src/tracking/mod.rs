@@ -8,26 +8,28 @@
 //! - [`Tracker`]: a constant-velocity Kalman track ([`kalman`]) on every
 //!   contact near the target of an FLS, one named the target, with gating,
 //!   global nearest-neighbour association, M-of-N confirmation, coasting and loss;
-//! - [`DeadReckoning`]: the newest modem report of the target, propagated to
-//!   the present with its velocity;
-//! - [`Fused`]: a tracker's target near, the modem's dead reckoning far and
+//! - [`ReportFilter`]: a constant-velocity Kalman filter on the target's
+//!   delayed, time-stamped modem reports (out-of-sequence ones reprocessed),
+//!   propagated to the present;
+//! - [`Fused`]: a tracker's target near, the modem's report filter far and
 //!   while the tracker has none.
 //!
 //! [`ContactState`] is the vocabulary of the trace's `contact` column.
 
 mod alpha_beta;
-mod dead_reckoning;
 mod fused;
 pub mod kalman;
 mod pass_through;
+mod report_filter;
 pub mod tracker;
 
 pub use alpha_beta::AlphaBeta;
-pub use dead_reckoning::DeadReckoning;
 pub use fused::Fused;
 pub use pass_through::PassThrough;
+pub use report_filter::{HISTORY, ReportFilter, ReportModel};
 pub use tracker::{Estimate, Tracker, TrackerParams};
 
+use nalgebra::Matrix4;
 use serde::Serialize;
 
 use crate::model::Pose;
@@ -58,7 +60,7 @@ pub enum ContactState {
     NoTrack,
     /// Modem: a report of the target arrived this step.
     Reported,
-    /// Modem: flown on the last report, dead-reckoned.
+    /// Modem: no report this step; flown on the filter's prediction.
     Reckoned,
 }
 
@@ -119,6 +121,10 @@ pub struct TargetEstimate {
     /// tracker, also while its track is tentative), not by those that pass
     /// exact fixes on or smooth them.
     pub estimated: Option<Contact>,
+    /// The covariance of [`TargetEstimate::state`], order `[x, y, vx, vy]`
+    /// (m^2, m^2/s, m^2/s^2), from estimators that keep one for the follow
+    /// laws' estimate (the modem's [`ReportFilter`]).
+    pub covariance: Option<Matrix4<f64>>,
 }
 
 impl Default for TargetEstimate {
@@ -148,6 +154,7 @@ pub const NO_ESTIMATE: TargetEstimate = TargetEstimate {
     last_known: None,
     used: None,
     estimated: None,
+    covariance: None,
 };
 
 /// A follower's estimator: the built-in kinds, or any other [`Estimator`].
@@ -159,8 +166,8 @@ pub enum Estimators {
     AlphaBeta(AlphaBeta),
     /// See [`Tracker`].
     Tracker(Box<Tracker>),
-    /// See [`DeadReckoning`].
-    DeadReckoning(DeadReckoning),
+    /// See [`ReportFilter`].
+    ReportFilter(Box<ReportFilter>),
     /// See [`Fused`].
     Fused(Box<Fused>),
     /// Any other estimator.
@@ -174,7 +181,7 @@ impl Estimator for Estimators {
             Estimators::PassThrough(e) => e.update(t_s, dt_s, own, m),
             Estimators::AlphaBeta(e) => e.update(t_s, dt_s, own, m),
             Estimators::Tracker(e) => e.update(t_s, dt_s, own, m),
-            Estimators::DeadReckoning(e) => e.update(t_s, dt_s, own, m),
+            Estimators::ReportFilter(e) => e.update(t_s, dt_s, own, m),
             Estimators::Fused(e) => e.update(t_s, dt_s, own, m),
             Estimators::Custom(e) => e.update(t_s, dt_s, own, m),
         }
@@ -186,7 +193,7 @@ impl Estimator for Estimators {
             Estimators::PassThrough(e) => e.estimate(),
             Estimators::AlphaBeta(e) => e.estimate(),
             Estimators::Tracker(e) => e.estimate(),
-            Estimators::DeadReckoning(e) => e.estimate(),
+            Estimators::ReportFilter(e) => e.estimate(),
             Estimators::Fused(e) => e.estimate(),
             Estimators::Custom(e) => e.estimate(),
         }

@@ -741,6 +741,7 @@ impl Tracker {
             last_known: self.last_known,
             used,
             estimated: relative,
+            covariance: None,
         };
     }
 }

@@ -57,6 +57,9 @@ pub(super) fn check_channel(m: &ModemParams, sc: &Scenario) -> Result<(), Invali
     }
     positive(m.sound_speed_mps).map_err(t.at("sound_speed_mps"))?;
     positive(m.coast_s).map_err(t.at("coast_s"))?;
+    non_negative(m.report_position_sd_m).map_err(t.at("report_position_sd_m"))?;
+    non_negative(m.report_velocity_sd_mps).map_err(t.at("report_velocity_sd_mps"))?;
+    positive(m.target_accel_psd_m2_per_s3).map_err(t.at("target_accel_psd_m2_per_s3"))?;
     let fe = &m.frame_error;
     if fe.range_m.is_empty() || fe.range_m.len() != fe.probability.len() {
         return Err(t.at("frame_error.probability")(ErrorKind::LengthMismatch {
