@@ -4,9 +4,11 @@
 //!   and the tracker's association and update (elements = pings);
 //! - `obstacle_ping`: one ping over the same leader with no obstacles and
 //!   among 200 rocks (a seeded field of 1 to 4 m rocks over 400 m x 400 m
-//!   round the sonar, about a dozen in its fan), elements = pings; the issue
-//!   asks for the second within a factor of two of the first; and the face
-//!   geometry alone (`faces_of_200_rocks`);
+//!   round the sonar, about a dozen in its fan) and among 2000 (the same
+//!   density over ten times the area: as many in the fan), elements = pings;
+//!   and the face geometry alone (`faces_of_200_rocks`). A ping's cost follows
+//!   the echoes it returns (the rocks in its fan), not the rocks in the world;
+//!   docs/obstacles.md gives the figures;
 //! - `thesis_sensor`: the thesis mission with the gate sensor (`thesis`) and with
 //!   the FLS and tracker (`thesis-sonar`), in vehicle-steps per second; the issue
 //!   asks for the second within a factor of two of the first.
@@ -61,9 +63,22 @@ fn obstacle_ping(c: &mut Criterion) {
     .unwrap();
     let rocks = Obstacles::new(field.generate(1, &[(0.0, 0.0), (10.0, 0.0)]));
     assert_eq!(rocks.len(), 200);
+    // The same density over ten times the area: as many rocks in the fan,
+    // ten times as many outside it (what the spatial index must not pay for).
+    let wide: FieldParams = toml::from_str(
+        "density_per_km2 = 1250.0\nkeep_out_m = 15.0\n\
+         area = { x_min_m = -632.5, x_max_m = 632.5, y_min_m = -632.5, y_max_m = 632.5 }",
+    )
+    .unwrap();
+    let many = Obstacles::new(wide.generate(1, &[(0.0, 0.0), (10.0, 0.0)]));
+    assert_eq!(many.len(), 2000);
     let mut g = c.benchmark_group("obstacle_ping");
     g.throughput(Throughput::Elements(1));
-    for (name, world) in [("open_water", None), ("among_200_rocks", Some(&rocks))] {
+    for (name, world) in [
+        ("open_water", None),
+        ("among_200_rocks", Some(&rocks)),
+        ("among_2000_rocks", Some(&many)),
+    ] {
         let mut fls = Fls::new(&p, 0.0625, 1, 0);
         let mut m = Measurements::default();
         let trig = (1.0, 0.0);
