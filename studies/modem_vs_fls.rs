@@ -2,12 +2,12 @@
 //! position reports against a forward-looking sonar, as the fleet grows and
 //! as the TDMA slot lengthens (docs/modem.md, "The study").
 //!
-//! The `wedge-5` scenario (a wedge on the thesis mission, slot law with
+//! The `wedge-5-ideal` scenario (a wedge on the thesis mission, slot law with
 //! collision avoidance) with 2 to 20 vehicles, every one navigating by dead
 //! reckoning (heading bias sd 0.3 degrees, speed scale sd 0.3 %, position walk
 //! 0.01 m/sqrt(s): about 0.6 % of distance), its followers on
 //!
-//! - `fls`: their own sonar and tracker (wedge-5's),
+//! - `fls`: their own sonar and tracker (wedge-5-ideal's),
 //! - `modem`: the reports of their targets over one shared TDMA channel
 //!   (Micro-Modem rate 1, 32-byte reports, 2.048 s on the air),
 //! - `fused`: both, the sonar's track near and the reports otherwise;
@@ -103,7 +103,7 @@ struct Result_ {
 }
 
 fn one(r: Run) -> Result_ {
-    let p = scenario::preset("wedge-5").expect("the wedge-5 preset");
+    let p = scenario::preset("wedge-5-ideal").expect("the wedge-5 preset");
     let sets = [
         format!("formation.count={}", r.vehicles - 1),
         format!("formation.sonar.kind={}", r.kind),
@@ -118,7 +118,7 @@ fn one(r: Run) -> Result_ {
         format!("simulation.duration_s={DURATION_S}"),
     ];
     let o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
-    let sc = scenario::load(p.toml, "preset wedge-5", "wedge-5", &o)
+    let sc = scenario::load(p.toml, "preset wedge-5", "wedge-5-ideal", &o)
         .expect("a valid study scenario")
         .scenario;
     let mut world = scenario::build(&sc).expect("builds").world;

@@ -157,9 +157,9 @@ fn thesis_corrected_changes_speed_no_faster_than_surge_allows() {
 }
 
 #[test]
-fn wedge_5_physical_keeps_its_rudders_off_the_limit_and_steady_on_straight_legs() {
-    let out = run(&preset("wedge-5-physical", &[]));
-    let before = run(&preset("wedge-5", &[]));
+fn wedge_5_keeps_its_rudders_off_the_limit_and_steady_on_straight_legs() {
+    let out = run(&preset("wedge-5", &[]));
+    let before = run(&preset("wedge-5-ideal", &[]));
     for (k, (e, ideal)) in out
         .summary
         .effort

@@ -306,7 +306,7 @@ fn bad_keep_in_view_values_are_refused() {
     ] {
         let set = format!("formation.follow.slot_law.{set}");
         let o = shoal(
-            &["run", "wedge-5", "--set", &set, "--out", "never"],
+            &["run", "wedge-5-ideal", "--set", &set, "--out", "never"],
             tmp.path(),
         );
         let err = stderr(&o);

@@ -25,7 +25,7 @@ fn worst_on_legs(out: &RunOutput, settle_s: f64) -> Vec<(String, f64)> {
 
 #[test]
 fn wedge_5_expands_into_four_followers_in_their_slots() {
-    let sc = preset("wedge-5", &[]);
+    let sc = preset("wedge-5-ideal", &[]);
     let names: Vec<&str> = sc.vehicles.keys().map(String::as_str).collect();
     assert_eq!(names, ["leader", "f1", "f2", "f3", "f4"]);
     let h = 10.0 / 2f64.sqrt();
@@ -51,7 +51,7 @@ fn wedge_5_expands_into_four_followers_in_their_slots() {
 fn with_the_ideal_sensor_every_wedge_follower_settles_within_1_m_on_straight_legs() {
     // The ideal sensor needs no keep-in-view constraint.
     let out = run(&preset(
-        "wedge-5",
+        "wedge-5-ideal",
         &[
             "formation.sonar.kind=ideal",
             "formation.follow.slot_law.keep_in_view_deg=0",
@@ -189,7 +189,7 @@ fn fleet_output_does_not_depend_on_the_thread_count() {
     assert_eq!(csv.rows.len(), 300 * (960 / 4));
 }
 
-/// wedge-5 on its FLS, over several seeds: every follower, the rank-2 ones
+/// wedge-5-ideal on its FLS, over several seeds: every follower, the rank-2 ones
 /// included, keeps its track on its own target the whole mission (no ping's
 /// associated echo comes from another vehicle or clutter, by the pings' ground
 /// truth), never loses it, keeps it inside the fan, and holds its slot on the
@@ -197,7 +197,7 @@ fn fleet_output_does_not_depend_on_the_thread_count() {
 #[test]
 fn wedge_5_on_fls_every_follower_keeps_its_own_target_and_its_slot() {
     for seed in [1, 2, 3, 4] {
-        let out = run(&preset("wedge-5", &[&format!("simulation.seed={seed}")]));
+        let out = run(&preset("wedge-5-ideal", &[&format!("simulation.seed={seed}")]));
         assert_eq!(out.summary.waypoints[0].reached_s.len(), 7, "seed {seed}");
         for f in &out.summary.followers {
             let s = f.sonar.as_ref().expect("fls follower");

@@ -361,16 +361,16 @@ fn a_report_is_split_into_whole_frames_or_refused_past_a_packet() {
 }
 
 /// A fused follower flies on its sonar's track near and its modem's reports
-/// otherwise: on wedge-5 it tracks with the sonar most of the time, hears its
+/// otherwise: on wedge-5-ideal it tracks with the sonar most of the time, hears its
 /// target's reports, and keeps its slot about as well as the sonar alone.
 #[test]
 fn a_fused_follower_uses_its_sonar_near_and_its_modem_otherwise() {
     let sets = ["simulation.duration_s=300", "modem.slot_s=3"];
     let fused = common::run(&common::preset(
-        "wedge-5",
+        "wedge-5-ideal",
         &[sets[0], sets[1], "formation.sonar.kind=fused"],
     ));
-    let fls = common::run(&common::preset("wedge-5", &[sets[0]]));
+    let fls = common::run(&common::preset("wedge-5-ideal", &[sets[0]]));
     for f in &fused.summary.followers {
         let m = f
             .modem

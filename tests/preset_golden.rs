@@ -44,7 +44,7 @@ const GOLDEN: &[(&str, &[&str], &str, Option<&str>)] = &[
         Some("f5bfd9e63961a6eb02506e00003198b494a8441ad8d5c5ec07b369f77f92a953"),
     ),
     (
-        "wedge-5",
+        "wedge-5-ideal",
         &[],
         "5ef4f592e2643f52a5517dbaf906a1011abec1a0161004d891c8245761c4e3c0",
         Some("5e66e5fcb7b552bd5f98a0eeb244e900f44eba852f6db384dbb9f771506c0624"),

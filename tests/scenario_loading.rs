@@ -270,7 +270,7 @@ fn a_vehicle_name_with_a_slash_is_refused_at_check() {
 
 #[test]
 fn a_formation_name_prefix_must_make_usable_names() {
-    let e = preset("wedge-5", &["formation.name_prefix=a/"]).unwrap_err();
+    let e = preset("wedge-5-ideal", &["formation.name_prefix=a/"]).unwrap_err();
     assert!(matches!(e.kind, ErrorKind::BadName { .. }), "{e}");
     assert!(e.is_from_override("formation.name_prefix"));
 }
@@ -378,7 +378,7 @@ fn a_formation_over_the_vehicle_limit_is_refused_at_once() {
     // The limit itself is allowed.
     let n = scenario::MAX_VEHICLES - 1;
     assert!(preset("fleet-1000", &[&format!("formation.count={}", n + 1)]).is_err());
-    let loaded = preset("wedge-5", &[&format!("formation.count={n}")]);
+    let loaded = preset("wedge-5-ideal", &[&format!("formation.count={n}")]);
     assert_eq!(
         loaded.unwrap().scenario.vehicles.len(),
         scenario::MAX_VEHICLES
@@ -494,7 +494,7 @@ fn an_override_that_creates_a_vehicle_is_blamed_not_a_preset_line() {
 #[test]
 fn an_override_of_a_formation_key_is_blamed_not_the_vehicles_table() {
     let e = preset(
-        "wedge-5",
+        "wedge-5-ideal",
         &["formation.follow.slot_law.keep_in_view_deg=200"],
     )
     .unwrap_err();
@@ -508,7 +508,7 @@ fn an_override_of_a_formation_key_is_blamed_not_the_vehicles_table() {
     assert!(e.is_from_override("formation.follow.slot_law.keep_in_view_deg"));
     assert_eq!(e.line, None);
     // Written in the text: that line.
-    let p = scenario::preset("wedge-5").unwrap();
+    let p = scenario::preset("wedge-5-ideal").unwrap();
     let text = p.toml.replace(
         "[formation.follow]\n",
         "[formation.follow]\nbearing_gain = nan\n",

@@ -1,5 +1,5 @@
 //! The step loop allocates nothing once running: a counting allocator around
-//! `wedge-5` on its FLS (five trackers, each holding tracks of several
+//! `wedge-5` and `wedge-5-ideal` on their FLS (five trackers, each holding tracks of several
 //! contacts, pinging and associating every few steps). Only allocations on
 //! the stepping thread are counted (the test harness's own threads allocate
 //! when they please).
@@ -48,28 +48,32 @@ fn built(preset: &str) -> shoal::scenario::Built {
 
 #[test]
 fn wedge_5_on_fls_steps_without_allocating() {
-    let mut built = built("wedge-5");
-    let mut obs = shoal::sim::NoObserver;
-    // The first pings size the trackers' buffers.
-    for _ in 0..100 {
-        built.world.step(&mut obs).unwrap();
+    // With fin servos and surge dynamics, and with the ideal actuators.
+    for preset in ["wedge-5", "wedge-5-ideal"] {
+        COUNT.with(|c| c.set(0));
+        let mut built = built(preset);
+        let mut obs = shoal::sim::NoObserver;
+        // The first pings size the trackers' buffers.
+        for _ in 0..100 {
+            built.world.step(&mut obs).unwrap();
+        }
+        // Through the first two turns (waypoints at about 60 and 125 s).
+        ARMED.with(|a| a.set(true));
+        for _ in 0..2400 {
+            built.world.step(&mut obs).unwrap();
+        }
+        ARMED.with(|a| a.set(false));
+        // A sanity check that the counter counts.
+        ARMED.with(|a| a.set(true));
+        let v: Vec<u64> = Vec::with_capacity(std::hint::black_box(3));
+        ARMED.with(|a| a.set(false));
+        drop(v);
+        assert_eq!(
+            COUNT.with(Cell::get),
+            1,
+            "{preset}: allocations in 2400 steps, plus one"
+        );
     }
-    // Through the first two turns (waypoints at about 60 and 125 s).
-    ARMED.with(|a| a.set(true));
-    for _ in 0..2400 {
-        built.world.step(&mut obs).unwrap();
-    }
-    ARMED.with(|a| a.set(false));
-    // A sanity check that the counter counts.
-    ARMED.with(|a| a.set(true));
-    let v: Vec<u64> = Vec::with_capacity(std::hint::black_box(3));
-    ARMED.with(|a| a.set(false));
-    drop(v);
-    assert_eq!(
-        COUNT.with(Cell::get),
-        1,
-        "allocations in 2400 steps, plus one"
-    );
 }
 
 #[test]

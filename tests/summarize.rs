@@ -8,7 +8,7 @@ use shoal::run::{self, TraceRecorder};
 
 #[test]
 fn a_world_stepped_from_outside_summarizes_as_run_does() {
-    for preset in ["thesis", "thesis-sonar", "wedge-5"] {
+    for preset in ["thesis", "thesis-sonar", "wedge-5-ideal"] {
         let sc = common::preset(preset, &[]);
         let want = run::run(&sc, None).unwrap();
         let built = shoal::scenario::build(&sc).unwrap();

@@ -401,7 +401,7 @@ fn sweep_varies_a_formation_key() {
     let out = tmp.path().join("f");
     let o = ok(&[
         "sweep",
-        "wedge-5",
+        "wedge-5-ideal",
         "--out",
         path(&out),
         "--vary",

@@ -197,7 +197,7 @@ GOLDEN = [
     ("thesis", {}, "8de4796d3a3127dd98864a3f01d135a8cedfb0a7633700ab888f9956c0937e37", None),
     ("thesis-sonar", {}, "18594605fa124be6933566bafc63773a0610e332c9fc783243e523f15aea6596",
      "0a50c7f31849f8e62db8fe5fc751c187e16f3de4a7483587fb0a8d6a4d96d6c7"),
-    ("wedge-5", {}, "5ef4f592e2643f52a5517dbaf906a1011abec1a0161004d891c8245761c4e3c0",
+    ("wedge-5-ideal", {}, "5ef4f592e2643f52a5517dbaf906a1011abec1a0161004d891c8245761c4e3c0",
      "5e66e5fcb7b552bd5f98a0eeb244e900f44eba852f6db384dbb9f771506c0624"),
     ("fleet-1000", {"simulation.duration_s": 10, "output.record_every": 8},
      "64cfd321a2022ceda10f2bc3a1d83178785d633e21fd28be46d6eff1df806637",

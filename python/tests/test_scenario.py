@@ -14,7 +14,7 @@ from conftest import cli_error
 def test_presets_are_the_command_lines():
     presets = shoal.presets()
     assert list(presets)[0] == "thesis"
-    assert {"thesis", "thesis-sonar", "wedge-5", "fleet-1000"} <= set(presets)
+    assert {"thesis", "thesis-sonar", "wedge-5-ideal", "fleet-1000"} <= set(presets)
     assert shoal.Scenario.presets() == presets
 
 
@@ -25,7 +25,7 @@ def test_a_preset_loads_with_its_vehicles():
     assert sc.vehicles == ["leader", "follower"]
     assert sc.followers == ["follower"]
     assert sc.get("simulation.dt_s") == 0.0625
-    assert shoal.Scenario.preset("wedge-5").followers == ["f1", "f2", "f3", "f4"]
+    assert shoal.Scenario.preset("wedge-5-ideal").followers == ["f1", "f2", "f3", "f4"]
 
 
 def test_set_changes_a_key_in_place_and_chains():
@@ -51,7 +51,7 @@ def test_a_failed_set_changes_nothing():
 
 
 def test_to_toml_round_trips(tmp_path):
-    sc = shoal.Scenario.preset("wedge-5").set("current.north", 0.2)
+    sc = shoal.Scenario.preset("wedge-5-ideal").set("current.north", 0.2)
     again = shoal.Scenario.from_toml(sc.to_toml())
     assert again == sc
     path = tmp_path / "mine.toml"

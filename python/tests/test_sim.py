@@ -100,7 +100,7 @@ def test_a_stepped_sim_gives_shoal_runs_run():
 
 
 def test_states_are_named_columns_one_row_per_vehicle():
-    sim = shoal.Sim("wedge-5")
+    sim = shoal.Sim("wedge-5-ideal")
     s = sim.states()
     assert s.dtype.names == ("x_m", "y_m", "psi_rad", "v_mps", "r_radps")
     assert s.shape == (5,)

@@ -49,9 +49,11 @@
 //! line of sight can turn the vehicle back. Looking `tau` ahead turns it toward
 //! where the target is going in time. `tau` should be about the time the
 //! vehicle takes to turn through the angle the line of sight sweeps meanwhile
-//! (a REMUS turns at about 0.14 rad/s, 40 degrees in 5 s): the `wedge-5`
+//! (a REMUS turns at about 0.14 rad/s, 40 degrees in 5 s): the `wedge-5-ideal`
 //! preset uses 5 s, which keeps every target in the fan; 3 s is not always
-//! enough (docs/fleets.md).
+//! enough there (docs/fleets.md). `wedge-5`, whose followers' commanded
+//! heading goes through a reference model to fin servos, uses 3 s
+//! (docs/actuators.md).
 //!
 //! Smoothing the heading (`heading_reference_s` = `T`, optional): with a
 //! sonar, `v_t` and the slot (which turns with the target's estimated course)

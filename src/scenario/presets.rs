@@ -45,7 +45,7 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "dive-wedge",
-        summary: "wedge-5 descending 40 m at 10 m altitude over a sloping seabed",
+        summary: "wedge-5-ideal descending 40 m at 10 m altitude over a sloping seabed",
         toml: include_str!("../../scenarios/dive-wedge.toml"),
     },
     Preset {
@@ -55,13 +55,13 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "wedge-5",
-        summary: "a leader and four followers in a wedge on the thesis mission",
+        summary: "a leader and four followers in a wedge on the thesis mission, with fin servos, surge from thrust and a smoothed slot law",
         toml: include_str!("../../scenarios/wedge-5.toml"),
     },
     Preset {
-        name: "wedge-5-physical",
-        summary: "wedge-5 with fin servos, surge dynamics from thrust and a smoothed slot law (docs/actuators.md)",
-        toml: include_str!("../../scenarios/wedge-5-physical.toml"),
+        name: "wedge-5-ideal",
+        summary: "wedge-5 with the appendix's ideal actuators (rudder and speed as commanded)",
+        toml: include_str!("../../scenarios/wedge-5-ideal.toml"),
     },
     Preset {
         name: "thesis-modem",
@@ -70,7 +70,7 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "wedge-5-modem",
-        summary: "wedge-5 with every follower on the leader's reports over one shared acoustic modem channel",
+        summary: "wedge-5-ideal with every follower on the leader's reports over one shared acoustic modem channel",
         toml: include_str!("../../scenarios/wedge-5-modem.toml"),
     },
     Preset {

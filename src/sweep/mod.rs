@@ -602,7 +602,7 @@ mod tests {
     /// expanded: the followers move with the spacing.
     #[test]
     fn a_formation_key_is_varied_before_the_template_is_expanded() {
-        let sw = sweep_of("wedge-5", &["formation.spacing_m=8,12"], 1).unwrap();
+        let sw = sweep_of("wedge-5-ideal", &["formation.spacing_m=8,12"], 1).unwrap();
         let start = |i: usize| {
             let sc = sw.scenario(&sw.plan.points[i]).unwrap();
             let v = &sc.vehicles;
@@ -612,7 +612,7 @@ mod tests {
         assert!((start(0) - 8.0).abs() < 1e-9, "{}", start(0));
         assert!((start(1) - 12.0).abs() < 1e-9, "{}", start(1));
         // The template's own followers can be varied after expansion too.
-        let sw = sweep_of("wedge-5", &["vehicles.f2.follow.range_m=15,20"], 1).unwrap();
+        let sw = sweep_of("wedge-5-ideal", &["vehicles.f2.follow.range_m=15,20"], 1).unwrap();
         let sc = sw.scenario(&sw.plan.points[1]).unwrap();
         assert_eq!(sc.vehicles["f2"].follow.as_ref().unwrap().range_m, 20.0);
     }
@@ -646,7 +646,7 @@ mod tests {
             .scenario;
         assert_eq!(fls, direct);
         // The template's sensor likewise.
-        let sw = sweep_of("wedge-5", &["formation.sonar.kind=fls,gate"], 1).unwrap();
+        let sw = sweep_of("wedge-5-ideal", &["formation.sonar.kind=fls,gate"], 1).unwrap();
         let gate = sw.scenario(&sw.plan.points[1]).unwrap();
         assert_eq!(gate.vehicles["f1"].sonar.unwrap().kind, SonarKind::Gate);
     }

@@ -6,7 +6,7 @@
   "shoal/Follow-v0", num_envs=N, vectorization_mode="vector_entry_point")``):
   N worlds stepped inside Rust per call, NumPy arrays in and out.
 - ``FleetEnv`` (PettingZoo ``ParallelEnv``): every follower of a fleet an
-  agent (``wedge-5`` by default).
+  agent (``wedge-5-ideal`` by default).
 
 Importing this module registers the Gymnasium ids; ``gymnasium.make(
 "shoal.envs:shoal/Follow-v0")`` imports it first.
@@ -295,7 +295,7 @@ except ImportError:  # pragma: no cover - pettingzoo is optional
 if ParallelEnv is not None and gym is not None:
 
     class FleetEnv(ParallelEnv):
-        """A fleet in which every follower is an agent (``wedge-5`` by
+        """A fleet in which every follower is an agent (``wedge-5-ideal`` by
         default: a leader and four followers in a wedge, each holding a
         slot), flown in parallel. Each agent observes and acts as in
         ``FollowEnv``, and is rewarded for its own slot; a collision or a
@@ -306,7 +306,7 @@ if ParallelEnv is not None and gym is not None:
 
         def __init__(
             self,
-            scenario: ScenarioLike = "wedge-5",
+            scenario: ScenarioLike = "wedge-5-ideal",
             agents: Optional[Sequence[str]] = None,
             sensor: Optional[str] = None,
             render_mode: Optional[str] = None,
