@@ -93,3 +93,23 @@ fn the_thesis_mission_steps_without_allocating_from_the_first_step() {
         "allocations in the thesis mission"
     );
 }
+
+#[test]
+fn the_thesis_mission_in_both_planes_steps_without_allocating() {
+    let p = shoal::scenario::preset("thesis-depth").unwrap();
+    let sc = shoal::scenario::load(p.toml, "preset thesis-depth", "thesis-depth", &[])
+        .unwrap()
+        .scenario;
+    let mut built = shoal::scenario::build_depth(&sc).unwrap();
+    let mut obs = shoal::sim::NoObserver;
+    ARMED.with(|a| a.set(true));
+    for _ in 0..4000 {
+        built.world.step(&mut obs).unwrap();
+    }
+    ARMED.with(|a| a.set(false));
+    assert_eq!(
+        COUNT.with(Cell::get),
+        0,
+        "allocations in 4000 steps of thesis-depth"
+    );
+}

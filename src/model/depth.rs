@@ -125,8 +125,21 @@ impl State for DepthState {
         }
     }
 
+    #[inline]
     fn is_finite(&self) -> bool {
-        self.components().iter().all(|(_, v)| v.is_finite())
+        [
+            self.x_m,
+            self.y_m,
+            self.z_m,
+            self.psi_rad,
+            self.theta_rad,
+            self.v_mps,
+            self.r_radps,
+            self.w_mps,
+            self.q_radps,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
     }
 
     fn components(&self) -> Vec<(&'static str, f64)> {
@@ -174,11 +187,12 @@ impl Dynamics for Remus3d {
         let h = self
             .steering
             .sway_yaw(s.v_mps, s.r_radps, input.rudder_rad, u);
+        let (sin_t, cos_t) = s.theta_rad.sin_cos();
         let (w_dot, q_dot) =
             self.vertical
-                .heave_pitch(s.w_mps, s.q_radps, s.theta_rad, input.stern_rad);
-        let (sin_t, cos_t) = s.theta_rad.sin_cos();
-        let (xd, yd) = self.velocity_over_ground(s, pose, input, current_mps);
+                .heave_pitch_at(s.w_mps, s.q_radps, sin_t, input.stern_rad);
+        let u_h = u * cos_t + s.w_mps * sin_t;
+        let (xd, yd) = kinematics(current_mps, u_h, s.v_mps, pose.cos_psi, pose.sin_psi);
         DepthState {
             x_m: xd,
             y_m: yd,
@@ -192,8 +206,15 @@ impl Dynamics for Remus3d {
         }
     }
 
+    /// What [`Remus3d::breach`] finds nothing in, without naming it (the
+    /// per-step check allocates nothing).
+    #[inline]
     fn admits(&self, s: &DepthState) -> bool {
-        self.breach(s).is_none()
+        let e = &self.steering.envelope;
+        s.is_finite()
+            && s.r_radps.abs() <= e.r_max_radps
+            && s.v_mps.abs() <= e.v_max_mps
+            && s.theta_rad.abs() <= Self::PITCH_LIMIT_RAD
     }
 
     fn breach(&self, s: &DepthState) -> Option<Breach> {

@@ -268,10 +268,17 @@ impl VerticalModel {
     /// `-zG W sin(theta)`.
     #[inline]
     pub fn heave_pitch(&self, w: f64, q: f64, theta: f64, ds: f64) -> (f64, f64) {
+        self.heave_pitch_at(w, q, theta.sin(), ds)
+    }
+
+    /// [`VerticalModel::heave_pitch`] given `sin(theta)` (for a caller that
+    /// has it already).
+    #[inline]
+    pub fn heave_pitch_at(&self, w: f64, q: f64, sin_theta: f64, ds: f64) -> (f64, f64) {
         let p = &self.params;
         let m = p.mass_kg();
         let z = p.z_w * w + (p.z_q + m * p.speed_mps) * q + p.z_ds * ds;
-        let mm = p.m_w * w + p.m_q * q - p.zg_m * p.weight_n * theta.sin() + p.m_ds * ds;
+        let mm = p.m_w * w + p.m_q * q - p.zg_m * p.weight_n * sin_theta + p.m_ds * ds;
         let mi = &self.mm_inv;
         (
             mi[(0, 0)] * z + mi[(0, 1)] * mm,
