@@ -305,13 +305,17 @@ fn bandwidth_panel(
     // The channel's busy fraction under each point of the sent line.
     let busy = series(results, "modem", pick, |r| r.utilisation);
     let sent = series(results, "modem", pick, |r| r.sent_bps);
-    chart.draw_series(busy.iter().zip(&sent).map(|(&(x, u, _, _), &(_, m, _, _))| {
-        Text::new(
-            format!("{:.0}%", 100.0 * u),
-            (x, m / 1.6),
-            ("sans-serif", 13).into_font().color(&BLACK.mix(0.7)),
-        )
-    }))?;
+    chart.draw_series(
+        busy.iter()
+            .zip(&sent)
+            .map(|(&(x, u, _, _), &(_, m, _, _))| {
+                Text::new(
+                    format!("{:.0}%", 100.0 * u),
+                    (x, m / 1.6),
+                    ("sans-serif", 13).into_font().color(&BLACK.mix(0.7)),
+                )
+            }),
+    )?;
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)

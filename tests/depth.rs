@@ -378,3 +378,62 @@ fn hitting_the_bottom_is_an_event() {
     let e = load_err(&format!("{base}\n[seabed]\ndepth_m = -4.0\n"));
     assert_eq!(e.key(), Some("seabed.depth_m"));
 }
+
+/// A follower holds its depth against its own estimate of its target's
+/// depth, not the truth: a gate follower's fixes give the leader's depth (its
+/// command is the leader's depth less 2 m in every step it sees it) and it
+/// holds the last one while the leader is outside its fan (8 degrees tall
+/// here, so the leader's dives take it out); an FLS follower measures no
+/// elevation and holds the depth it started at.
+#[test]
+fn a_follower_holds_its_depth_against_its_estimate_of_the_target() {
+    use shoal::tracking::ContactState;
+    let sc = common::preset(
+        "thesis-depth",
+        &["vehicles.follower.sonar.vertical_fov_deg=14"],
+    );
+    let out = common::run(&sc);
+    let z = |vehicle: u32| -> Vec<f64> {
+        out.trace
+            .rows
+            .iter()
+            .zip(&out.vertical)
+            .filter(|(r, _)| r.vehicle == vehicle)
+            .map(|(_, v)| v.z_m)
+            .collect()
+    };
+    let lead = z(0);
+    let rows = common::rows_of(&out, 1);
+    assert_eq!(rows.len(), lead.len());
+    let (mut seen, mut unseen) = (0, 0);
+    for k in 1..rows.len() {
+        let cmd = rows[k].telemetry.depth_cmd_m;
+        match rows[k].telemetry.contact {
+            ContactState::Direct => {
+                seen += 1;
+                assert!(
+                    (cmd - (lead[k] - 2.0)).abs() < 1e-9,
+                    "step {k}: {cmd} against {}",
+                    lead[k]
+                );
+            }
+            _ => {
+                unseen += 1;
+                assert_eq!(cmd, rows[k - 1].telemetry.depth_cmd_m, "step {k}");
+            }
+        }
+    }
+    assert!(seen > 1000 && unseen > 100, "seen {seen}, unseen {unseen}");
+
+    let sc = common::preset(
+        "thesis-depth",
+        &[
+            "vehicles.follower.sonar.kind=fls",
+            "vehicles.follower.follow.speed_heading=track",
+            "simulation.duration_s=300",
+        ],
+    );
+    let out = common::run(&sc);
+    let rows = common::rows_of(&out, 1);
+    assert!(rows.iter().all(|r| r.telemetry.depth_cmd_m == 3.0));
+}

@@ -197,7 +197,10 @@ fn fleet_output_does_not_depend_on_the_thread_count() {
 #[test]
 fn wedge_5_on_fls_every_follower_keeps_its_own_target_and_its_slot() {
     for seed in [1, 2, 3, 4] {
-        let out = run(&preset("wedge-5-ideal", &[&format!("simulation.seed={seed}")]));
+        let out = run(&preset(
+            "wedge-5-ideal",
+            &[&format!("simulation.seed={seed}")],
+        ));
         assert_eq!(out.summary.waypoints[0].reached_s.len(), 7, "seed {seed}");
         for f in &out.summary.followers {
             let s = f.sonar.as_ref().expect("fls follower");

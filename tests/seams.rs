@@ -214,6 +214,7 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
             law: FollowLaw::RangeBearing(RangeBearingFollower::new(&follow, Default::default())),
             search: None,
             depth: None,
+            target_depth_m: None,
         }),
     )
     .with_role(Role {

@@ -73,10 +73,7 @@ fn an_unknown_set_is_refused_with_its_key_and_line() {
     let e = scenario::load(&text, "my.toml", "my", &[]).unwrap_err();
     assert_eq!(e.line, Some(line));
     assert_eq!(e.origin, Origin::Text);
-    assert_eq!(
-        e.key.as_deref(),
-        Some("vehicles.leader.model.coefficients")
-    );
+    assert_eq!(e.key.as_deref(), Some("vehicles.leader.model.coefficients"));
     let ErrorKind::Parse { message } = &e.kind else {
         panic!("{e:?}")
     };

@@ -38,17 +38,18 @@ pub struct DepthPilot {
 
 impl DepthPilot {
     /// The commanded depth, m, at `own`, with `leg` the active waypoint
-    /// (0-based, a mission's) and `target` the followed vehicle's pose (a
-    /// follower's: its true depth, as an acoustic modem would report it).
+    /// (0-based, a mission's) and `target_z_m` the followed vehicle's depth
+    /// as the follower last estimated it (a depth relative to the target
+    /// with none yet holds the follower's own depth).
     #[inline]
-    pub fn depth_cmd_m(&self, leg: usize, own: &Pose, target: Option<&Pose>) -> f64 {
+    pub fn depth_cmd_m(&self, leg: usize, own: &Pose, target_z_m: Option<f64>) -> f64 {
         match &self.target {
             DepthTarget::Altitude { altitude_m, seabed } => {
                 seabed.depth_at(own.x_m, own.y_m) - altitude_m
             }
             DepthTarget::Legs(d) => d[leg.min(d.len() - 1)],
             DepthTarget::Absolute(z) => *z,
-            DepthTarget::BelowTarget(dz) => target.map_or(0.0, |t| t.z_m) + dz,
+            DepthTarget::BelowTarget(dz) => target_z_m.map_or(own.z_m, |z| z + dz),
         }
     }
 

@@ -97,6 +97,7 @@ impl Modem {
                 psi_rad: p.psi_rad,
                 vx_mps: velocity.0,
                 vy_mps: velocity.1,
+                z_m: p.z_m,
             };
             self.in_flight
                 .push_back((c.arrival_s(t_s, range_m), report));

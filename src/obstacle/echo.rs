@@ -143,7 +143,14 @@ impl BeamHits {
                 beam: b,
                 range_m,
                 ts_db: beams.map_or(f64::NAN, |f| {
-                    face_ts(&f, range_m, p.cos_i, p.chord_m, p.backscatter_db, p.height_m)
+                    face_ts(
+                        &f,
+                        range_m,
+                        p.cos_i,
+                        p.chord_m,
+                        p.backscatter_db,
+                        p.height_m,
+                    )
                 }),
                 obstacle: p.obstacle,
             }
@@ -521,11 +528,10 @@ mod tests {
                         piece_echoes(p, frame, &b, &mut all);
                         let echoes = all.len() > before;
                         let out = match p.prim {
-                            Prim::Circle { c, r } => {
-                                Cull::new(&b).circle_out(frame.local(c), r)
+                            Prim::Circle { c, r } => Cull::new(&b).circle_out(frame.local(c), r),
+                            Prim::Segment { a, b: e } => {
+                                Cull::new(&b).beyond_an_edge(&[frame.local(a), frame.local(e)], 0.0)
                             }
-                            Prim::Segment { a, b: e } => Cull::new(&b)
-                                .beyond_an_edge(&[frame.local(a), frame.local(e)], 0.0),
                         };
                         assert!(!(out && echoes), "{p:?} culled but echoes");
                         if out {

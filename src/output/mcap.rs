@@ -648,13 +648,7 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
             _ => None,
         };
         if let Some((cx, cy)) = contact {
-            spheres.push(m::Sphere::at(
-                cx,
-                cy,
-                zt,
-                1.2,
-                m::Color::rgb([1.0; 3], 0.9),
-            ));
+            spheres.push(m::Sphere::at(cx, cy, zt, 1.2, m::Color::rgb([1.0; 3], 0.9)));
             lines.push(m::Line {
                 kind: 0,
                 pose: m::Pose {
@@ -687,13 +681,7 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
             // At the depth the follower is commanded to, in a depth run.
             let zs = tr.depth.as_ref().map_or(0.0, |d| d.depth_cmd_m[f]);
             let zs = if zs.is_finite() { zs } else { z };
-            spheres.push(m::Sphere::at(
-                s[0],
-                s[1],
-                zs,
-                0.9,
-                m::Color::rgb(rgb, 0.9),
-            ));
+            spheres.push(m::Sphere::at(s[0], s[1], zs, 0.9, m::Color::rgb(rgb, 0.9)));
         }
         // A modem report of the target arrived: a pulse around the follower.
         if tr.reports.as_ref().is_some_and(|r| r[f] > 0.0) {

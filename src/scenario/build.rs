@@ -292,6 +292,7 @@ fn follower(
         law,
         search,
         depth: None,
+        target_depth_m: None,
     });
     let ideal_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);
     let actuators = actuators(v, ideal_limit, law_limit, sc.simulation.dt_s);

@@ -35,12 +35,14 @@ impl Scenario {
             )
         })?;
         let start = leader.start;
-        // With a vertical plane, the followers keep the leader's depth.
+        // With a vertical plane, the followers hold the leader's altitude when
+        // it holds one (each vehicle has its own altimeter), and otherwise
+        // keep the leader's depth as they estimate it (`below_target_m = 0`:
+        // a sonar with no elevation measurement holds the last depth known).
         let depth = leader.depth.clone().map(|d| super::DepthSpec {
             legs_m: None,
-            below_target_m: Some(0.0),
+            below_target_m: d.altitude_m.is_none().then_some(0.0),
             hold_m: None,
-            altitude_m: None,
             ..d
         });
         let (s, c) = crate::angle::deg_to_rad(start.heading_deg).sin_cos();

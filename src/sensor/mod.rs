@@ -84,6 +84,9 @@ pub struct Report {
     pub vx_mps: f64,
     /// Its velocity over ground then, east, m/s.
     pub vy_mps: f64,
+    /// Its depth then, m, positive down (0 without a vertical plane): from
+    /// its depth gauge, which does not drift.
+    pub z_m: f64,
 }
 
 /// What a modem did in one step (for the statistics).

@@ -50,6 +50,10 @@ pub struct Follow {
     pub search: Option<Search>,
     /// The depth it holds (None: no vertical plane).
     pub depth: Option<DepthPilot>,
+    /// The target's depth as last estimated, m (None before any estimate):
+    /// what a depth relative to the target is held against while the
+    /// estimator has none (an FLS measures no elevation).
+    pub target_depth_m: Option<f64>,
 }
 
 /// How a follower turns its estimate into a command.
@@ -146,7 +150,10 @@ impl Follow {
     ) {
         self.horizontal(me, own, est, scene, out);
         if let Some(d) = &self.depth {
-            let z_cmd = d.depth_cmd_m(0, own, Some(&scene.poses[self.target]));
+            if est.z_m.is_some() {
+                self.target_depth_m = est.z_m;
+            }
+            let z_cmd = d.depth_cmd_m(0, own, self.target_depth_m);
             out.command.stern_rad = d.stern_rad(own, z_cmd);
             out.depth_cmd_m = z_cmd;
         }

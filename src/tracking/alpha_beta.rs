@@ -91,6 +91,10 @@ impl Estimator for AlphaBeta {
     fn update(&mut self, t_s: f64, dt_s: f64, own: &Pose, m: &Measurements) {
         let fix = m.fixes.first().map(|f| f.contact);
         let measured = fix.map(|c| (own.x_m + c.dx_m, own.y_m + c.dy_m));
+        // The depth of the last fix (depth is not smoothed: a fix's is exact).
+        if let Some(c) = fix {
+            self.out.z_m = Some(own.z_m + c.dz_m);
+        }
         self.est.t_s = t_s;
         self.out.state = self.correct(dt_s, measured);
         self.out.contact = if fix.is_some() {

@@ -54,12 +54,17 @@ impl Estimator for Fused {
         self.modem.update(t_s, dt_s, own, m);
         let sonar = *self.tracker.estimate();
         let modem = self.modem.estimate();
+        let heard = modem.state.is_some() && !modem.lost;
         self.out = if matches!(
             sonar.contact,
             ContactState::Tracking | ContactState::Coasting
         ) {
-            sonar
-        } else if modem.state.is_some() && !modem.lost {
+            // The sonar measures no depth: the reports' while they come.
+            TargetEstimate {
+                z_m: if heard { modem.z_m } else { None },
+                ..sonar
+            }
+        } else if heard {
             TargetEstimate {
                 dropped: sonar.dropped,
                 last_known: sonar.last_known,

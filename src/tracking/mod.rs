@@ -125,6 +125,11 @@ pub struct TargetEstimate {
     /// (m^2, m^2/s, m^2/s^2), from estimators that keep one for the follow
     /// laws' estimate (the modem's [`ReportFilter`]).
     pub covariance: Option<Matrix4<f64>>,
+    /// The target's depth, m, positive down, when the estimator has one: a
+    /// geometric fix's vertical offset added to the follower's own depth, or
+    /// the depth in the target's modem reports (a vehicle's depth gauge does
+    /// not drift). A 2D FLS measures no elevation, so its tracker has none.
+    pub z_m: Option<f64>,
 }
 
 impl Default for TargetEstimate {
@@ -155,6 +160,7 @@ pub const NO_ESTIMATE: TargetEstimate = TargetEstimate {
     used: None,
     estimated: None,
     covariance: None,
+    z_m: None,
 };
 
 /// A follower's estimator: the built-in kinds, or any other [`Estimator`].

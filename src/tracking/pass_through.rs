@@ -14,8 +14,9 @@ pub struct PassThrough {
 
 impl Estimator for PassThrough {
     #[inline]
-    fn update(&mut self, _t_s: f64, _dt_s: f64, _own: &Pose, m: &Measurements) {
+    fn update(&mut self, _t_s: f64, _dt_s: f64, own: &Pose, m: &Measurements) {
         let fix = m.fixes.first().map(|f| f.contact);
+        self.est.z_m = fix.map(|c| own.z_m + c.dz_m);
         self.est.contact = if fix.is_some() {
             ContactState::Direct
         } else {

@@ -61,6 +61,8 @@ struct Node {
     t_s: f64,
     /// The report as a measurement.
     z: Vector4<f64>,
+    /// The depth it gives, m.
+    depth_m: f64,
     /// The filter after it, at `t_s`.
     after: CvKalman,
 }
@@ -86,6 +88,7 @@ impl ReportFilter {
         let none = Node {
             t_s: 0.0,
             z: Vector4::zeros(),
+            depth_m: 0.0,
             after: CvKalman::at(0.0, Vector4::zeros(), r, model.accel_psd_m2_per_s3),
         };
         ReportFilter {
@@ -123,6 +126,7 @@ impl ReportFilter {
         self.len += 1;
         self.nodes[at].t_s = t;
         self.nodes[at].z = Vector4::new(rep.x_m, rep.y_m, rep.vx_mps, rep.vy_mps);
+        self.nodes[at].depth_m = rep.z_m;
         for i in at..self.len {
             self.refilter(i);
         }
@@ -177,6 +181,8 @@ impl Estimator for ReportFilter {
         };
         self.out.state = Some(e);
         self.out.covariance = Some(p);
+        // The newest report's depth (a report carries the sender's gauge).
+        self.out.z_m = (!lost).then(|| self.nodes[self.len - 1].depth_m);
         self.out.lost = lost;
         self.out.relative = (!lost).then_some(relative);
         self.out.estimated = Some(relative);
@@ -218,6 +224,7 @@ mod tests {
             psi_rad: 0.0,
             vx_mps,
             vy_mps: 0.0,
+            z_m: 0.0,
         }
     }
 
@@ -237,7 +244,29 @@ mod tests {
         for &(t, reps) in steps {
             f.update(t, 0.5, &own(), &with(reps));
         }
-        (f.estimate().state.unwrap(), f.estimate().covariance.unwrap())
+        (
+            f.estimate().state.unwrap(),
+            f.estimate().covariance.unwrap(),
+        )
+    }
+
+    #[test]
+    fn the_estimate_carries_the_newest_reports_depth_until_the_target_is_lost() {
+        let mut d = ReportFilter::new(model(0.1, 0.05, 0.01, 10.0));
+        let at = |t_s: f64, z_m: f64| Report {
+            z_m,
+            ..report(t_s, 10.0, 1.5)
+        };
+        d.update(1.0, 0.5, &own(), &with(&[at(0.5, 12.5)]));
+        assert_eq!(d.estimate().z_m, Some(12.5));
+        // A late report stamped before the newest does not replace its depth.
+        d.update(3.0, 0.5, &own(), &with(&[at(2.5, 14.0), at(1.5, 13.0)]));
+        assert_eq!(d.estimate().z_m, Some(14.0));
+        d.update(12.0, 0.5, &own(), &Measurements::default());
+        assert_eq!(d.estimate().z_m, Some(14.0), "9.5 s old: still held");
+        d.update(13.0, 0.5, &own(), &Measurements::default());
+        assert!(d.estimate().lost);
+        assert_eq!(d.estimate().z_m, None);
     }
 
     #[test]
@@ -355,6 +384,7 @@ mod tests {
             psi_rad: 0.0,
             vx_mps: 1.5 + 0.1 * (i as f64 * 2.1).sin(),
             vy_mps: 0.02 * t,
+            z_m: 0.0,
         }
     }
 
@@ -368,14 +398,30 @@ mod tests {
         let (a, pa) = run(&mut in_order, &[(100.0, &[])]);
         // The same reports, the pair 4 and 5 swapped, 9 held back until the
         // end and 2 and 3 delivered together newest first.
-        let order: [&[usize]; 10] = [&[0], &[1], &[3, 2], &[5], &[4], &[6], &[7], &[8], &[10], &[11]];
+        let order: [&[usize]; 10] = [
+            &[0],
+            &[1],
+            &[3, 2],
+            &[5],
+            &[4],
+            &[6],
+            &[7],
+            &[8],
+            &[10],
+            &[11],
+        ];
         let mut shuffled = ReportFilter::new(m);
         for (s, idx) in order.iter().enumerate() {
             let reps: Vec<Report> = idx.iter().map(|&i| wandering(i)).collect();
             run(&mut shuffled, &[(7.5 * s as f64 + 2.0, &reps)]);
         }
         let (b, pb) = run(&mut shuffled, &[(100.0, &[wandering(9)])]);
-        for (u, w) in [(a.x_m, b.x_m), (a.y_m, b.y_m), (a.vx_mps, b.vx_mps), (a.vy_mps, b.vy_mps)] {
+        for (u, w) in [
+            (a.x_m, b.x_m),
+            (a.y_m, b.y_m),
+            (a.vx_mps, b.vx_mps),
+            (a.vy_mps, b.vy_mps),
+        ] {
             assert!((u - w).abs() < 1e-12, "{u} vs {w}");
         }
         assert!((pa - pb).abs().max() < 1e-12);
@@ -430,6 +476,7 @@ mod tests {
             psi_rad: 0.0,
             vx_mps: 1.5,
             vy_mps: -0.5,
+            z_m: 0.0,
         };
         for i in 0..60 {
             run(&mut f, &[(2.0 * i as f64, &[straight(i)])]);
@@ -453,7 +500,11 @@ mod tests {
                 ..on
             };
             let (e, _) = run(&mut g, &[(120.0, &[off])]);
-            assert!((e.x_m - (on.x_m + want_dx)).abs() < 1e-12, "{}", e.x_m - on.x_m);
+            assert!(
+                (e.x_m - (on.x_m + want_dx)).abs() < 1e-12,
+                "{}",
+                e.x_m - on.x_m
+            );
             assert!((e.vx_mps - (on.vx_mps + want_dv)).abs() < 1e-12);
             assert!((e.y_m - on.y_m).abs() < 1e-12);
         }

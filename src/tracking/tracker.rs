@@ -742,6 +742,7 @@ impl Tracker {
             used,
             estimated: relative,
             covariance: None,
+            z_m: None,
         };
     }
 }

@@ -69,10 +69,7 @@ mod tests {
     #[test]
     fn no_keys_and_the_thesis_set_are_the_appendix() {
         assert_eq!(model(""), SteeringParams::REMUS100);
-        assert_eq!(
-            model("coefficients = \"thesis\""),
-            SteeringParams::REMUS100
-        );
+        assert_eq!(model("coefficients = \"thesis\""), SteeringParams::REMUS100);
         assert!(SteeringParams::REMUS100.replaced().is_empty());
     }
 
