@@ -437,3 +437,56 @@ fn a_follower_holds_its_depth_against_its_estimate_of_the_target() {
     let rows = common::rows_of(&out, 1);
     assert!(rows.iter().all(|r| r.telemetry.depth_cmd_m == 3.0));
 }
+
+/// With fin servos the stern planes are servoed as the rudder is: the leader
+/// of thesis-depth still flies its depth legs, and its planes never move
+/// faster than the rate limit allows in a step, nor past the autopilot's
+/// 15 degree limit; with ideal actuators the same planes jump further in a
+/// step than the servo would let them.
+#[test]
+fn stern_planes_follow_their_servo() {
+    let rate_degps = 30.0;
+    let servo = [
+        "vehicles.leader.actuators.time_constant_s=0.1",
+        "vehicles.leader.actuators.rate_limit_degps=30",
+    ];
+    let out = common::run(&common::preset("thesis-depth", &servo));
+    let ideal = common::run(&common::preset("thesis-depth", &[]));
+    let dt = 0.0625;
+    let largest_step = |out: &shoal::run::RunOutput| {
+        let stern: Vec<f64> = out
+            .trace
+            .rows
+            .iter()
+            .filter(|r| r.vehicle == 0)
+            .map(|r| r.telemetry.stern_rad)
+            .collect();
+        let step = stern
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max);
+        let most = stern.iter().map(|s| s.abs()).fold(0.0, f64::max);
+        (step.to_degrees(), most.to_degrees())
+    };
+    let (step, most) = largest_step(&out);
+    assert!(
+        step <= rate_degps * dt + 1e-9,
+        "stern moved {step} deg in a step"
+    );
+    assert!(
+        step > 0.5 * rate_degps * dt,
+        "the rate limit was reached: {step}"
+    );
+    assert!(most <= 15.0 + 1e-9, "stern at {most} deg");
+    let (ideal_step, _) = largest_step(&ideal);
+    assert!(
+        ideal_step > rate_degps * dt,
+        "ideal stern step {ideal_step} deg"
+    );
+    // The leader still dives to its legs' depths (5 to 25 m).
+    let d = &out.summary.depth.as_ref().unwrap()[0];
+    assert!(
+        d.depth_range_m[0] < 5.5 && d.depth_range_m[1] > 24.0,
+        "{d:?}"
+    );
+}

@@ -244,6 +244,53 @@ fn thesis_report_plays_in_headless_chromium() {
     assert!(bytes.len() > 20_000, "screenshot of {} bytes", bytes.len());
 }
 
+/// A run with depth over a seabed: the side view draws each vehicle at its
+/// depth in its colour, and the depth and altitude plots are there.
+#[test]
+fn a_depth_report_shows_the_side_view_in_headless_chromium() {
+    let Some(bin) = browser_or_skip("a_depth_report_shows_the_side_view_in_headless_chromium")
+    else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("dive");
+    shoal(&[
+        "run",
+        "dive-wedge",
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+        "--html",
+    ]);
+    let page = out.join("report.html");
+    let r = self_test(&bin, &page, 15_000);
+    eprintln!("self-test: {r}");
+    assert_eq!(r["errors"], serde_json::json!([]), "page errors");
+    assert_eq!(r["vehicles"], 5);
+    // At the fitted zoom the wedge's vehicles are a few pixels apart, and one
+    // may sit under a neighbour, in the side view as in the view from above.
+    let side = r["side"]["drawn"].as_u64().unwrap();
+    assert!(side >= 4, "side view: {}", r["side"]);
+    let plots = r["plots"].as_array().unwrap();
+    for id in ["depth", "altitude"] {
+        assert!(plots.iter().any(|p| p == id), "no {id} plot in {plots:?}");
+    }
+    let png = artefacts().join("report-depth.png");
+    let _ = std::fs::remove_file(&png);
+    let url = format!("file://{}#t=150", page.display());
+    let (_, stderr) = run_chromium(
+        &bin,
+        &url,
+        &[
+            "--window-size=1500,900",
+            "--virtual-time-budget=3000",
+            &format!("--screenshot={}", png.display()),
+        ],
+    );
+    assert!(console_errors(&stderr).is_empty(), "{stderr}");
+    assert!(std::fs::metadata(&png).is_ok_and(|m| m.len() > 20_000));
+}
+
 /// A 1,000-vehicle fleet: one leader, 999 followers in a tree (each follows
 /// an earlier vehicle at 10 m and +/-30 deg), recorded every 40th step.
 fn fleet_scenario() -> String {

@@ -113,15 +113,20 @@ impl State for DepthState {
         }
     }
 
-    /// Positions (X, Y, z) from `now`; the rest from `before`, as the
-    /// horizontal state does.
+    /// The appendix's lag is in the horizontal plane's `[v, r, psi]` only
+    /// (the published figures contain it; the appendix has no vertical
+    /// plane): those from `before`, the positions and the vertical plane's
+    /// `[w, q, theta]` from `now`. Lagging the vertical plane too would put a
+    /// step's delay inside the depth loop that no vehicle has; with fin
+    /// servos it is enough to drive thesis-depth's high-gain depth autopilot
+    /// unstable (`tests/depth.rs`, `stern_planes_follow_their_servo`).
     #[inline]
     fn lagged(now: &Self, before: &Self) -> Self {
         DepthState {
-            x_m: now.x_m,
-            y_m: now.y_m,
-            z_m: now.z_m,
-            ..*before
+            psi_rad: before.psi_rad,
+            v_mps: before.v_mps,
+            r_radps: before.r_radps,
+            ..*now
         }
     }
 

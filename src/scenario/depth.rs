@@ -327,6 +327,7 @@ pub fn build_depth(sc: &Scenario) -> Result<BuiltDepth, Invalid> {
             .map_err(|m| Invalid::new(format!("{at}.model"), m))?;
         let autopilot = SlidingModeDepth::design(&vertical.a, &vertical.b, &d.autopilot)
             .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))?;
+        let stern_limit_rad = autopilot.stern_limit_rad;
         let pilot = DepthPilot {
             target: d.target(seabed.as_ref()),
             autopilot,
@@ -339,6 +340,15 @@ pub fn build_depth(sc: &Scenario) -> Result<BuiltDepth, Invalid> {
                     echoes_per_m2: per_m2,
                 });
             }
+        }
+        // With fin servos, the stern planes get one too, with the rudder's lag
+        // and rate limit and the depth autopilot's plane limit.
+        if let Some(f) = &v.actuators {
+            vehicle.actuators.stern_fin = Some(crate::model::Fin::new(
+                f,
+                stern_limit_rad,
+                sc.simulation.dt_s,
+            ));
         }
         let steering = vehicle.dynamics.clone();
         let mut vehicle = vehicle.with_dynamics(Remus3d { steering, vertical });

@@ -37,6 +37,9 @@ pub struct Actuators {
     /// The rudder's servo (None: ideal, the rudder is the saturated command,
     /// as in the appendix).
     pub fin: Option<Fin>,
+    /// The stern planes' servo, in a run with a vertical plane and physical
+    /// actuators (None: the planes are the depth autopilot's command).
+    pub stern_fin: Option<Fin>,
 }
 
 impl Default for Actuators {
@@ -45,6 +48,7 @@ impl Default for Actuators {
             rudder_limit_rad: f64::INFINITY,
             max_speed_mps: f64::INFINITY,
             fin: None,
+            stern_fin: None,
         }
     }
 }

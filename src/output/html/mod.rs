@@ -106,6 +106,9 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
     let tr = &run.tracks;
     let has_meas = tr.iter().any(|t| t.range_meas_m.is_some());
     let has_slot = tr.iter().any(|t| t.slot_m.is_some());
+    let has_altitude = tr
+        .iter()
+        .any(|t| t.depth.as_ref().is_some_and(|d| d.altitude_m.is_some()));
     let vehicles: Vec<Value> = run
         .vehicles
         .iter()
@@ -145,6 +148,16 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
         "x": frame_major(&|v, f| tr[v].x_m[f]),
         "y": frame_major(&|v, f| tr[v].y_m[f]),
         "psi": frame_major(&|v, f| tr[v].psi_rad[f]),
+        // Depth, m, positive down, and the seabed's depth under each vehicle
+        // (depth plus altitude), for the side view of a run with a vertical plane.
+        "z": run.has_depth().then(|| frame_major(&|v, f| {
+            tr[v].depth.as_ref().map_or(f64::NAN, |d| d.z_m[f])
+        })),
+        "bottom": has_altitude.then(|| frame_major(&|v, f| {
+            tr[v].depth.as_ref().map_or(f64::NAN, |d| {
+                d.altitude_m.as_ref().map_or(f64::NAN, |a| d.z_m[f] + a[f])
+            })
+        })),
         "contact": encode::u8_base64(
             frames.iter().flat_map(|&f| tr.iter().map(move |t| t.contact[f] as u8))
         ),
@@ -191,7 +204,7 @@ fn plots(run: &RunDir, budgets: Budgets) -> Vec<Value> {
                 y: &dyn Fn(usize, usize) -> f64| {
         let p = per(who.len());
         json!({
-            "id": id, "title": title, "unit": unit, "refs": refs,
+            "id": id, "title": title, "unit": unit, "refs": refs, "down": id == "depth",
             "series": who.iter().map(|&v| series(run, v, p, |f| y(v, f))).collect::<Vec<_>>(),
         })
     };
@@ -261,6 +274,31 @@ fn plots(run: &RunDir, budgets: Budgets) -> Vec<Value> {
         );
         plots.insert(at, rudder);
     }
+    // The vertical plane: depth (drawn increasing downwards) and, over a
+    // seabed, the height above it.
+    let depth_of = |v: usize| tr[v].depth.as_ref();
+    if run.has_depth() {
+        plots.push(make("depth", "Depth", "m", &all, vec![], &|v, f| {
+            depth_of(v).map_or(f64::NAN, |d| d.z_m[f])
+        }));
+    }
+    if tr
+        .iter()
+        .any(|t| t.depth.as_ref().is_some_and(|d| d.altitude_m.is_some()))
+    {
+        plots.push(make(
+            "altitude",
+            "Altitude",
+            "m",
+            &all,
+            vec![0.0],
+            &|v, f| {
+                depth_of(v)
+                    .and_then(|d| d.altitude_m.as_ref())
+                    .map_or(f64::NAN, |a| a[f])
+            },
+        ));
+    }
     plots
 }
 
@@ -274,6 +312,70 @@ mod tests {
         crate::output::run_dir::tests::thesis_run_dir(tmp.path(), every);
         let r = RunDir::load(tmp.path()).unwrap();
         (tmp, r)
+    }
+
+    /// A test is given the same page structure for a run with depth: the
+    /// depth, the seabed under each vehicle, and depth and altitude plots.
+    #[test]
+    fn a_depth_run_carries_depth_seabed_and_their_plots() {
+        let tmp = tempfile::tempdir().unwrap();
+        let text = format!(
+            "{}\n[seabed]\ndepth_m = 40.0\n",
+            crate::scenario::preset("thesis-depth").unwrap().toml
+        );
+        crate::output::run_dir::tests::scenario_run_dir(tmp.path(), &text, 8);
+        let run = RunDir::load(tmp.path()).unwrap();
+        let d = data_of(&report_html(&run, Budgets::default()));
+        let frames = d["frames"].as_u64().unwrap() as usize;
+        let z = f32s(d["z"].as_str().unwrap());
+        let bottom = f32s(d["bottom"].as_str().unwrap());
+        assert_eq!(z.len(), 2 * frames);
+        // Frame-major: the leader's depth at the last frame is the trace's.
+        let depth = run.tracks[0].depth.as_ref().unwrap();
+        let last = *replay_frames(&run, Budgets::default()).last().unwrap();
+        assert_eq!(z[2 * (frames - 1)], depth.z_m[last] as f32);
+        // Over a flat seabed, depth plus altitude is its depth everywhere.
+        assert!(bottom.iter().all(|b| (b - 40.0).abs() < 1e-3), "{bottom:?}");
+        let ids: Vec<&str> = d["plots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["id"].as_str().unwrap())
+            .collect();
+        assert!(
+            ids.contains(&"depth") && ids.contains(&"altitude"),
+            "{ids:?}"
+        );
+        let depth_plot = d["plots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["id"] == "depth");
+        assert_eq!(depth_plot.unwrap()["down"], true);
+        // A 2D run has neither.
+        let (_t, flat) = thesis(8);
+        let d = data_of(&report_html(&flat, Budgets::default()));
+        assert!(d["z"].is_null() && d["bottom"].is_null());
+    }
+
+    /// Decodes the page's base64 little-endian f32 arrays (RFC 4648).
+    fn f32s(s: &str) -> Vec<f32> {
+        let abc = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut bytes = Vec::new();
+        let (mut acc, mut bits) = (0u32, 0);
+        for c in s.bytes().filter(|&c| c != b'=') {
+            acc = (acc << 6) | abc.iter().position(|&a| a == c).unwrap() as u32;
+            bits += 6;
+            if bits >= 8 {
+                bits -= 8;
+                bytes.push((acc >> bits) as u8);
+                acc &= (1 << bits) - 1;
+            }
+        }
+        bytes
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect()
     }
 
     fn data_of(page: &str) -> Value {

@@ -24,6 +24,8 @@
   var OBST = D.obstacles || [];
   var STATES = D.contact_states;
   var REPORTS = D.reports ? f32(D.reports) : null;
+  // Depth, m, positive down, and the seabed's depth under each vehicle.
+  var Z = D.z ? f32(D.z) : null, BOTTOM = D.bottom ? f32(D.bottom) : null;
   var T0 = T[0], T1 = T[NF - 1];
   var FRAME_DT = NF > 1 ? (T1 - T0) / (NF - 1) : 1;
   var PING_S = D.frame_dt_s || FRAME_DT;
@@ -86,6 +88,13 @@
     var k = fr.i * NV + v, l = fr.j * NV + v, a = fr.a;
     return [X[k] + a * (X[l] - X[k]), Y[k] + a * (Y[l] - Y[k]), lerpAngle(PSI[k], PSI[l], a)];
   }
+  // Depth of vehicle v at fractional frame fr, m (NaN in a 2D run).
+  function depthOf(v, fr, col) {
+    col = col || Z;
+    if (!col) return NaN;
+    var k = fr.i * NV + v, l = fr.j * NV + v;
+    return col[k] + fr.a * (col[l] - col[k]);
+  }
   // The slot of follower v: the trace's slot columns if any, otherwise the
   // point from which the target is seen at R_com and B_com with the follower's
   // heading: slot = p_target - R_com (cos(psi + B_com), sin(psi + B_com)).
@@ -124,10 +133,12 @@
     plots.forEach(function (p) { p.resize(); });
     S.dirty = true;
   }
+  // The tracks fit the part of the canvas above the side view.
   function fit() {
     var pad = 40, dn = Math.max(20, bounds.n1 - bounds.n0), de = Math.max(20, bounds.e1 - bounds.e0);
-    S.scale = Math.min((W - 2 * pad) / de, (H - 2 * pad) / dn);
-    S.cx = (bounds.n0 + bounds.n1) / 2; S.cy = (bounds.e0 + bounds.e1) / 2;
+    var sh = sideH();
+    S.scale = Math.min((W - 2 * pad) / de, (H - sh - 2 * pad) / dn);
+    S.cx = (bounds.n0 + bounds.n1) / 2 - sh / 2 / S.scale; S.cy = (bounds.e0 + bounds.e1) / 2;
     S.dirty = true;
   }
   // World (north, east) to CSS pixels.
@@ -160,7 +171,7 @@
     for (var n2 = Math.ceil(n0 / step) * step; n2 <= n1; n2 += step) g.fillText('N ' + (+n2.toFixed(6)), 3, sy(n2) + 2);
   }
   function drawScaleBar() {
-    var len = niceStep(120 / S.scale), px = len * S.scale, x0 = 16, y0 = H - 26;
+    var len = niceStep(120 / S.scale), px = len * S.scale, x0 = 16, y0 = H - 26 - sideH();
     g.strokeStyle = '#d6e2f0'; g.lineWidth = 2;
     g.beginPath(); g.moveTo(x0, y0 - 5); g.lineTo(x0, y0); g.lineTo(x0 + px, y0); g.lineTo(x0 + px, y0 - 5); g.stroke();
     g.fillStyle = '#d6e2f0'; g.font = '12px system-ui, sans-serif'; g.textAlign = 'center'; g.textBaseline = 'bottom';
@@ -386,7 +397,8 @@
       var dx = Math.sin(a) * d, dy = -Math.cos(a) * d;
       g.textAlign = dx > d * 0.4 ? 'left' : dx < -d * 0.4 ? 'right' : 'center';
       g.textBaseline = dy > d * 0.4 ? 'top' : dy < -d * 0.4 ? 'bottom' : 'middle';
-      g.fillStyle = COLOR[w]; g.fillText(VS[w].name, sx(q[1]) + dx, sy(q[0]) + dy);
+      var zw = depthOf(w, fr);
+      g.fillStyle = COLOR[w]; g.fillText(VS[w].name + (zw === zw ? ' ' + zw.toFixed(1) + ' m' : ''), sx(q[1]) + dx, sy(q[0]) + dy);
     }
   }
   function el(id) { return document.getElementById(id); }
@@ -404,6 +416,7 @@
     drawSlots(fr);
     drawDetections(fr);
     drawVehicles(fr);
+    drawSide(fr);
     drawScaleBar();
     hud(fr);
     plots.forEach(function (pl) { pl.cursor(S.t); });
@@ -415,13 +428,98 @@
       var p = pose(v, fr), q = pose(VS[v].target, fr), s = slotOf(v, fr, p);
       var rng = Math.hypot(q[0] - p[0], q[1] - p[1]);
       var err = s ? Math.hypot(s[0] - p[0], s[1] - p[1]) : NaN;
-      lines.push('<span style="color:' + COLOR[v] + '">' + esc(VS[v].name) + '</span>  range ' + rng.toFixed(2) + ' m · slot error ' + (err === err ? err.toFixed(2) + ' m' : '–') + ' · ' + STATES[CON[fr.i * NV + v]]);
+      var dz = depthOf(v, fr) - depthOf(VS[v].target, fr);
+      lines.push('<span style="color:' + COLOR[v] + '">' + esc(VS[v].name) + '</span>  range ' + rng.toFixed(2) + ' m · slot error ' + (err === err ? err.toFixed(2) + ' m' : '–') +
+        (Z ? ' · depth ' + depthOf(v, fr).toFixed(1) + ' m (' + (dz >= 0 ? dz.toFixed(1) + ' m below' : (-dz).toFixed(1) + ' m above') + ' its target)' : '') + ' · ' + STATES[CON[fr.i * NV + v]]);
+    });
+    if (Z && missions.length && missions.length <= 3) missions.forEach(function (v) {
+      lines.push('<span style="color:' + COLOR[v] + '">' + esc(VS[v].name) + '</span>  depth ' + depthOf(v, fr).toFixed(1) + ' m' + (BOTTOM ? ' · altitude ' + (depthOf(v, fr, BOTTOM) - depthOf(v, fr)).toFixed(1) + ' m' : ''));
     });
     el('hud').innerHTML = lines.join('<br>');
     el('time').textContent = 't = ' + S.t.toFixed(2) + ' s of ' + T1.toFixed(2) + ' s' + (D.stride > 1 ? ' (replay keeps every ' + D.stride + 'th recorded step)' : '');
     el('slider').value = String(S.t);
   }
   function esc(s) { return String(s).replace(/[&<>"]/g, function (c) { return { '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]; }); }
+
+  // ---------- side view (a run with depth) ----------
+  // Looking north: east across, on the replay's own scale and pan, so each
+  // vehicle sits below itself; depth down, over the run's whole range.
+  var ZR = (function () {
+    if (!Z) return null;
+    var lo = 0, hi = -Infinity;
+    [Z, BOTTOM].forEach(function (c) { if (c) for (var k = 0; k < c.length; k++) { var z = c[k]; if (z === z) { if (z < lo) lo = z; if (z > hi) hi = z; } } });
+    if (!isFinite(hi) || hi - lo < 1) hi = lo + 1;
+    return { lo: lo, hi: hi + 0.05 * (hi - lo) };
+  })();
+  function sideH() { return Z && el('show-side').checked ? Math.round(Math.min(170, Math.max(90, H * 0.26))) : 0; }
+  // Depth to pixels: the run's whole depth range when zoomed out; once the
+  // replay's own scale is finer, that scale (true proportions), centred on
+  // the followed vehicle or on those in view.
+  var SV = { top: 0, lo: 0, k: 1, equal: false };
+  function sideScale(fr) {
+    var top = H - sideH(), t0 = top + 18, px = H - 8 - t0, full = px / (ZR.hi - ZR.lo);
+    SV.top = top; SV.equal = S.scale > full; SV.k = Math.max(full, S.scale); SV.lo = ZR.lo;
+    if (!SV.equal) return;
+    var sum = 0, n = 0;
+    for (var v = 0; v < NV; v++) {
+      if (S.follow >= 0 && v !== S.follow) continue;
+      var p = pose(v, fr), z = depthOf(v, fr), x = sx(p[1]);
+      if (z === z && x >= 0 && x < W) { sum += z; n++; }
+    }
+    var span = px / SV.k, mid = n ? sum / n : (ZR.lo + ZR.hi) / 2;
+    SV.lo = Math.max(ZR.lo, Math.min(ZR.hi - span, mid - span / 2));
+  }
+  function sideY(z) { return SV.top + 18 + (z - SV.lo) * SV.k; }
+  function drawSide(fr) {
+    var sh = sideH();
+    if (!sh) return;
+    sideScale(fr);
+    var top = SV.top, zhi = SV.lo + (H - 8 - top - 18) / SV.k;
+    g.fillStyle = 'rgba(7,13,24,0.94)'; g.fillRect(0, top, W, sh);
+    g.strokeStyle = '#2a3d5c'; g.lineWidth = 1; g.beginPath(); g.moveTo(0, top + 0.5); g.lineTo(W, top + 0.5); g.stroke();
+    var st = niceStep((zhi - SV.lo) / 4);
+    g.font = '10px system-ui, sans-serif'; g.textAlign = 'left'; g.textBaseline = 'middle';
+    for (var z = Math.ceil(SV.lo / st) * st; z <= zhi; z += st) {
+      var y = Math.round(sideY(z)) + 0.5;
+      g.strokeStyle = z === 0 ? '#3b5a85' : '#15223a'; g.beginPath(); g.moveTo(0, y); g.lineTo(W, y); g.stroke();
+      g.fillStyle = '#5f7290'; g.fillText((+z.toFixed(6)) + ' m', 4, y - 6);
+    }
+    g.fillStyle = '#7d8fa8'; g.font = '11px system-ui, sans-serif'; g.textBaseline = 'top';
+    g.fillText('side view looking north: depth against east' + (SV.equal ? ' (true proportions)' : '') + (BOTTOM ? ', the seabed under each vehicle' : ''), 60, top + 3);
+    g.save(); g.beginPath(); g.rect(0, top + 1, W, sh - 1); g.clip();
+    var span = Math.max(1, Math.round(WAKE_S / FRAME_DT)), step = Math.max(1, Math.ceil(span / (BIG ? 8 : 60)));
+    for (var v = 0; v < NV; v++) {
+      var p = pose(v, fr), zv = depthOf(v, fr);
+      if (p[0] !== p[0] || zv !== zv) continue;
+      var x = sx(p[1]), yv = sideY(zv);
+      // The wake, and the seabed along it.
+      g.strokeStyle = WAKE[v]; g.lineWidth = 1.5; g.beginPath(); g.moveTo(x, yv);
+      for (var i = fr.i; i >= Math.max(0, fr.i - span); i -= step) {
+        var k = i * NV + v; if (Z[k] !== Z[k] || Y[k] !== Y[k]) break;
+        g.lineTo(sx(Y[k]), sideY(Z[k]));
+      }
+      g.stroke();
+      if (BOTTOM) {
+        g.fillStyle = '#c8b28e';
+        for (var m = fr.i; m >= Math.max(0, fr.i - span); m -= step) {
+          var kb = m * NV + v; if (BOTTOM[kb] === BOTTOM[kb]) g.fillRect(sx(Y[kb]) - 1, sideY(BOTTOM[kb]) - 1, 2, 2);
+        }
+        var zb = depthOf(v, fr, BOTTOM);
+        if (zb === zb) {
+          g.setLineDash([2, 3]); g.strokeStyle = 'rgba(200,178,142,0.6)';
+          g.beginPath(); g.moveTo(x, yv); g.lineTo(x, sideY(zb)); g.stroke(); g.setLineDash([]);
+          g.fillStyle = '#c8b28e'; g.fillRect(x - 6, sideY(zb) - 1.5, 12, 3);
+        }
+      }
+    }
+    for (var u = 0; u < NV; u++) {
+      var q = pose(u, fr), zu = depthOf(u, fr);
+      if (q[0] !== q[0] || zu !== zu) continue;
+      g.beginPath(); g.arc(sx(q[1]), sideY(zu), BIG ? 2 : 4.5, 0, 2 * Math.PI);
+      g.fillStyle = COLOR[u]; g.fill();
+    }
+    g.restore();
+  }
 
   // ---------- plots ----------
   function Plot(spec) {
@@ -461,7 +559,8 @@
   Plot.prototype.L = 46; Plot.prototype.R = 8; Plot.prototype.TOP = 6; Plot.prototype.BOT = 18;
   Plot.prototype.xOf = function (t) { return this.L + (t - T0) / Math.max(1e-9, T1 - T0) * (this.w - this.L - this.R); };
   Plot.prototype.tOf = function (x) { return T0 + (x - this.L) / Math.max(1, this.w - this.L - this.R) * (T1 - T0); };
-  Plot.prototype.yOf = function (y) { return this.TOP + (this.hi - y) / (this.hi - this.lo) * (this.h - this.TOP - this.BOT); };
+  // A depth plot is drawn increasing downwards.
+  Plot.prototype.yOf = function (y) { return this.TOP + (this.spec.down ? y - this.lo : this.hi - y) / (this.hi - this.lo) * (this.h - this.TOP - this.BOT); };
   Plot.prototype.resize = function () {
     var r = this.c.getBoundingClientRect();
     this.w = Math.max(1, r.width); this.h = Math.max(1, r.height);
@@ -550,7 +649,8 @@
   });
   fsel.addEventListener('change', function () { S.follow = +fsel.value; if (S.follow >= 0 && S.scale < 2) S.scale = 4; S.dirty = true; });
   el('fit').addEventListener('click', function () { S.follow = -1; fsel.value = '-1'; fit(); });
-  ['show-fans', 'show-wakes', 'show-paths', 'show-labels'].forEach(function (id) { el(id).addEventListener('change', function () { S.dirty = true; }); });
+  ['show-fans', 'show-wakes', 'show-paths', 'show-labels', 'show-side'].forEach(function (id) { el(id).addEventListener('change', function () { S.dirty = true; }); });
+  if (!Z) el('show-side-label').style.display = 'none';
   if (BIG) el('show-paths').checked = NV <= 400;
 
   var drag = null;
@@ -704,6 +804,18 @@
     }
     return { drawn: n, on_screen: where.length, at: where.slice(0, 4) };
   }
+  // Vehicles found in their colours where the side view draws them.
+  function sideDrawn() {
+    var fr = frameAt(S.t), n = 0, img = snapshot(), top = H - sideH();
+    sideScale(fr);
+    for (var v = 0; v < NV; v++) {
+      var p = pose(v, fr), x = sx(p[1]), y = sideY(depthOf(v, fr));
+      if (x < 0 || x >= W || !(y >= top && y < H)) continue;
+      var k = 4 * (Math.round(y * DPR) * cv.width + Math.round(x * DPR)), want = parseColor(COLOR[v]);
+      if (Math.abs(img[k] - want[0]) + Math.abs(img[k + 1] - want[1]) + Math.abs(img[k + 2] - want[2]) < 40) n++;
+    }
+    return { drawn: n, height_px: sideH() };
+  }
   function selftest() {
     var out = { vehicles: NV, frames: NF, t0: T0, t1: T1 };
     var wait = function (ms) { return new Promise(function (r) { setTimeout(r, ms); }); };
@@ -711,6 +823,8 @@
       setPlaying(false); S.follow = -1; fit(); setTime(T0); render();
       var a = snapshot();
       out.start = vehiclesDrawn();
+      out.side = Z ? sideDrawn() : null;
+      out.plots = plots.map(function (p) { return p.spec.id; });
       var mid = T0 + 0.5 * (T1 - T0);
       slider.value = String(mid);
       slider.dispatchEvent(new Event('input', { bubbles: true }));

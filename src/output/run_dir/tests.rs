@@ -6,13 +6,23 @@ use crate::{run, scenario};
 /// Writes a run directory the way `shoal run` does.
 pub(crate) fn thesis_run_dir(dir: &Path, every: u64) {
     let p = scenario::preset("thesis").unwrap();
-    let loaded = scenario::load(p.toml, "preset thesis", "thesis", &[]).unwrap();
+    scenario_run_dir(dir, p.toml, every);
+}
+
+/// Writes the run of a scenario's text the way `shoal run` does.
+pub(crate) fn scenario_run_dir(dir: &Path, toml: &str, every: u64) {
+    let loaded = scenario::load(toml, "test scenario", "test", &[]).unwrap();
     let out = run::run(&loaded.scenario, Some(every)).unwrap();
-    std::fs::write(
-        dir.join("trace.csv"),
-        write_trace_csv(&out.trace.rows, &out.summary.vehicles),
-    )
-    .unwrap();
+    let trace = if out.vertical.is_empty() {
+        write_trace_csv(&out.trace.rows, &out.summary.vehicles)
+    } else {
+        crate::output::csv::write_trace_csv_vertical(
+            &out.trace.rows,
+            &out.vertical,
+            &out.summary.vehicles,
+        )
+    };
+    std::fs::write(dir.join("trace.csv"), trace).unwrap();
     std::fs::write(
         dir.join("summary.json"),
         serde_json::to_string_pretty(&out.summary).unwrap(),

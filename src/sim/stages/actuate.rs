@@ -3,7 +3,8 @@
 //!
 //! Ideal actuators (the appendix's) deliver the saturated command. A fin
 //! servo ([`Fin`](crate::model::Fin)) moves the rudder toward the saturated
-//! command over the step, and the hull sees its mean angle over the step.
+//! command over the step, and the hull sees its mean angle over the step; in
+//! a run with depth the stern planes have a servo of their own, the same.
 //! Propulsion's speed controller turns the commanded speed into the step's
 //! thrust from the speed at the step's start; the advance then moves the
 //! speed with the other states.
@@ -29,6 +30,10 @@ pub(in crate::sim) fn physical<D: Dynamics>(v: &mut Vehicle<D>, input: &mut Inpu
     input.rudder_rad = match &mut a.fin {
         Some(fin) => fin.step(rudder),
         None => rudder,
+    };
+    input.stern_rad = match &mut a.stern_fin {
+        Some(fin) => fin.step(c.stern_rad),
+        None => c.stern_rad,
     };
     let speed = c.speed_mps.clamp(0.0, a.max_speed_mps);
     input.speed_mps = match &mut v.propulsion {
