@@ -99,6 +99,7 @@ impl State for DepthState {
     #[inline]
     fn pose(&self) -> Pose {
         let (cos_psi, sin_psi) = crate::angle::cos_sin(self.psi_rad);
+        let (cos_theta, sin_theta) = crate::angle::cos_sin(self.theta_rad);
         Pose {
             x_m: self.x_m,
             y_m: self.y_m,
@@ -108,6 +109,8 @@ impl State for DepthState {
             r_radps: self.r_radps,
             z_m: self.z_m,
             theta_rad: self.theta_rad,
+            cos_theta,
+            sin_theta,
             w_mps: self.w_mps,
             q_radps: self.q_radps,
         }
@@ -192,7 +195,7 @@ impl Dynamics for Remus3d {
         let h = self
             .steering
             .sway_yaw(s.v_mps, s.r_radps, input.rudder_rad, u);
-        let (sin_t, cos_t) = s.theta_rad.sin_cos();
+        let (cos_t, sin_t) = pose.pitch_trig();
         let (w_dot, q_dot) =
             self.vertical
                 .heave_pitch_at(s.w_mps, s.q_radps, sin_t, input.stern_rad);
@@ -258,7 +261,7 @@ impl Dynamics for Remus3d {
         input: &Input,
         current_mps: (f64, f64),
     ) -> (f64, f64) {
-        let (sin_t, cos_t) = s.theta_rad.sin_cos();
+        let (cos_t, sin_t) = pose.pitch_trig();
         let u_h = input.speed_mps * cos_t + s.w_mps * sin_t;
         kinematics(current_mps, u_h, s.v_mps, pose.cos_psi, pose.sin_psi)
     }

@@ -33,6 +33,10 @@ pub struct Pose {
     pub z_m: f64,
     /// Pitch, rad, positive nose up.
     pub theta_rad: f64,
+    /// cos(theta).
+    pub cos_theta: f64,
+    /// sin(theta).
+    pub sin_theta: f64,
     /// Heave velocity, m/s, positive down.
     pub w_mps: f64,
     /// Pitch rate, rad/s.
@@ -50,6 +54,8 @@ impl Default for Pose {
             r_radps: 0.0,
             z_m: 0.0,
             theta_rad: 0.0,
+            cos_theta: 1.0,
+            sin_theta: 0.0,
             w_mps: 0.0,
             q_radps: 0.0,
         }
@@ -61,6 +67,12 @@ impl Pose {
     #[inline]
     pub fn trig(&self) -> (f64, f64) {
         (self.cos_psi, self.sin_psi)
+    }
+
+    /// The pitch's (cos, sin).
+    #[inline]
+    pub fn pitch_trig(&self) -> (f64, f64) {
+        (self.cos_theta, self.sin_theta)
     }
 }
 

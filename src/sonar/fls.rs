@@ -131,7 +131,8 @@ thread_local! {
 pub struct Offers<'a> {
     fan: &'a Fan,
     aperture: &'a Aperture,
-    pitch_rad: f64,
+    /// The sonar's pitch, (cos, sin).
+    pitch: (f64, f64),
     candidates: &'a mut Vec<Candidate>,
 }
 
@@ -160,10 +161,10 @@ impl Offers<'_> {
         let s2 = r2 + dz * dz;
         let ahead = dx * trig.0 + dy * trig.1;
         let ring = (s2 <= f.max_range_m * f.max_range_m) & (s2 >= f.min_range_m * f.min_range_m);
-        let tall = if dz == 0.0 && self.pitch_rad == 0.0 {
+        let tall = if dz == 0.0 && self.pitch.1 == 0.0 {
             self.aperture.level_sees()
         } else {
-            self.aperture.sees(r2.sqrt(), -dz, self.pitch_rad)
+            self.aperture.sees(r2.sqrt(), -dz, self.pitch)
         };
         // Its cone test `ahead >= cos(fov / 2) sqrt(r2)` without the root:
         // for a field of view up to 180 degrees, on the squares, unless they
@@ -203,6 +204,8 @@ pub struct Fls {
     /// The sonar's pitch at the ping being sent, rad (its vehicle's; set by
     /// [`Sensor::sense`], 0 for [`Fls::ping_offsets`]).
     pub pitch_rad: f64,
+    /// (cos, sin) of `pitch_rad`.
+    pub pitch_trig: (f64, f64),
     /// The seabed it sees (None: no bottom echoes).
     pub bottom: Option<Bottom>,
     /// Its altitude over the seabed at the ping being sent, m (set by
@@ -236,6 +239,7 @@ impl Fls {
             fan,
             aperture: Aperture::new(p),
             pitch_rad: 0.0,
+            pitch_trig: (1.0, 0.0),
             bottom: None,
             altitude_m: f64::INFINITY,
             equation: SonarEquation::new(p),
@@ -323,7 +327,7 @@ impl Fls {
             targets(&mut Offers {
                 fan: &self.fan,
                 aperture: &self.aperture,
-                pitch_rad: self.pitch_rad,
+                pitch: self.pitch_trig,
                 candidates: &mut s.candidates,
             });
             let with_faces = if let Some((obstacles, at, trig)) = faces {
@@ -577,6 +581,7 @@ impl Sensor for Fls {
         let trig = own.trig();
         let (z, poses) = (own.z_m, look.scene.poses);
         self.pitch_rad = own.theta_rad;
+        self.pitch_trig = own.pitch_trig();
         if let Some(b) = &self.bottom {
             self.altitude_m = b.seabed.altitude_m(own.x_m, own.y_m, z);
         }
@@ -613,7 +618,7 @@ impl Sensor for Fls {
         slant >= fan.min_range_m
             && slant <= fan.max_range_m
             && truth.dx_m * own.cos_psi + truth.dy_m * own.sin_psi >= fan.cos_half_fov * h
-            && self.aperture.sees(h, -dz, own.theta_rad)
+            && self.aperture.sees(h, -dz, own.pitch_trig())
     }
 
     /// Sizes the ping buffers for up to `others` targets (the world's other
@@ -636,7 +641,7 @@ mod tests {
         let mut offers = Offers {
             fan,
             aperture: &Aperture::new(&SonarParams::default()),
-            pitch_rad: 0.0,
+            pitch: (1.0, 0.0),
             candidates: &mut candidates,
         };
         for (id, &(dx, dy)) in points.iter().enumerate() {

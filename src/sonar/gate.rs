@@ -116,7 +116,7 @@ impl Sensor for Gate {
                     let slant = (h * h + dz * dz).sqrt();
                     slant >= *min_range_m && slant <= *max_range_m && ahead >= cos_half_fov * h
                 };
-                inside && aperture.sees(h, -dz, own.theta_rad)
+                inside && aperture.sees(h, -dz, own.pitch_trig())
             }
         }
     }
