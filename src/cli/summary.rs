@@ -23,8 +23,94 @@ pub fn print_summary(s: &Summary, written: &Written) {
         print_fleet(&s.followers);
     }
     print_separation(s);
+    print_obstacles(s);
+    print_depth(s);
+    print_effort(s);
     print_timing(s);
     print_written(written);
+}
+
+/// Says how many of `n` per-vehicle lines were left out.
+fn more(n: usize) {
+    if n > LISTED + 1 {
+        say!(
+            "    ... and {} more vehicles in summary.json",
+            n - LISTED - 1
+        );
+    }
+}
+
+/// Obstacle collisions and each vehicle's closest clearance.
+fn print_obstacles(s: &Summary) {
+    let Some(o) = &s.obstacles else {
+        return;
+    };
+    say!(
+        "  obstacles: {}, {} collisions (clearance < {} m)",
+        o.count,
+        o.collisions.len(),
+        num(o.collision_m, 3)
+    );
+    for v in o.vehicles.iter().take(LISTED + 1) {
+        let out = v.time_out_of_formation_s.map_or(String::new(), |t| {
+            format!(
+                ", {} s beyond {} m of its slot",
+                num(t, 1),
+                num(o.out_of_formation_m, 2)
+            )
+        });
+        say!(
+            "    {}: closest clearance {:.2} m at t = {} s, {} collisions{out}",
+            v.name,
+            v.closest_clearance_m,
+            num(v.closest_at_s, 2),
+            v.collisions
+        );
+    }
+    more(o.vehicles.len());
+}
+
+/// Each vehicle's depth keeping, in a run with a vertical plane.
+fn print_depth(s: &Summary) {
+    let Some(depth) = &s.depth else {
+        return;
+    };
+    for d in depth.iter().take(LISTED + 1) {
+        let bottom = match (d.min_altitude_m, d.bottom_hit_s) {
+            (_, Some(t)) => format!(", hit the bottom at t = {} s", num(t, 2)),
+            (Some(a), None) => format!(", lowest altitude {a:.2} m"),
+            (None, None) => String::new(),
+        };
+        say!(
+            "  {} depth: {:.1}-{:.1} m, error RMS {:.3} m (largest {:.3} m), pitch within {:.1} deg, stern within {:.1} deg{bottom}",
+            d.name,
+            d.depth_range_m[0],
+            d.depth_range_m[1],
+            d.rms_error_m,
+            d.max_abs_error_m,
+            d.max_abs_pitch_deg,
+            d.max_abs_stern_deg
+        );
+    }
+    more(depth.len());
+}
+
+/// Each vehicle's control effort over the whole run.
+fn print_effort(s: &Summary) {
+    for e in s.effort.iter().take(LISTED + 1) {
+        let a = &e.all;
+        say!(
+            "  {} effort ({}, {}): rudder RMS {:.2} deg, {:.1} % at the limit, {:.2} reversals/s; {:.2} kJ",
+            e.name,
+            e.actuators,
+            e.propulsion,
+            a.rudder_rms_deg,
+            a.rudder_at_limit_percent,
+            a.rudder_reversals_per_s,
+            a.propulsive_energy_j / 1e3
+        );
+    }
+    more(s.effort.len());
 }
 
 /// Steps, end, stop reason; the waypoint arrivals.
