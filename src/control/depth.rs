@@ -209,11 +209,11 @@ mod tests {
         let c = SlidingModeDepth::design(&m.a, &m.b, &DepthParams::default()).unwrap();
         let want_k = [-3.9554, 0.4120, 0.4518];
         let want_s = [0.6757, -0.6328, -0.3753, 0.0457];
-        for i in 0..3 {
-            assert!((c.k[i] - want_k[i]).abs() < 5e-5, "{}", c.k);
+        for (i, k) in want_k.iter().enumerate() {
+            assert!((c.k[i] - k).abs() < 5e-5, "{}", c.k);
         }
-        for i in 0..4 {
-            assert!((c.s[i] - want_s[i]).abs() < 5e-5, "{}", c.s);
+        for (i, s) in want_s.iter().enumerate() {
+            assert!((c.s[i] - s).abs() < 5e-5, "{}", c.s);
         }
     }
 

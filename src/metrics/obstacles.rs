@@ -188,7 +188,7 @@ impl ObstacleAcc {
                         .is_finite()
                         .then(|| rad_to_deg(self.limits_rad[i])),
                     time_at_rudder_limit_s: a.at_limit as f64 * self.dt_s,
-                    time_out_of_formation_s: a.follower.then(|| a.out as f64 * self.dt_s),
+                    time_out_of_formation_s: a.follower.then_some(a.out as f64 * self.dt_s),
                 })
                 .collect(),
         }

@@ -51,7 +51,7 @@ pub fn build(sc: &Scenario) -> Result<Built, Invalid> {
             let limit = autopilot.rudder_limit_rad;
             let pilot = Pilot::Mission(Mission {
                 guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
-                autopilot: autopilot.clone(),
+                autopilot,
                 speed_mps: m.speed_mps,
                 depth: None,
             });
@@ -225,7 +225,7 @@ fn follower(
             let slot = law.slot_geometry();
             let autopilot = autopilot(&model, v, at)?;
             let limit = follow_limit.min(autopilot.rudder_limit_rad);
-            heading_autopilot = Some(autopilot.clone());
+            heading_autopilot = Some(autopilot);
             (FollowLaw::Slot { law, autopilot }, slot, limit)
         }
     };

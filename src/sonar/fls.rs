@@ -127,6 +127,10 @@ thread_local! {
     };
 }
 
+/// The world's obstacles as a ping sees them: the obstacles, the sonar's
+/// position (north, east, m) and its heading (cos, sin).
+pub type Faces<'a> = (&'a Obstacles, (f64, f64), (f64, f64));
+
 /// The targets offered to a ping (see [`Fls::ping`]).
 pub struct Offers<'a> {
     fan: &'a Fan,
@@ -309,7 +313,7 @@ impl Fls {
     pub fn ping_among(
         &mut self,
         targets: impl FnOnce(&mut Offers<'_>),
-        faces: Option<(&Obstacles, (f64, f64), (f64, f64))>,
+        faces: Option<Faces<'_>>,
         out: &mut Measurements,
     ) {
         let cap = self.detections_capacity();

@@ -472,7 +472,7 @@ mod tests {
             from: 0,
             t_s: 2.0 * i as f64,
             x_m: 3.0 * i as f64,
-            y_m: -1.0 * i as f64,
+            y_m: -(i as f64),
             psi_rad: 0.0,
             vx_mps: 1.5,
             vy_mps: -0.5,
