@@ -46,6 +46,28 @@ fn a_step_past_the_stability_limit_stops_as_diverged_not_mission_complete() {
     }
 }
 
+/// Prestero's horizontal set is open-loop unstable (a yaw pole at +1.02
+/// rad/s), so it has no steady turn to bound its envelope. Flown by the
+/// thesis's leader it holds its heading until the first 90 degree turn at
+/// t = 125 s, where its rudder saturates and the yaw runs away: the run stops
+/// there, at a full turn a second, instead of spinning to 1e4 rad/s while
+/// "reaching" its waypoints.
+#[test]
+fn an_open_loop_unstable_model_is_stopped_when_it_spins() {
+    let (t_s, vehicle, breach) = diverged(&["vehicles.leader.model.coefficients=\"prestero\""]);
+    assert_eq!(vehicle, "leader");
+    assert!((125.0..135.0).contains(&t_s), "{t_s}");
+    match breach {
+        Breach::Beyond {
+            quantity, limit, ..
+        } => {
+            assert_eq!(quantity, "r_radps");
+            assert_eq!(limit, 2.0 * std::f64::consts::PI);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 /// `dt_s = 3` with RK4 hung at 100 % CPU (headings near 1e85 made the
 /// appendix's heading de-wrap loop endless). Now it stops at once.
 #[test]

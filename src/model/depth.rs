@@ -230,7 +230,7 @@ impl Dynamics for Remus3d {
             return Some(Breach::NonFinite { quantity, value });
         }
         let e = &self.steering.envelope;
-        let why = "twice the steady turn of a 90 degree rudder";
+        let why = e.why;
         for (quantity, value, limit, why) in [
             ("r_radps", s.r_radps, e.r_max_radps, why),
             ("v_mps", s.v_mps, e.v_max_mps, why),

@@ -49,13 +49,17 @@ pub struct SteeringModel {
 /// speed-scaled model at up to [`Envelope::TOP_SPEED_MPS`] (where the steady
 /// turn is that at V times U/V). A stable sway-yaw model with real poles does
 /// not overshoot its steady state; twice leaves room for complex ones.
-/// Infinite when the model has no steady turn (an unstable model).
+/// An open-loop unstable model has no steady turn to bound it (Prestero's
+/// horizontal set): then [`Envelope::UNSTABLE`], what no vehicle of this
+/// class does.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Envelope {
     /// Largest |v|, m/s.
     pub v_max_mps: f64,
     /// Largest |r|, rad/s.
     pub r_max_radps: f64,
+    /// Where the bounds come from, for the divergence report.
+    pub why: &'static str,
 }
 
 impl Envelope {
@@ -63,11 +67,20 @@ impl Envelope {
     /// 100 tops out near 2.6 m/s).
     pub const TOP_SPEED_MPS: f64 = 5.0;
 
+    /// The bounds of a model with no steady turn: a full turn a second (a
+    /// turning radius of a quarter of a metre at 1.5 m/s, a sixth of a REMUS
+    /// 100's length) and a sway as fast as the top speed. A closed loop that
+    /// holds such a model never comes near them; one that has lost it passes
+    /// them within a few seconds (without them, Prestero's set with a
+    /// saturated autopilot spun up to 1e4 rad/s and "reached" its waypoints).
+    pub const UNSTABLE: Envelope = Envelope {
+        v_max_mps: Self::TOP_SPEED_MPS,
+        r_max_radps: 2.0 * std::f64::consts::PI,
+        why: "a full turn a second or a sway at the top speed (an open-loop unstable model has no steady turn)",
+    };
+
     fn of(model: &SteeringModel) -> Envelope {
-        let unbounded = Envelope {
-            v_max_mps: f64::INFINITY,
-            r_max_radps: f64::INFINITY,
-        };
+        let unbounded = Self::UNSTABLE;
         let stable = model.open_loop_poles().iter().all(|&(re, _)| re < 0.0);
         let Some(turn) = model
             .steady_turn(std::f64::consts::FRAC_PI_2)
@@ -82,6 +95,7 @@ impl Envelope {
         Envelope {
             v_max_mps: 2.0 * turn.v_mps.abs() * speed,
             r_max_radps: 2.0 * turn.r_radps.abs() * speed,
+            why: "twice the steady turn of a 90 degree rudder",
         }
     }
 }
@@ -127,10 +141,7 @@ impl SteeringModel {
             b,
             a_hydro,
             a_coriolis,
-            envelope: Envelope {
-                v_max_mps: f64::INFINITY,
-                r_max_radps: f64::INFINITY,
-            },
+            envelope: Envelope::UNSTABLE,
         };
         model.envelope = Envelope::of(&model);
         Ok(model)
@@ -247,7 +258,7 @@ impl Dynamics for SteeringModel {
         let non_finite = |quantity, value: f64| {
             (!value.is_finite()).then_some(Breach::NonFinite { quantity, value })
         };
-        let why = "twice the steady turn of a 90 degree rudder";
+        let why = self.envelope.why;
         let beyond = |quantity, value: f64, limit: f64| {
             (value.abs() > limit).then_some(Breach::Beyond {
                 quantity,
