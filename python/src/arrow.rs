@@ -20,7 +20,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyCapsule, PyList};
-use shoal::run::{DetectionRow, TraceRow};
+use shoal::run::{DetectionRow, TraceRow, VerticalRow};
 use shoal::sweep::{Cell, Column, Kind, SEED_KEY, Status, Table as SweepTable};
 
 use crate::errors::guard;
@@ -97,9 +97,13 @@ fn batch(columns: Vec<(&str, ArrayRef)>) -> RecordBatch {
 
 /// The trace, with `trace.csv`'s columns: states as recorded, and the cells
 /// the CSV leaves empty as nulls.
-pub fn trace_batch(rows: &[TraceRow], names: &[String]) -> RecordBatch {
+///
+/// A run with a vertical plane (`vertical`, one entry per row) adds
+/// `trace.csv`'s vertical columns, `z_m, theta_rad, w_mps, q_radps, stern_rad,
+/// depth_cmd_m`, and `altitude_m` over a seabed (null without one).
+pub fn trace_batch(rows: &[TraceRow], vertical: &[VerticalRow], names: &[String]) -> RecordBatch {
     let name = |r: &TraceRow| names[r.vehicle as usize].as_str();
-    batch(vec![
+    let mut columns = vec![
         ("t_s", f64s(rows.iter().map(|r| r.t_s))),
         ("vehicle", texts(rows.iter().map(name))),
         ("x_m", f64s(rows.iter().map(|r| r.state.x_m))),
@@ -167,7 +171,26 @@ pub fn trace_batch(rows: &[TraceRow], names: &[String]) -> RecordBatch {
             "slot_y_m",
             opt_f64s(rows.iter().map(|r| r.telemetry.slot_y_m)),
         ),
-    ])
+    ];
+    if !vertical.is_empty() {
+        let v = vertical;
+        columns.extend([
+            ("z_m", f64s(v.iter().map(|v| v.z_m))),
+            ("theta_rad", f64s(v.iter().map(|v| v.theta_rad))),
+            ("w_mps", f64s(v.iter().map(|v| v.w_mps))),
+            ("q_radps", f64s(v.iter().map(|v| v.q_radps))),
+            (
+                "stern_rad",
+                f64s(rows.iter().map(|r| r.telemetry.stern_rad)),
+            ),
+            (
+                "depth_cmd_m",
+                f64s(rows.iter().map(|r| r.telemetry.depth_cmd_m)),
+            ),
+            ("altitude_m", opt_f64s(v.iter().map(|v| v.altitude_m))),
+        ]);
+    }
+    batch(columns)
 }
 
 /// The detections, with `detections.csv`'s columns (`associated` a bool).

@@ -42,7 +42,7 @@ use shoal::scenario::{self, Scenario};
 use shoal::sim::{NoObserver, StopReason, World};
 use shoal::spatial::VehicleId;
 
-use crate::errors::guard;
+use crate::errors::{self, guard};
 use crate::scenario::PyScenario;
 
 /// Values in an agent's observation.
@@ -414,6 +414,12 @@ impl PyEnvCore {
         guard(|| {
             let source = PyScenario::resolve(scenario)?;
             let base = source.scenario.clone();
+            if base.has_depth() {
+                return Err(errors::bad_input(&format!(
+                    "{}: the environments fly the horizontal plane only, and this scenario has a vertical plane (depth tables); shoal.run runs it",
+                    source.source
+                )));
+            }
             if agents.is_empty() {
                 return Err(PyValueError::new_err(
                     "an environment needs at least one agent",

@@ -61,8 +61,20 @@ pub fn step_to_end<O: shoal::sim::Observer>(
 /// Builds and runs `sc` as `shoal run` does (`run::run`): the trace every
 /// `output.record_every` steps (none unless `record`), the metrics every
 /// step, and the summary with the wall time of the whole.
+///
+/// A scenario with a vertical plane runs through the library's own loop in
+/// both planes (`run::run`), which Ctrl-C stops only at its end.
 pub fn execute(sc: &Scenario, record: bool, poll: &dyn Fn() -> bool) -> Result<RunOutput, Failure> {
     let started = Instant::now();
+    if sc.has_depth() {
+        let every = if record { None } else { Some(u64::MAX) };
+        let mut out = shoal::run::run(sc, every).map_err(|e| match e {
+            shoal::run::RunError::Build(inv) => Failure::Build(inv),
+            shoal::run::RunError::Sim(e) => Failure::Sim(e),
+        })?;
+        out.summary.timing = Some(timing(&out.summary, started.elapsed().as_secs_f64()));
+        return Ok(out);
+    }
     let built = scenario::build(sc).map_err(Failure::Build)?;
     let (mut world, mut metrics) = (built.world, built.metrics);
     let n = world.vehicles().len();
@@ -210,7 +222,8 @@ impl PyRun {
         guard(|| {
             self.recorded()?;
             let t = self.trace.get_or_try_init(py, || {
-                let b = arrow::trace_batch(&self.output.trace.rows, &self.output.summary.vehicles);
+                let o = &self.output;
+                let b = arrow::trace_batch(&o.trace.rows, &o.vertical, &o.summary.vehicles);
                 Py::new(py, PyTable::new(b, "trace"))
             })?;
             Ok(t.clone_ref(py))

@@ -279,6 +279,12 @@ impl PySim {
     fn new(scenario: &Bound<'_, PyAny>, every: Option<u64>) -> PyResult<PySim> {
         guard(|| {
             let mut sc = PyScenario::resolve(scenario)?;
+            if sc.scenario.has_depth() {
+                return Err(errors::bad_input(&format!(
+                    "{}: shoal.Sim steps the horizontal plane only, and this scenario has a vertical plane (depth tables); shoal.run runs it",
+                    sc.source
+                )));
+            }
             if let Some(n) = every {
                 if n == 0 {
                     return Err(errors::bad_input("every must be at least 1"));

@@ -170,6 +170,11 @@ def test_the_fleet_ends_together_and_keeps_missing_actions():
         env.step({})
 
 
+def test_a_scenario_with_a_vertical_plane_is_refused_by_name():
+    with pytest.raises(shoal.ScenarioError, match="horizontal plane only"):
+        FollowEnv("thesis-depth")
+
+
 def test_scenario_sensor_and_settings_are_chosen():
     env = FollowEnv("thesis-current", sensor="ideal", speed_min_mps=0.5, rudder_limit_rad=0.2)
     assert env.scenario.get("vehicles.follower.sonar.kind") == "ideal"

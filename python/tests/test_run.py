@@ -81,6 +81,28 @@ def test_detections_are_the_command_lines(cli, tmp_path):
         assert [bits(v) for v in det.column(name).to_pylist()] == [bits(v) for v in want.column(name).to_pylist()]
 
 
+def test_a_depth_run_is_the_command_lines_in_both_planes(cli, tmp_path):
+    """A scenario with a vertical plane runs in both planes, as `shoal run`
+    runs it: the same trace bytes, the vertical columns in the Arrow trace,
+    the depth in the summary; the stepping API and the environments, which
+    fly the horizontal plane only, refuse it by name."""
+    run_cli(cli, ["run", "dive-wedge", "--out", str(tmp_path / "cli"), "--no-plots"], tmp_path)
+    run = shoal.run(shoal.Scenario.preset("dive-wedge"))
+    out = run.save(tmp_path / "py", plots=False)
+    for name in ["trace.csv", "detections.csv", "scenario.toml"]:
+        assert (out / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    trace = pa.table(run.trace)
+    for col in ["z_m", "theta_rad", "w_mps", "q_radps", "stern_rad", "depth_cmd_m", "altitude_m"]:
+        assert col in trace.column_names, col
+    want = read_csv(tmp_path / "cli" / "trace.csv")
+    assert [bits(v) for v in trace.column("z_m").to_pylist()] == [bits(v) for v in want.column("z_m").to_pylist()]
+    depth = {d["name"]: d for d in run.summary["depth"]}
+    assert depth["leader"]["depth_range_m"][1] > 45.0
+    with pytest.raises(shoal.ScenarioError, match="vertical plane"):
+        shoal.Sim(shoal.Scenario.preset("thesis-depth"))
+    assert shoal.Scenario.preset("thesis-depth").check()["vehicles"] == 2
+
+
 def test_polars_pyarrow_and_pandas_read_the_trace():
     import pandas as pd
     import polars as pl
