@@ -157,7 +157,7 @@ impl SlidingModeDepth {
         let e = (z_m - z_com_m).clamp(-self.depth_error_limit_m, self.depth_error_limit_m);
         let x = Vector4::new(w, q, theta, e);
         let sigma = self.s.dot(&x);
-        let d = -(self.k * x)[0] - self.eta * super::sliding::tanh_exact(sigma * self.inv_phi);
+        let d = -(self.k * x)[0] - self.eta * super::tanh::tanh(sigma * self.inv_phi);
         d.clamp(-self.stern_limit_rad, self.stern_limit_rad)
     }
 

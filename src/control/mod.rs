@@ -8,6 +8,7 @@ mod depth;
 mod pole_placement;
 mod reference;
 mod sliding;
+pub mod tanh;
 
 pub use depth::{DepthParams, SlidingModeDepth, ackermann4, sliding_surface4};
 pub use pole_placement::{ControlDesignError, ackermann};

@@ -170,7 +170,7 @@ impl SlidingModeHeading {
 /// for |x| >= 19.1, 1 - tanh|x| = 2 e^(-2|x|) / (1 + e^(-2|x|)) < 2.6e-17, below
 /// half an ulp of 1 (1.1e-16), so tanh rounds to exactly 1. Not an approximation.
 #[inline]
-pub(super) fn tanh_exact(x: f64) -> f64 {
+fn tanh_exact(x: f64) -> f64 {
     if x.abs() >= 19.1 {
         x.signum()
     } else {
