@@ -490,3 +490,62 @@ fn stern_planes_follow_their_servo() {
         "{d:?}"
     );
 }
+
+/// Waypoints `[x, y, z]` give each leg's depth; a waypoint `[x, y]` among them
+/// holds the leg before's (the start depth for the first). thesis-depth
+/// written that way flies the same trace as with its `legs_m`, bit for bit,
+/// and with a leg left at `[x, y]` as with that leg's depth repeated.
+#[test]
+fn waypoints_with_a_depth_are_the_legs() {
+    let base = include_str!("../scenarios/thesis-depth.toml");
+    let legs = "legs_m = [5.0, 15.0, 10.0, 20.0, 10.0, 25.0, 15.0]";
+    assert!(base.contains(legs));
+    let xyz = base.replace(legs, "").replace(
+        "  [100.0, 100.0],\n  [200.0, 100.0],\n  [200.0, 250.0],\n  [300.0, 250.0],",
+        "  [100.0, 100.0, 5.0],\n  [200.0, 100.0, 15.0],\n  [200.0, 250.0, 10.0],\n  [300.0, 250.0, 20.0],",
+    );
+    let xyz = xyz.replace(
+        "  [300.0, 100.0],\n  [400.0, 100.0],\n  [400.0, 250.0],",
+        "  [300.0, 100.0, 10.0],\n  [400.0, 100.0, 25.0],\n  [400.0, 250.0, 15.0],",
+    );
+    assert_ne!(xyz, base);
+    let run = |text: &str| {
+        let sc = shoal::scenario::load(text, "t.toml", "t", &[])
+            .unwrap()
+            .scenario;
+        common::run(&sc)
+    };
+    // Bit for bit (the rows' Debug text; NaN fields make `==` false).
+    let same_run = |a: &shoal::run::RunOutput, b: &shoal::run::RunOutput| {
+        format!("{:?}{:?}", a.trace.rows, a.vertical)
+            == format!("{:?}{:?}", b.trace.rows, b.vertical)
+    };
+    let a = run(base);
+    assert!(
+        same_run(&a, &run(&xyz)),
+        "waypoints [x, y, z] differ from legs_m"
+    );
+    // The second waypoint without a depth holds the first leg's 5 m.
+    let held = xyz.replace("[200.0, 100.0, 15.0]", "[200.0, 100.0]");
+    let same = base.replace(legs, "legs_m = [5.0, 5.0, 10.0, 20.0, 10.0, 25.0, 15.0]");
+    let (h, s5) = (run(&held), run(&same));
+    assert!(
+        same_run(&h, &s5),
+        "a waypoint [x, y] does not hold the leg before's depth"
+    );
+    assert!(!same_run(&a, &h));
+    // A depth without a depth table, and both ways at once.
+    let flat =
+        include_str!("../scenarios/thesis.toml").replace("[100.0, 100.0],", "[100.0, 100.0, 5.0],");
+    let e = load_err(&flat);
+    assert_eq!(e.key(), Some("vehicles.leader.mission.waypoints"));
+    assert!(e.to_string().contains("with a depth table"), "{e}");
+    let both = base.replace("[100.0, 100.0],", "[100.0, 100.0, 5.0],");
+    assert_eq!(load_err(&both).key(), Some("vehicles.leader.depth.legs_m"));
+    // Four numbers are still not a waypoint.
+    let four = xyz.replace("[100.0, 100.0, 5.0]", "[100.0, 100.0, 5.0, 1.0]");
+    assert_eq!(
+        load_err(&four).key(),
+        Some("vehicles.leader.mission.waypoints")
+    );
+}

@@ -7,7 +7,8 @@
 //! [vehicles.leader.depth]
 //! coefficients = "prestero"     # or "thesis-mirrored" (the steering set by the hull's symmetry)
 //! start_m = 5.0                 # depth at t = 0, m
-//! legs_m = [5.0, 10.0, 5.0]     # a mission: the depth on the way to each waypoint
+//! legs_m = [5.0, 10.0, 5.0]     # a mission: the depth on the way to each waypoint (or waypoints
+//!                               # [x, y, z]: z the leg's depth, [x, y] holding the leg before's)
 //! # below_target_m = -2.0       # a follower: this much deeper than its target as it estimates it (negative: above)
 //! # hold_m = 10.0               # a follower: an absolute depth (default: its start depth)
 //! # altitude_m = 8.0            # any vehicle: this high over the seabed (instead of the above)

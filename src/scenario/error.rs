@@ -342,8 +342,10 @@ pub enum ErrorKind {
     /// A mission with no waypoints.
     #[error("the mission has no waypoints")]
     NoWaypoints,
-    /// A waypoint that is not two numbers.
-    #[error("waypoint {index} has {len} values; a waypoint is [x_m north, y_m east], two numbers")]
+    /// A waypoint that is not two numbers (or three, with a depth).
+    #[error(
+        "waypoint {index} has {len} values; a waypoint is [x_m north, y_m east], or [x_m, y_m, z_m depth] for a vehicle with a depth table"
+    )]
     WaypointArity {
         /// 1-based waypoint number.
         index: usize,

@@ -44,11 +44,12 @@ pub fn load(
         o.set_in(&mut table)
             .map_err(|inv| loc.of_override(i, inv.kind))?;
     }
-    // 3. What the types let through.
+    // 3. What the types let through; a waypoint's depth into its vehicle's legs.
+    let lifted = lift_waypoint_depths(&mut table).map_err(|inv| loc.locate(inv))?;
     check_shape(&table).map_err(|inv| loc.locate(inv))?;
     // 4. Structure and types. With no overrides, deserialise the user's own text
     // so the parser's spans are lines of it; otherwise the merged document.
-    let merged = if overrides.is_empty() {
+    let merged = if overrides.is_empty() && !lifted {
         text.to_string()
     } else {
         toml::to_string(&table).map_err(|e| loc.unplaced(e.to_string()))?
@@ -94,7 +95,8 @@ impl Scenario {
     /// run it many times. The table is taken as it is (a formation is not
     /// expanded: give it [`Loaded::resolved_toml`], parsed). Errors name the
     /// key but no line: [`load`] the text for those.
-    pub fn from_table(table: toml::Table, default_name: &str) -> Result<Scenario, Invalid> {
+    pub fn from_table(mut table: toml::Table, default_name: &str) -> Result<Scenario, Invalid> {
+        lift_waypoint_depths(&mut table)?;
         check_shape(&table)?;
         let mut scenario: Scenario =
             toml::Value::Table(table)
@@ -130,6 +132,81 @@ fn keys_of(e: &toml::de::Error) -> String {
         .find_map(|l| l.strip_prefix("in `")?.strip_suffix('`'))
         .unwrap_or("")
         .to_string()
+}
+
+/// Waypoints `[x, y, z]`: the third number is the depth on the way to that
+/// waypoint, m; a waypoint `[x, y]` among them holds the depth of the leg
+/// before it (the vehicle's start depth for the first). They become the
+/// vehicle's `depth.legs_m`, and the waypoints `[x, y]`, so the resolved
+/// scenario says it one way. A waypoint's depth needs a `[depth]` table without
+/// `legs_m` of its own (without a table the waypoints are left for
+/// [`check_shape`] to refuse). Returns whether any waypoint had one.
+fn lift_waypoint_depths(table: &mut toml::Table) -> Result<bool, Invalid> {
+    let Some(toml::Value::Table(vehicles)) = table.get_mut("vehicles") else {
+        return Ok(false);
+    };
+    let mut lifted = false;
+    for (name, v) in vehicles.iter_mut() {
+        let Some(v) = v.as_table_mut() else { continue };
+        let key = format!("vehicles.{name}.mission.waypoints");
+        let Some(toml::Value::Array(waypoints)) =
+            v.get_mut("mission").and_then(|m| m.get_mut("waypoints"))
+        else {
+            continue;
+        };
+        let three = |w: &toml::Value| w.as_array().is_some_and(|w| w.len() == 3);
+        if !waypoints.iter().any(three) || !v.get("depth").is_some_and(toml::Value::is_table) {
+            continue;
+        }
+        let Some(toml::Value::Array(waypoints)) =
+            v.get_mut("mission").and_then(|m| m.get_mut("waypoints"))
+        else {
+            continue;
+        };
+        let mut depths = Vec::with_capacity(waypoints.len());
+        for w in waypoints.iter_mut() {
+            let Some(a) = w.as_array_mut() else {
+                depths.push(None);
+                continue;
+            };
+            if a.len() == 3 {
+                let z = a.pop().expect("three values");
+                let z = z
+                    .as_float()
+                    .or(z.as_integer().map(|i| i as f64))
+                    .ok_or_else(|| {
+                        Invalid::new(key.clone(), "a waypoint's depth must be a number, m")
+                    })?;
+                depths.push(Some(z));
+            } else {
+                depths.push(None);
+            }
+        }
+        let Some(toml::Value::Table(depth)) = v.get_mut("depth") else {
+            continue;
+        };
+        if depth.contains_key("legs_m") {
+            return Err(Invalid::new(
+                format!("vehicles.{name}.depth.legs_m"),
+                "give the legs' depths as legs_m or as waypoints [x, y, z], not both",
+            ));
+        }
+        let start = depth
+            .get("start_m")
+            .and_then(|z| z.as_float().or(z.as_integer().map(|i| i as f64)))
+            .unwrap_or(0.0);
+        let mut held = start;
+        let legs: Vec<toml::Value> = depths
+            .into_iter()
+            .map(|z| {
+                held = z.unwrap_or(held);
+                toml::Value::Float(held)
+            })
+            .collect();
+        depth.insert("legs_m".to_string(), toml::Value::Array(legs));
+        lifted = true;
+    }
+    Ok(lifted)
 }
 
 /// What the deserialiser lets through: a waypoint of three or more numbers
