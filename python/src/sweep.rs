@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyTuple, PyType};
 use rayon::prelude::*;
 use shoal::sweep::{
-    Cell, Dropped, MAX_RUNS, Options, Plan, Point, Row, SEED_KEY, SpecProblem, Status, Sweep,
+    Cell, MAX_RUNS, Options, Plan, Point, Row, SEED_KEY, SeedsUnused, SpecProblem, Status, Sweep,
     Table, Vary, VaryError, summary_columns,
 };
 
@@ -107,40 +107,18 @@ fn varies(vary: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Vary>> {
     Ok(out)
 }
 
-/// What a varied sensor kind left out (`shoal sweep`'s note).
-fn dropped_note(d: &Dropped) -> String {
-    let tables: Vec<String> = d
-        .tables
-        .iter()
-        .map(|t| format!("{}.{t}", d.owner))
-        .collect();
-    format!(
-        "note: {} appl{} only to sonar.kind = \"fls\": left out of the runs where {}.sonar.kind is \"{}\"",
-        tables.join(" and "),
-        if tables.len() == 1 { "ies" } else { "y" },
-        d.owner,
-        d.kind
-    )
-}
-
-/// Seeds that change nothing (`shoal sweep`'s warning).
+/// Seeds that change nothing (`shoal sweep`'s warning, in this function's
+/// parameters).
 fn seed_warning(sw: &Sweep, name: &str) -> Option<String> {
-    if sw.draws_from_seed {
-        return None;
-    }
     let why = shoal::sweep::seed_unused(name);
-    if sw.record.seeds > 1 {
-        Some(format!(
-            "warning: --seeds {}: {why}, so the {} seeds of each point are identical runs (--seeds 1 gives the same results)",
-            sw.record.seeds, sw.record.seeds
-        ))
-    } else if sw.plan.keys.iter().any(|k| k == SEED_KEY) {
-        Some(format!(
-            "warning: --vary {SEED_KEY}: {why}, so runs that differ only in their seed are identical"
-        ))
-    } else {
-        None
-    }
+    Some(match sw.seeds_unused()? {
+        SeedsUnused::Repeated { seeds } => format!(
+            "seeds={seeds}: {why}, so the {seeds} seeds of each point are identical runs (seeds=1 gives the same results)"
+        ),
+        SeedsUnused::Varied => format!(
+            "vary={{'{SEED_KEY}': ...}}: {why}, so runs that differ only in their seed are identical"
+        ),
+    })
 }
 
 fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
@@ -199,7 +177,7 @@ impl PyPlan {
             })?
             .map_err(|e| errors::sweep_error(&e))?;
             for d in &sw.dropped {
-                warn(py, &dropped_note(d))?;
+                warn(py, &format!("note: {}", d.note()))?;
             }
             if let Some(w) = seed_warning(&sw, base.scenario.name()) {
                 warn(py, &w)?;

@@ -126,8 +126,11 @@ def test_bad_specs_raise_the_command_lines_message(cli, tmp_path):
 
 
 def test_seeds_that_change_nothing_are_warned_about():
-    with pytest.warns(UserWarning, match="seeds of each point are identical runs"):
+    # In this function's parameters, not the command line's flags.
+    with pytest.warns(UserWarning, match=r"^seeds=2: nothing in thesis draws .* identical runs \(seeds=1 gives the same results\)$"):
         shoal.Plan("thesis", {}, seeds=2)
+    with pytest.warns(UserWarning, match=r"^vary=\{'simulation.seed': \.\.\.\}: "):
+        shoal.Plan("thesis", {"simulation.seed": [1, 2]})
 
 
 def test_the_progress_bar_draws_without_tqdm(capsys, monkeypatch):

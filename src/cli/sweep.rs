@@ -13,8 +13,8 @@ use shoal::output::run_writer::{RunWriter, WriteOptions};
 use shoal::output::sweep::{SweepDir, SweepDirError, read_sweep_file};
 use shoal::output::sweep_plots;
 use shoal::sweep::{
-    Difference, Dropped, Field, MAX_RUNS, Options, Outcome, Plan, PlanError, Point, Record, Row,
-    SEED_KEY, Shard, Status, Sweep, SweepError, Table, Vary,
+    Difference, Field, MAX_RUNS, Options, Outcome, Plan, PlanError, Point, Record, Row, SEED_KEY,
+    SeedsUnused, Shard, Status, Sweep, SweepError, Table, Vary,
 };
 
 use shoal::scenario::Override;
@@ -206,7 +206,7 @@ fn make(a: &SweepArgs, p: &Parsed) -> Result<Sweep, Failure> {
         tell!("sweep: {plan}");
     }
     for d in &sw.dropped {
-        tell!("{}", dropped_note(d));
+        tell!("note: {}", d.note());
     }
     if let Some(w) = seed_warning(&sw, &name) {
         tell!("{w}");
@@ -277,40 +277,17 @@ fn sweep_message(e: &SweepError) -> String {
     }
 }
 
-/// What a varied sensor kind left out.
-fn dropped_note(d: &Dropped) -> String {
-    let tables: Vec<String> = d
-        .tables
-        .iter()
-        .map(|t| format!("{}.{t}", d.owner))
-        .collect();
-    format!(
-        "note: {} appl{} only to sonar.kind = \"fls\": left out of the runs where {}.sonar.kind is \"{}\"",
-        tables.join(" and "),
-        if tables.len() == 1 { "ies" } else { "y" },
-        d.owner,
-        d.kind
-    )
-}
-
-/// Seeds that change nothing: said once, before running.
+/// Seeds that change nothing: said once, before running, in the flags' words.
 fn seed_warning(sw: &Sweep, name: &str) -> Option<String> {
-    if sw.draws_from_seed {
-        return None;
-    }
     let why = shoal::sweep::seed_unused(name);
-    if sw.record.seeds > 1 {
-        Some(format!(
-            "warning: --seeds {}: {why}, so the {} seeds of each point are identical runs (--seeds 1 gives the same results)",
-            sw.record.seeds, sw.record.seeds
-        ))
-    } else if sw.plan.keys.iter().any(|k| k == SEED_KEY) {
-        Some(format!(
+    Some(match sw.seeds_unused()? {
+        SeedsUnused::Repeated { seeds } => format!(
+            "warning: --seeds {seeds}: {why}, so the {seeds} seeds of each point are identical runs (--seeds 1 gives the same results)"
+        ),
+        SeedsUnused::Varied => format!(
             "warning: --vary {SEED_KEY}: {why}, so runs that differ only in their seed are identical"
-        ))
-    } else {
-        None
-    }
+        ),
+    })
 }
 
 /// A sweep directory that cannot be used, in the words of the flags.

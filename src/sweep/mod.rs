@@ -110,6 +110,36 @@ pub struct Sweep {
     pub draws_from_seed: bool,
 }
 
+/// Runs that differ only in a seed nothing draws from: a front end warns of
+/// them in its own words ([`seed_unused`] says why).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeedsUnused {
+    /// Several seeds a point, each point's runs identical.
+    Repeated {
+        /// Seeds a point.
+        seeds: usize,
+    },
+    /// `simulation.seed` among the varied keys.
+    Varied,
+}
+
+impl Sweep {
+    /// Whether the sweep runs seeds that change nothing.
+    pub fn seeds_unused(&self) -> Option<SeedsUnused> {
+        if self.draws_from_seed {
+            None
+        } else if self.record.seeds > 1 {
+            Some(SeedsUnused::Repeated {
+                seeds: self.record.seeds,
+            })
+        } else if self.plan.keys.iter().any(|k| k == SEED_KEY) {
+            Some(SeedsUnused::Varied)
+        } else {
+            None
+        }
+    }
+}
+
 /// One finished run: its table row, and with traces the run itself.
 #[derive(Debug, Clone)]
 pub struct Outcome {

@@ -31,6 +31,25 @@ pub struct Dropped {
     pub kind: String,
 }
 
+impl Dropped {
+    /// What was left out, in a sentence for a front end's note (it names no
+    /// flag or parameter).
+    pub fn note(&self) -> String {
+        let tables: Vec<String> = self
+            .tables
+            .iter()
+            .map(|t| format!("{}.{t}", self.owner))
+            .collect();
+        format!(
+            "{} appl{} only to sonar.kind = \"fls\": left out of the runs where {}.sonar.kind is \"{}\"",
+            tables.join(" and "),
+            if tables.len() == 1 { "ies" } else { "y" },
+            self.owner,
+            self.kind
+        )
+    }
+}
+
 /// Why a point's value is invalid: the scenario's error, by part (no line:
 /// the text checked is the base with the values written in, not the user's
 /// file).
