@@ -56,21 +56,21 @@ fn obstacle_ping(c: &mut Criterion) {
         min_range_m: 1.0,
         ..SonarParams::default()
     };
-    let field: FieldParams = toml::from_str(
-        "density_per_km2 = 1250.0\nkeep_out_m = 15.0\n\
-         area = { x_min_m = -200.0, x_max_m = 200.0, y_min_m = -200.0, y_max_m = 200.0 }",
-    )
-    .unwrap();
-    let rocks = Obstacles::new(field.generate(1, &[(0.0, 0.0), (10.0, 0.0)]));
+    // A seeded field of 1,250 rocks a square kilometre over a square of half
+    // side `half_m` about the sonar, none within 15 m of it or its target.
+    let field = |half_m: f64| {
+        let f: FieldParams = toml::from_str(&format!(
+            "density_per_km2 = 1250.0\nkeep_out_m = 15.0\n\
+             area = {{ x_min_m = -{half_m}, x_max_m = {half_m}, y_min_m = -{half_m}, y_max_m = {half_m} }}"
+        ))
+        .unwrap();
+        Obstacles::new(f.generate(1, &[(0.0, 0.0), (10.0, 0.0)]))
+    };
+    let rocks = field(200.0);
     assert_eq!(rocks.len(), 200);
     // The same density over ten times the area: as many rocks in the fan,
     // ten times as many outside it (what the spatial index must not pay for).
-    let wide: FieldParams = toml::from_str(
-        "density_per_km2 = 1250.0\nkeep_out_m = 15.0\n\
-         area = { x_min_m = -632.5, x_max_m = 632.5, y_min_m = -632.5, y_max_m = 632.5 }",
-    )
-    .unwrap();
-    let many = Obstacles::new(wide.generate(1, &[(0.0, 0.0), (10.0, 0.0)]));
+    let many = field(632.5);
     assert_eq!(many.len(), 2000);
     let mut g = c.benchmark_group("obstacle_ping");
     g.throughput(Throughput::Elements(1));

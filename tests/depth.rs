@@ -454,11 +454,8 @@ fn stern_planes_follow_their_servo() {
     let ideal = common::run(&common::preset("thesis-depth", &[]));
     let dt = 0.0625;
     let largest_step = |out: &shoal::run::RunOutput| {
-        let stern: Vec<f64> = out
-            .trace
-            .rows
+        let stern: Vec<f64> = common::rows_of(out, 0)
             .iter()
-            .filter(|r| r.vehicle == 0)
             .map(|r| r.telemetry.stern_rad)
             .collect();
         let step = stern

@@ -157,6 +157,38 @@ fn shoal(args: &[&str]) {
     );
 }
 
+/// Runs `preset` into `dir` with its report and no plots; the report's path.
+fn html_report(dir: &Path, preset: &str) -> PathBuf {
+    shoal(&[
+        "run",
+        preset,
+        "--out",
+        dir.to_str().unwrap(),
+        "--no-plots",
+        "--html",
+    ]);
+    dir.join("report.html")
+}
+
+/// A screenshot of `page` opened at `fragment` in a `window` ("W,H") kept as
+/// the artefact `name`, the page logging no error; its bytes.
+fn screenshot(bin: &Path, page: &Path, fragment: &str, window: &str, name: &str) -> Vec<u8> {
+    let png = artefacts().join(name);
+    let _ = std::fs::remove_file(&png);
+    let url = format!("file://{}#{fragment}", page.display());
+    let (_, stderr) = run_chromium(
+        bin,
+        &url,
+        &[
+            &format!("--window-size={window}"),
+            "--virtual-time-budget=3000",
+            &format!("--screenshot={}", png.display()),
+        ],
+    );
+    assert!(console_errors(&stderr).is_empty(), "{stderr}");
+    std::fs::read(&png).expect("screenshot written")
+}
+
 fn artefacts() -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .parent()
@@ -172,16 +204,7 @@ fn thesis_report_plays_in_headless_chromium() {
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("thesis");
-    shoal(&[
-        "run",
-        "thesis",
-        "--out",
-        out.to_str().unwrap(),
-        "--no-plots",
-        "--html",
-    ]);
-    let page = out.join("report.html");
+    let page = html_report(&tmp.path().join("thesis"), "thesis");
     let r = self_test(&bin, &page, 15_000);
     eprintln!("self-test: {r}");
     assert_eq!(r["errors"], serde_json::json!([]), "page errors");
@@ -226,20 +249,13 @@ fn thesis_report_plays_in_headless_chromium() {
     );
 
     // The screenshot kept as an artefact (and the README's picture).
-    let png = artefacts().join("report.png");
-    let _ = std::fs::remove_file(&png);
-    let url = format!("file://{}#t=238&follow=follower&zoom=5", page.display());
-    let (_, stderr) = run_chromium(
+    let bytes = screenshot(
         &bin,
-        &url,
-        &[
-            "--window-size=1500,820",
-            "--virtual-time-budget=3000",
-            &format!("--screenshot={}", png.display()),
-        ],
+        &page,
+        "t=238&follow=follower&zoom=5",
+        "1500,820",
+        "report.png",
     );
-    assert!(console_errors(&stderr).is_empty(), "{stderr}");
-    let bytes = std::fs::read(&png).expect("screenshot written");
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     assert!(bytes.len() > 20_000, "screenshot of {} bytes", bytes.len());
 }
@@ -253,16 +269,7 @@ fn a_depth_report_shows_the_side_view_in_headless_chromium() {
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("dive");
-    shoal(&[
-        "run",
-        "dive-wedge",
-        "--out",
-        out.to_str().unwrap(),
-        "--no-plots",
-        "--html",
-    ]);
-    let page = out.join("report.html");
+    let page = html_report(&tmp.path().join("dive"), "dive-wedge");
     let r = self_test(&bin, &page, 15_000);
     eprintln!("self-test: {r}");
     assert_eq!(r["errors"], serde_json::json!([]), "page errors");
@@ -275,20 +282,8 @@ fn a_depth_report_shows_the_side_view_in_headless_chromium() {
     for id in ["depth", "altitude"] {
         assert!(plots.iter().any(|p| p == id), "no {id} plot in {plots:?}");
     }
-    let png = artefacts().join("report-depth.png");
-    let _ = std::fs::remove_file(&png);
-    let url = format!("file://{}#t=150", page.display());
-    let (_, stderr) = run_chromium(
-        &bin,
-        &url,
-        &[
-            "--window-size=1500,900",
-            "--virtual-time-budget=3000",
-            &format!("--screenshot={}", png.display()),
-        ],
-    );
-    assert!(console_errors(&stderr).is_empty(), "{stderr}");
-    assert!(std::fs::metadata(&png).is_ok_and(|m| m.len() > 20_000));
+    let png = screenshot(&bin, &page, "t=150", "1500,900", "report-depth.png");
+    assert!(png.len() > 20_000);
 }
 
 /// A 1,000-vehicle fleet: one leader, 999 followers in a tree (each follows
@@ -469,20 +464,12 @@ fn report_of_a_run_with_sensor_columns_and_detections_plays() {
         t1 - t0 > 0.5,
         "playing did not advance the time ({t0} -> {t1})"
     );
-    let png = artefacts().join("report-sensor.png");
-    let url = format!(
-        "file://{}#t=150&follow=follower&zoom=4",
-        out.join("report.html").display()
-    );
-    let (_, stderr) = run_chromium(
+    let png = screenshot(
         &bin,
-        &url,
-        &[
-            "--window-size=1500,820",
-            "--virtual-time-budget=3000",
-            &format!("--screenshot={}", png.display()),
-        ],
+        &out.join("report.html"),
+        "t=150&follow=follower&zoom=4",
+        "1500,820",
+        "report-sensor.png",
     );
-    assert!(console_errors(&stderr).is_empty(), "{stderr}");
-    assert!(std::fs::metadata(&png).unwrap().len() > 20_000);
+    assert!(png.len() > 20_000);
 }

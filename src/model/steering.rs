@@ -80,13 +80,13 @@ impl Envelope {
     };
 
     fn of(model: &SteeringModel) -> Envelope {
-        let unbounded = Self::UNSTABLE;
+        let unstable = Self::UNSTABLE;
         let stable = model.open_loop_poles().iter().all(|&(re, _)| re < 0.0);
         let Some(turn) = model
             .steady_turn(std::f64::consts::FRAC_PI_2)
             .filter(|_| stable)
         else {
-            return unbounded;
+            return unstable;
         };
         let speed = match model.params.speed_dependence {
             SpeedDependence::Fixed => 1.0,

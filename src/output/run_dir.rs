@@ -378,6 +378,13 @@ impl RunDir {
         self.tracks.iter().any(|t| t.depth.is_some())
     }
 
+    /// Whether the run has a seabed (its trace has the altitude).
+    pub fn has_altitude(&self) -> bool {
+        self.tracks
+            .iter()
+            .any(|t| t.depth.as_ref().is_some_and(|d| d.altitude_m.is_some()))
+    }
+
     /// Distance from the follower to its slot, m (NaN when it has none).
     pub fn slot_error_m(&self, v: usize, frame: usize) -> f64 {
         let tr = &self.tracks[v];

@@ -145,58 +145,44 @@ fn lift_waypoint_depths(table: &mut toml::Table) -> Result<bool, Invalid> {
     let Some(toml::Value::Table(vehicles)) = table.get_mut("vehicles") else {
         return Ok(false);
     };
+    let number = |z: &toml::Value| z.as_float().or(z.as_integer().map(|i| i as f64));
     let mut lifted = false;
     for (name, v) in vehicles.iter_mut() {
         let Some(v) = v.as_table_mut() else { continue };
-        let key = format!("vehicles.{name}.mission.waypoints");
+        let has_depth = v.get("depth").is_some_and(toml::Value::is_table);
         let Some(toml::Value::Array(waypoints)) =
             v.get_mut("mission").and_then(|m| m.get_mut("waypoints"))
         else {
             continue;
         };
         let three = |w: &toml::Value| w.as_array().is_some_and(|w| w.len() == 3);
-        if !waypoints.iter().any(three) || !v.get("depth").is_some_and(toml::Value::is_table) {
+        if !has_depth || !waypoints.iter().any(three) {
             continue;
         }
-        let Some(toml::Value::Array(waypoints)) =
-            v.get_mut("mission").and_then(|m| m.get_mut("waypoints"))
-        else {
-            continue;
-        };
-        let mut depths = Vec::with_capacity(waypoints.len());
-        for w in waypoints.iter_mut() {
-            let Some(a) = w.as_array_mut() else {
-                depths.push(None);
-                continue;
-            };
-            if a.len() == 3 {
-                let z = a.pop().expect("three values");
-                let z = z
-                    .as_float()
-                    .or(z.as_integer().map(|i| i as f64))
-                    .ok_or_else(|| {
+        let key = format!("vehicles.{name}.mission.waypoints");
+        let depths = waypoints
+            .iter_mut()
+            .map(|w| match w.as_array_mut() {
+                Some(a) if a.len() == 3 => {
+                    a.pop().as_ref().and_then(number).map(Some).ok_or_else(|| {
                         Invalid::new(key.clone(), "a waypoint's depth must be a number, m")
-                    })?;
-                depths.push(Some(z));
-            } else {
-                depths.push(None);
-            }
-        }
-        let Some(toml::Value::Table(depth)) = v.get_mut("depth") else {
-            continue;
-        };
+                    })
+                }
+                _ => Ok(None),
+            })
+            .collect::<Result<Vec<Option<f64>>, Invalid>>()?;
+        let depth = v
+            .get_mut("depth")
+            .and_then(toml::Value::as_table_mut)
+            .expect("a depth table, checked above");
         if depth.contains_key("legs_m") {
             return Err(Invalid::new(
                 format!("vehicles.{name}.depth.legs_m"),
                 "give the legs' depths as legs_m or as waypoints [x, y, z], not both",
             ));
         }
-        let start = depth
-            .get("start_m")
-            .and_then(|z| z.as_float().or(z.as_integer().map(|i| i as f64)))
-            .unwrap_or(0.0);
-        let mut held = start;
-        let legs: Vec<toml::Value> = depths
+        let mut held = depth.get("start_m").and_then(number).unwrap_or(0.0);
+        let legs = depths
             .into_iter()
             .map(|z| {
                 held = z.unwrap_or(held);

@@ -106,9 +106,6 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
     let tr = &run.tracks;
     let has_meas = tr.iter().any(|t| t.range_meas_m.is_some());
     let has_slot = tr.iter().any(|t| t.slot_m.is_some());
-    let has_altitude = tr
-        .iter()
-        .any(|t| t.depth.as_ref().is_some_and(|d| d.altitude_m.is_some()));
     let vehicles: Vec<Value> = run
         .vehicles
         .iter()
@@ -153,7 +150,7 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
         "z": run.has_depth().then(|| frame_major(&|v, f| {
             tr[v].depth.as_ref().map_or(f64::NAN, |d| d.z_m[f])
         })),
-        "bottom": has_altitude.then(|| frame_major(&|v, f| {
+        "bottom": run.has_altitude().then(|| frame_major(&|v, f| {
             tr[v].depth.as_ref().map_or(f64::NAN, |d| {
                 d.altitude_m.as_ref().map_or(f64::NAN, |a| d.z_m[f] + a[f])
             })
@@ -282,10 +279,7 @@ fn plots(run: &RunDir, budgets: Budgets) -> Vec<Value> {
             depth_of(v).map_or(f64::NAN, |d| d.z_m[f])
         }));
     }
-    if tr
-        .iter()
-        .any(|t| t.depth.as_ref().is_some_and(|d| d.altitude_m.is_some()))
-    {
+    if run.has_altitude() {
         plots.push(make(
             "altitude",
             "Altitude",
