@@ -32,7 +32,7 @@ fn depth(c: &mut Criterion) {
     });
     g.bench_function("thesis_depth_step_loop", |b| {
         b.iter_batched(
-            || scenario::build_depth(&deep).unwrap().world,
+            || scenario::build(&deep).unwrap().world,
             |mut world| world.run(&mut NoObserver).unwrap(),
             criterion::BatchSize::SmallInput,
         )

@@ -5,6 +5,10 @@
 //! Throughput is reported in vehicle-steps per second (criterion's "elements").
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use shoal::output::CsvSink;
+use shoal::output::run_writer::PLOT_ROWS;
+use shoal::record::{Schema, Table, Tee};
+use shoal::run::Recording;
 use shoal::scenario;
 use shoal::sim::NoObserver;
 
@@ -31,15 +35,24 @@ fn thesis(c: &mut Criterion) {
         )
     });
     g.bench_function("step_loop_with_recorder", |b| {
-        // What `shoal run` steps: the trace recorder (every step) and the statistics.
+        // What `shoal run` steps: the statistics, and the recorder (every
+        // step) into trace.csv (formatted, written nowhere) and the table the
+        // plots are drawn from.
         b.iter_batched(
-            || {
-                let built = scenario::build(&sc).unwrap();
-                let n = built.world.vehicles().len();
-                let rec = shoal::run::TraceRecorder::new(1, built.world.max_steps(), n);
-                (built.world, (rec, built.metrics))
+            || scenario::build(&sc).unwrap(),
+            |built| {
+                let schema = Schema::of(&built.world);
+                let names = shoal::run::names(&built.world);
+                let mut csv =
+                    CsvSink::new(schema.clone(), names.clone(), std::io::sink(), None).unwrap();
+                let mut table = Table::new(schema, names, 1, PLOT_ROWS);
+                let mut files = Tee(&mut csv, &mut table);
+                let recording = Recording {
+                    every: 1,
+                    sink: &mut files,
+                };
+                shoal::run::execute(&sc, built, Some(recording), None).unwrap()
             },
-            |(mut world, mut obs)| world.run(&mut obs).unwrap(),
             criterion::BatchSize::SmallInput,
         )
     });

@@ -7,7 +7,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use shoal::output::run_dir::RunDir;
-use shoal::output::{html, mcap, write_trace_csv};
+use shoal::output::{html, mcap, trace_csv};
 use shoal::scenario;
 
 fn viewers(c: &mut Criterion) {
@@ -16,11 +16,7 @@ fn viewers(c: &mut Criterion) {
     let out = shoal::run::run(&loaded.scenario, Some(1)).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    std::fs::write(
-        d.join("trace.csv"),
-        write_trace_csv(&out.trace.rows, &out.summary.vehicles),
-    )
-    .unwrap();
+    std::fs::write(d.join("trace.csv"), trace_csv(&out.trace)).unwrap();
     std::fs::write(
         d.join("summary.json"),
         serde_json::to_string(&out.summary).unwrap(),

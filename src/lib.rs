@@ -72,6 +72,7 @@ pub mod navigation;
 pub mod obstacle;
 pub mod ocean;
 pub mod output;
+pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod sensor;

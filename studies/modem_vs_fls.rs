@@ -37,7 +37,6 @@ use std::path::PathBuf;
 use plotters::prelude::*;
 use rayon::prelude::*;
 
-use shoal::model::VehicleState;
 use shoal::scenario::{self, Override};
 use shoal::sim::{MeasurementView, Observer, StepView};
 
@@ -61,12 +60,12 @@ struct SlotError {
     received_bytes: u64,
 }
 
-impl Observer<VehicleState> for SlotError {
-    fn on_step(&mut self, view: &StepView<'_, VehicleState>) {
+impl Observer for SlotError {
+    fn on_step(&mut self, view: &StepView<'_>) {
         if view.t_s < SETTLE_S {
             return;
         }
-        for (s, t) in view.states.iter().zip(view.telemetry) {
+        for (s, t) in view.poses.iter().zip(view.telemetry) {
             let e = t.slot_error_m(s.x_m, s.y_m);
             if e.is_finite() {
                 self.sum2 += e * e;

@@ -6,8 +6,8 @@
 
 mod common;
 
+use common::TraceRow;
 use common::{preset, rows_of, run};
-use shoal::run::TraceRow;
 
 /// Prestero's surge: m = W / g of the steering model (299 N), X_udot, X_u|u|.
 const M_KG: f64 = 299.0 / 9.81 + 0.93;

@@ -6,10 +6,11 @@ use nalgebra::{Matrix4, Vector4};
 use shoal::control::{DepthParams, SlidingModeDepth};
 use shoal::guidance::{DepthPilot, DepthTarget};
 use shoal::model::{
-    DepthState, Remus3d, SteeringModel, SteeringParams, VerticalModel, VerticalParams,
+    DepthState, SteeringDepth, SteeringModel, SteeringParams, Surface, VerticalModel,
+    VerticalParams,
 };
 use shoal::ocean::CurrentField;
-use shoal::run::TraceRecorder;
+use shoal::record::{Recorder, Schema, Table};
 use shoal::sim::{Integrator, Mission, Pilot, Settings, Vehicle, World};
 
 mod common;
@@ -61,10 +62,16 @@ fn depth_step(vertical: VerticalParams, dz: f64, dt: f64, t_end: f64) -> (Vec<f6
             autopilot,
         }),
     });
-    let v = Vehicle::new("auv", Remus3d { steering, vertical }, pilot);
+    let v = Vehicle::new("auv", pilot);
+    let model = SteeringDepth {
+        steering,
+        vertical,
+        rudder: Surface::ideal(f64::INFINITY),
+        stern: Surface::ideal(f64::INFINITY),
+    };
     let steps = (t_end / dt).round() as u64;
     let mut world = World::new(
-        vec![(v, DepthState::default())],
+        vec![(v, model, DepthState::default())],
         Settings {
             integrator: Integrator::Rk4,
             current: CurrentField::default(),
@@ -72,12 +79,12 @@ fn depth_step(vertical: VerticalParams, dz: f64, dt: f64, t_end: f64) -> (Vec<f6
             max_steps: steps,
         },
     );
-    let mut rec = TraceRecorder::<DepthState>::new(1, steps, 1);
+    let schema = Schema::of(&world);
+    let table = Table::new(schema.clone(), vec!["auv".into()], 1, usize::MAX);
+    let mut rec = Recorder::new(1, schema.state_dim(), table);
     world.run(&mut rec).unwrap();
-    (
-        rec.rows.iter().map(|r| r.t_s).collect(),
-        rec.rows.iter().map(|r| r.state.z_m).collect(),
-    )
+    let table = rec.finish().unwrap();
+    (table.reals("t_s").unwrap(), table.reals("z_m").unwrap())
 }
 
 /// A small step (inside the depth error's clip and the boundary layer, the
@@ -135,7 +142,7 @@ fn a_thirty_metre_step_dives_at_the_pitch_limit_and_arrives() {
 fn thesis_depth_follower_holds_two_metres_above_its_leader() {
     let sc = common::preset("thesis-depth", &[]);
     let out = common::run(&sc);
-    assert_eq!(out.vertical.len(), out.trace.rows.len());
+    assert!(out.trace.schema().column("z_m").is_some());
     let depth = out.summary.depth.as_ref().expect("a vertical plane");
     // Each leg's depth reached and held: the last error is nil.
     for d in depth {
@@ -146,12 +153,10 @@ fn thesis_depth_follower_holds_two_metres_above_its_leader() {
     // Once both have settled on a leg (the leader's fourth, 20 m), the
     // follower is 2 m above.
     let at = |vehicle: u32, t: f64| {
-        out.trace
-            .rows
-            .iter()
-            .zip(&out.vertical)
-            .find(|(r, _)| r.vehicle == vehicle && r.t_s >= t)
-            .map(|(_, v)| v.z_m)
+        common::rows(&out)
+            .into_iter()
+            .find(|r| r.vehicle == vehicle && r.t_s >= t)
+            .map(|r| r.state.z_m)
             .unwrap()
     };
     let (lead, follow) = (at(0, 280.0), at(1, 280.0));
@@ -178,7 +183,7 @@ fn thesis_depth_follower_holds_two_metres_above_its_leader() {
 fn the_trace_gains_the_vertical_columns_only_with_a_vertical_plane() {
     let flat = common::preset("thesis", &["simulation.duration_s=5"]);
     let out = common::run(&flat);
-    assert!(out.vertical.is_empty() && out.summary.depth.is_none());
+    assert!(out.trace.schema().column("z_m").is_none() && out.summary.depth.is_none());
     let deep = common::preset("thesis-depth", &["simulation.duration_s=5"]);
     let out = shoal::run::run(&deep, Some(1)).unwrap();
     let tmp = tempfile::tempdir().unwrap();
@@ -193,9 +198,11 @@ fn the_trace_gains_the_vertical_columns_only_with_a_vertical_plane() {
     let csv = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        header.ends_with(",z_m,theta_rad,w_mps,q_radps,stern_rad,depth_cmd_m"),
+        header
+            .starts_with("t_s,vehicle,x_m,y_m,z_m,psi_rad,theta_rad,v_mps,r_radps,w_mps,q_radps,"),
         "{header}"
     );
+    assert!(header.ends_with(",stern_rad,depth_cmd_m"), "{header}");
     let first = csv.lines().nth(1).unwrap();
     assert_eq!(first.split(',').count(), header.split(',').count());
 }
@@ -337,8 +344,8 @@ fn dive_wedge_descends_and_its_trackers_reject_the_bottom() {
     }
     assert!(bottom > 1000, "bottom echoes {bottom}");
     // The trace has the altitude.
-    let last = out.vertical.last().unwrap();
-    assert!(last.altitude_m.is_finite());
+    let last = *common::rows(&out).last().unwrap();
+    assert!(last.telemetry.altitude_m.is_finite());
 }
 
 /// A vehicle told to hold a depth below a flat bottom hits it: the event is
@@ -356,13 +363,10 @@ fn hitting_the_bottom_is_an_event() {
     let leader = &depth[0];
     let hit = leader.bottom_hit_s.expect("the leader hits the bottom");
     assert!(leader.min_altitude_m.unwrap() < 0.0 && leader.bottom_steps.unwrap() > 0);
-    let first = out
-        .trace
-        .rows
-        .iter()
-        .zip(&out.vertical)
-        .find(|(r, v)| r.vehicle == 0 && v.altitude_m <= 0.0)
-        .map(|(r, _)| r.t_s)
+    let first = common::rows(&out)
+        .into_iter()
+        .find(|r| r.vehicle == 0 && r.telemetry.altitude_m <= 0.0)
+        .map(|r| r.t_s)
         .unwrap();
     assert_eq!(hit, first);
     // A seabed without a vertical plane, and an altitude without a seabed.
@@ -394,12 +398,9 @@ fn a_follower_holds_its_depth_against_its_estimate_of_the_target() {
     );
     let out = common::run(&sc);
     let z = |vehicle: u32| -> Vec<f64> {
-        out.trace
-            .rows
-            .iter()
-            .zip(&out.vertical)
-            .filter(|(r, _)| r.vehicle == vehicle)
-            .map(|(_, v)| v.z_m)
+        common::rows_of(&out, vehicle)
+            .into_iter()
+            .map(|r| r.state.z_m)
             .collect()
     };
     let lead = z(0);
@@ -514,8 +515,7 @@ fn waypoints_with_a_depth_are_the_legs() {
     };
     // Bit for bit (the rows' Debug text; NaN fields make `==` false).
     let same_run = |a: &shoal::run::RunOutput, b: &shoal::run::RunOutput| {
-        format!("{:?}{:?}", a.trace.rows, a.vertical)
-            == format!("{:?}{:?}", b.trace.rows, b.vertical)
+        format!("{:?}", common::rows(a)) == format!("{:?}", common::rows(b))
     };
     let a = run(base);
     assert!(

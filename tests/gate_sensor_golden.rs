@@ -2,15 +2,12 @@
 //! `thesis-current` presets against the Octave golden traces (positions within
 //! 1e-9 m, every step), after the FLS and tracker were added beside it.
 
-use shoal::run::TraceRow;
-use shoal::scenario;
+mod common;
+
+use common::TraceRow;
 
 fn run(preset: &str) -> Vec<TraceRow> {
-    let p = scenario::preset(preset).unwrap();
-    let sc = scenario::load(p.toml, preset, preset, &[])
-        .unwrap()
-        .scenario;
-    shoal::run::run(&sc, Some(1)).unwrap().trace.rows
+    common::rows(&common::run(&common::preset(preset, &[])))
 }
 
 fn check(preset: &str, golden: &str) {

@@ -11,7 +11,7 @@ mod common;
 use std::sync::Arc;
 
 use shoal::modem::{Channel, Modem};
-use shoal::run::TraceRecorder;
+use shoal::record::{Recorder, Schema, Table};
 use shoal::scenario::{self, ErrorKind, Override, ScenarioError};
 use shoal::sensor::Sensors;
 use shoal::sim::{MeasurementView, Observer, StepView};
@@ -44,16 +44,18 @@ fn an_ideal_channel_reporting_every_step_flies_the_ideal_sensor_trace() {
         f.estimator = Some(Estimators::ReportFilter(Box::new(ReportFilter::new(model))));
     }
     let record = |w: &mut shoal::sim::World| {
-        let mut rec = TraceRecorder::new(1, w.max_steps(), 2);
+        let schema = Schema::of(w);
+        let table = Table::new(schema.clone(), shoal::run::names(w), 1, usize::MAX);
+        let mut rec = Recorder::new(1, schema.state_dim(), table);
         w.run(&mut rec).unwrap();
-        rec
+        rec.finish().unwrap()
     };
     let (a, b) = (record(&mut ideal), record(&mut modem));
-    assert_eq!(a.rows.len(), b.rows.len());
-    assert!(a.rows.len() > 17_000);
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 17_000);
     let mut worst = 0.0f64;
-    for (p, q) in a.rows.iter().zip(&b.rows) {
-        let d = (p.state.x_m - q.state.x_m).hypot(p.state.y_m - q.state.y_m);
+    for ((_, p), (_, q)) in a.rows().zip(b.rows()) {
+        let d = (p.state[0] - q.state[0]).hypot(p.state[1] - q.state[1]);
         worst = worst.max(d);
     }
     assert!(worst <= 1e-9, "largest difference {worst} m");
@@ -67,8 +69,8 @@ struct Tally {
     reports: Vec<(u64, usize, f64)>,
 }
 
-impl<S> Observer<S> for Tally {
-    fn on_step(&mut self, _view: &StepView<'_, S>) {}
+impl Observer for Tally {
+    fn on_step(&mut self, _view: &StepView<'_>) {}
     fn on_measurement(&mut self, m: &MeasurementView<'_>) {
         let t = &m.measurements.modem;
         if t.bytes_sent > 0 {
@@ -381,7 +383,7 @@ fn a_fused_follower_uses_its_sonar_near_and_its_modem_otherwise() {
     }
     let contacts = |o: &shoal::run::RunOutput| {
         let mut by = std::collections::BTreeMap::<&str, usize>::new();
-        for r in o.trace.rows.iter().filter(|r| r.vehicle > 0) {
+        for r in common::rows(o).into_iter().filter(|r| r.vehicle > 0) {
             *by.entry(r.telemetry.contact.as_str()).or_default() += 1;
         }
         by
@@ -407,10 +409,8 @@ fn a_fused_follower_uses_its_sonar_near_and_its_modem_otherwise() {
         "{c:?}"
     );
     let rms = |o: &shoal::run::RunOutput| {
-        let e: Vec<f64> = o
-            .trace
-            .rows
-            .iter()
+        let e: Vec<f64> = common::rows(o)
+            .into_iter()
             .filter(|r| r.vehicle > 0 && r.t_s > 60.0)
             .map(|r| r.telemetry.slot_error_m(r.state.x_m, r.state.y_m))
             .collect();

@@ -6,7 +6,7 @@ mod common;
 
 use shoal::model::{Pose, State, VehicleState};
 use shoal::navigation::{Navigation, NavigationParams};
-use shoal::output::write_trace_csv;
+use shoal::output::trace_csv;
 
 fn at(x_m: f64, y_m: f64) -> Pose {
     VehicleState {
@@ -177,7 +177,7 @@ fn a_whole_run_drifts_by_the_drawn_bias_and_scale_and_the_trace_has_both() {
         "{got:?} vs {want:?}"
     );
     // The trace: truth and estimate side by side, and the reports column.
-    let csv = write_trace_csv(&out.trace.rows, &out.summary.vehicles);
+    let csv = trace_csv(&out.trace);
     let t = common::Csv::parse(&csv);
     for key in ["x_m", "x_est_m", "y_est_m", "reports"] {
         assert!(t.header.contains_key(key), "{key}");

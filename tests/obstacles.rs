@@ -32,8 +32,7 @@ fn collisions(out: &RunOutput) -> usize {
 /// The first recorded time at which every vehicle is north of `x_m`.
 fn all_past(out: &RunOutput, x_m: f64) -> f64 {
     let n = out.summary.vehicles.len();
-    out.trace
-        .rows
+    common::rows(out)
         .chunks(n)
         .find(|step| step.iter().all(|r| r.state.x_m > x_m))
         .map(|step| step[0].t_s)
@@ -425,8 +424,8 @@ fn the_pier_column_goes_round_the_pierhead_only_with_avoidance() {
     }
     // Round the end and back down the far side, the column whole.
     assert_eq!(on.summary.waypoints[0].reached_s.len(), 3);
-    let last = on.trace.rows.len() - on.summary.vehicles.len();
-    for r in &on.trace.rows[last..] {
+    let last = on.trace.len() - on.summary.vehicles.len();
+    for r in &common::rows(&on)[last..] {
         assert!(r.state.y_m > 30.0 && r.state.x_m < 50.0, "{:?}", r.state);
     }
     for f in &on.summary.followers {

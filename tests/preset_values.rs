@@ -104,12 +104,7 @@ fn column_digests(text: &str) -> BTreeMap<String, (usize, String)> {
     let mut rd = csv::ReaderBuilder::new()
         .flexible(false)
         .from_reader(text.as_bytes());
-    let names: Vec<String> = rd
-        .headers()
-        .unwrap()
-        .iter()
-        .map(str::to_string)
-        .collect();
+    let names: Vec<String> = rd.headers().unwrap().iter().map(str::to_string).collect();
     let mut hashers: Vec<Sha256> = names.iter().map(|_| Sha256::new()).collect();
     let mut cells = 0usize;
     for rec in rd.records() {
@@ -187,7 +182,10 @@ type Reference = BTreeMap<String, BTreeMap<(String, String), (usize, String)>>;
 fn read_reference(path: &Path) -> Reference {
     let text = std::fs::read_to_string(path).unwrap_or_default();
     let mut r = Reference::new();
-    for line in text.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+    {
         let f: Vec<&str> = line.split('|').collect();
         assert_eq!(f.len(), 5, "{REFERENCE}: bad line {line}");
         r.entry(f[0].to_string()).or_default().insert(

@@ -97,18 +97,15 @@ fn the_envelope_admits_every_preset() {
 }
 
 /// `duration_s = 1e7` aborted with "memory allocation of 48640000304 bytes
-/// failed": the recorder allocated for the whole time limit up front. It now
-/// starts with room for at most a million rows and grows with the run (the
-/// thesis mission still ends at 543 s).
+/// failed": the recorder allocated for the whole time limit up front. It
+/// records a chunk at a time, whatever the limit (the thesis mission still
+/// ends at 543 s).
 #[test]
 fn a_long_time_limit_does_not_allocate_for_the_whole_limit() {
     let sc = common::preset("thesis", &["simulation.duration_s=1e7"]);
     let out = shoal::run::run(&sc, None).expect("runs");
     assert_eq!(out.summary.steps, 8690);
-    assert!(
-        out.trace.rows.capacity()
-            <= shoal::run::TraceRecorder::<shoal::model::VehicleState>::FIRST_ROWS as usize
-    );
+    assert_eq!(out.trace.len(), 2 * 8690);
 }
 
 /// `shoal check` computes the stability limit from the vehicles' closed-loop

@@ -3,14 +3,16 @@
 
 mod common;
 
-use std::ops::{Add, Div, Mul};
-
+use nalgebra::{Matrix3, Vector3};
 use shoal::control::{Command, SlidingModeHeading, SlidingModeParams};
 use shoal::formation::{RangeBearingFollower, SlotGeometry};
 use shoal::guidance::{LosGuidance, MissionParams};
-use shoal::model::{Dynamics, Input, Pose, State, SteeringModel, SteeringParams};
-use shoal::output::write_trace_csv;
-use shoal::run::TraceRecorder;
+use shoal::model::{
+    ActuatorInfo, Applied, Model, Pose, PropulsionParams, Start, State, SteeringModel,
+    SteeringParams, Surge,
+};
+use shoal::output::trace_csv;
+use shoal::record::{Recorder, Schema, Table};
 use shoal::sensor::{Contact, Fix, Look, Measurements, Sensor, Sensors};
 use shoal::sim::{
     Follow, FollowLaw, MeasurementView, Mission, Observer, Pilot, Role, Settings, StepView,
@@ -19,15 +21,19 @@ use shoal::sim::{
 use shoal::sonar::Gate;
 use shoal::tracking::{Estimators, PassThrough};
 
-/// Steps a world to its end, recording every step.
-fn record<D: Dynamics>(world: &mut World<D>) -> TraceRecorder<D::State> {
-    let mut rec = TraceRecorder::new(1, world.max_steps(), world.vehicles().len());
-    world.run(&mut rec).expect("the run ends normally");
-    rec
+/// A recorder of every step of `world` into a table.
+fn recorder(world: &World) -> Recorder<Table> {
+    let schema = Schema::of(world);
+    let dim = schema.state_dim();
+    let names = shoal::run::names(world);
+    Recorder::new(1, dim, Table::new(schema, names, 1, usize::MAX))
 }
 
-fn names<D: Dynamics>(world: &World<D>) -> Vec<String> {
-    world.vehicles().iter().map(|v| v.name.clone()).collect()
+/// Steps a world to its end, recording every step.
+fn record(world: &mut World) -> Table {
+    let mut rec = recorder(world);
+    world.run(&mut rec).expect("the run ends normally");
+    rec.finish().unwrap()
 }
 
 /// The thesis follower flown through the outside-command pilot: before each
@@ -38,7 +44,7 @@ fn names<D: Dynamics>(world: &World<D>) -> Vec<String> {
 fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
     let sc = common::preset("thesis", &[]);
     let mut reference = shoal::scenario::build(&sc).unwrap().world;
-    let want = write_trace_csv(&record(&mut reference).rows, &names(&reference));
+    let want = trace_csv(&record(&mut reference));
 
     let mut world = shoal::scenario::build(&sc).unwrap().world;
     let (leader, follower) = (world.id("leader").unwrap(), world.id("follower").unwrap());
@@ -49,7 +55,7 @@ fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
         world.vehicles()[follower].pilot,
         Pilot::Outside(_)
     ));
-    let mut rec = TraceRecorder::new(1, world.max_steps(), 2);
+    let mut rec = recorder(&world);
     loop {
         world.sense();
         let fix = world.vehicles()[follower]
@@ -66,7 +72,7 @@ fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
             break;
         }
     }
-    let got = write_trace_csv(&rec.rows, &names(&world));
+    let got = trace_csv(&rec.finish().unwrap());
     assert_eq!(world.steps(), 8690);
     assert!(
         got == want,
@@ -77,8 +83,8 @@ fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
 /// A second dynamics model: a kinematic unicycle steered through a
 /// first-order Nomoto model (Fossen, *Handbook of Marine Craft Hydrodynamics
 /// and Motion Control*, 2011, Sec. 7.2: `T r' + r = K delta`), state
-/// `[X, Y, psi, r]`.
-#[derive(Debug)]
+/// `[X, Y, psi, r]`, its rudder the command, its speed the command.
+#[derive(Debug, Clone)]
 struct Nomoto {
     /// Gain K, 1/s (negative: a positive rudder turns to port, as REMUS's).
     k_per_s: f64,
@@ -86,42 +92,17 @@ struct Nomoto {
     t_s: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct NomotoState {
-    x: f64,
-    y: f64,
-    psi: f64,
-    r: f64,
-}
-
-impl Add for NomotoState {
-    type Output = Self;
-    fn add(self, o: Self) -> Self {
-        NomotoState {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            psi: self.psi + o.psi,
-            r: self.r + o.r,
-        }
-    }
-}
-
-impl Mul<f64> for NomotoState {
-    type Output = Self;
-    fn mul(self, h: f64) -> Self {
-        NomotoState {
-            x: self.x * h,
-            y: self.y * h,
-            psi: self.psi * h,
-            r: self.r * h,
-        }
-    }
-}
-
-impl Div<f64> for NomotoState {
-    type Output = Self;
-    fn div(self, n: f64) -> Self {
-        self * (1.0 / n)
+shoal::state_vector! {
+    /// The Nomoto vehicle's state.
+    pub struct NomotoState {
+        /// North, m.
+        x: now "m",
+        /// East, m.
+        y: now "m",
+        /// Heading, rad.
+        psi: lag "rad",
+        /// Yaw rate, rad/s.
+        r: lag "rad/s",
     }
 }
 
@@ -137,31 +118,23 @@ impl State for NomotoState {
             ..Pose::default()
         }
     }
-    fn lagged(now: &Self, before: &Self) -> Self {
-        NomotoState {
-            x: now.x,
-            y: now.y,
-            ..*before
-        }
-    }
-    fn is_finite(&self) -> bool {
-        [self.x, self.y, self.psi, self.r]
-            .iter()
-            .all(|v| v.is_finite())
-    }
-    fn components(&self) -> Vec<(&'static str, f64)> {
-        vec![
-            ("x_m", self.x),
-            ("y_m", self.y),
-            ("psi_rad", self.psi),
-            ("r_radps", self.r),
-        ]
-    }
 }
 
-impl Dynamics for Nomoto {
+impl Model for Nomoto {
     type State = NomotoState;
-    fn derivative(&self, s: &NomotoState, pose: &Pose, u: &Input, c: (f64, f64)) -> NomotoState {
+    type Input = Command;
+    fn initial_state(&self, s: &Start) -> NomotoState {
+        NomotoState {
+            x: s.x_m,
+            y: s.y_m,
+            psi: s.psi_rad,
+            r: s.r_radps,
+        }
+    }
+    fn actuate(&mut self, c: &Command, _s: &NomotoState) -> Command {
+        *c
+    }
+    fn derivative(&self, s: &NomotoState, pose: &Pose, u: &Command, c: (f64, f64)) -> NomotoState {
         let (xd, yd) = self.velocity_over_ground(s, pose, u, c);
         NomotoState {
             x: xd,
@@ -174,16 +147,38 @@ impl Dynamics for Nomoto {
         &self,
         _s: &NomotoState,
         p: &Pose,
-        u: &Input,
+        u: &Command,
         c: (f64, f64),
     ) -> (f64, f64) {
         (c.0 + u.speed_mps * p.cos_psi, c.1 + u.speed_mps * p.sin_psi)
+    }
+    fn applied(&self, u: &Command, _s: &NomotoState) -> Applied {
+        Applied {
+            rudder_rad: u.rudder_rad,
+            speed_mps: u.speed_mps,
+            ..Applied::default()
+        }
+    }
+    fn actuators(&self) -> ActuatorInfo {
+        ActuatorInfo {
+            rudder_limit_rad: f64::INFINITY,
+            servo_limit_rad: None,
+            propulsion: false,
+            surge: Surge::new(&PropulsionParams::default(), 30.0),
+        }
+    }
+    fn is_physical(&self) -> bool {
+        false
+    }
+    fn heading_plant(&self) -> (Matrix3<f64>, Vector3<f64>) {
+        let remus = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        (remus.a, remus.b)
     }
 }
 
 /// A leader on a square mission and the thesis follower behind it, both of
 /// them Nomoto vehicles, built by hand.
-fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
+fn nomoto_world(integrator: shoal::sim::Integrator) -> World {
     let remus = SteeringModel::new(SteeringParams::REMUS100).unwrap();
     let autopilot =
         SlidingModeHeading::design(&remus.a, &remus.b, &SlidingModeParams::default()).unwrap();
@@ -196,7 +191,6 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
     };
     let leader = Vehicle::new(
         "leader",
-        model(),
         Pilot::Mission(Mission {
             guidance: LosGuidance::new(&mission, [0.0, 0.0], Default::default()),
             autopilot,
@@ -208,7 +202,6 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
         toml::from_str("target = \"leader\"\nrudder_limit_deg = 30.0").unwrap();
     let follower = Vehicle::new(
         "follower",
-        model(),
         Pilot::Follow(Follow {
             target: 0,
             law: FollowLaw::RangeBearing(RangeBearingFollower::new(&follow, Default::default())),
@@ -228,7 +221,10 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World<Nomoto> {
         ..Default::default()
     };
     World::new(
-        vec![(leader, start(0.0)), (follower, start(-15.0))],
+        vec![
+            (leader, model(), start(0.0)),
+            (follower, model(), start(-15.0)),
+        ],
         Settings {
             integrator,
             current: Default::default(),
@@ -262,7 +258,7 @@ fn a_second_dynamics_model_flies_the_unchanged_pipeline() {
             None,
             (1, 10_000),
         );
-        let mut rec = TraceRecorder::new(1, world.max_steps(), 2);
+        let mut rec = recorder(&world);
         let stop = world.run(&mut (&mut rec, &mut metrics)).unwrap();
         assert_eq!(
             stop,
@@ -275,15 +271,13 @@ fn a_second_dynamics_model_flies_the_unchanged_pipeline() {
         assert_eq!(arrivals.len(), 4, "{integrator:?}");
         assert!((arrivals[0] - 62.0).abs() < 1.0, "{arrivals:?}");
         assert!(arrivals[3] > 267.0 && arrivals[3] < 300.0, "{arrivals:?}");
-        // The recorder keeps the model's own state.
-        let last = rec
-            .rows
-            .iter()
-            .rev()
-            .find(|r| r.vehicle == 0)
-            .unwrap()
-            .state;
-        assert!(last.is_finite() && last.x.abs() < 10.0 && last.y.abs() < 10.0);
+        // The recorder keeps the model's own state, named as it declares it.
+        let table = rec.finish().unwrap();
+        let names: Vec<&str> = table.schema().columns().iter().map(|c| c.name).collect();
+        assert_eq!(&names[..6], ["t_s", "vehicle", "x", "y", "psi", "r"]);
+        let (_, last) = table.rows().filter(|(v, _)| *v == 0).last().unwrap();
+        assert!(last.state.iter().all(|v| v.is_finite()));
+        assert!(last.state[0].abs() < 10.0 && last.state[1].abs() < 10.0);
         // The follower keeps its range within a few metres on the straight legs.
         let f = &metrics.followers()[0];
         let after = f
@@ -339,8 +333,8 @@ struct Deliveries {
     lag_s: f64,
 }
 
-impl<S> Observer<S> for Deliveries {
-    fn on_step(&mut self, _view: &StepView<'_, S>) {}
+impl Observer for Deliveries {
+    fn on_step(&mut self, _view: &StepView<'_>) {}
     fn on_measurement(&mut self, m: &MeasurementView<'_>) {
         self.count += 1;
         self.lag_s = self.lag_s.max(m.t_s - m.measurements.t_s);
@@ -360,7 +354,7 @@ fn a_second_sensor_runs_through_the_unchanged_pipeline() {
     // Delivered at once, it is the ideal sensor: the same trace, bit for bit.
     let sc = common::preset("thesis", &["vehicles.follower.sonar.kind=ideal"]);
     let mut ideal = shoal::scenario::build(&sc).unwrap().world;
-    let want = write_trace_csv(&record(&mut ideal).rows, &names(&ideal));
+    let want = trace_csv(&record(&mut ideal));
     let late = |delay| {
         Sensors::Custom(Box::new(LateFix {
             delay,
@@ -368,7 +362,7 @@ fn a_second_sensor_runs_through_the_unchanged_pipeline() {
         }))
     };
     let mut now = thesis_with_sensor(late(0));
-    let got = write_trace_csv(&record(&mut now).rows, &names(&now));
+    let got = trace_csv(&record(&mut now));
     assert!(
         got == want,
         "a custom sensor with no delay differs from the ideal sensor"
@@ -379,15 +373,15 @@ fn a_second_sensor_runs_through_the_unchanged_pipeline() {
     // (the same law on exact fixes keeps it within 0.5 m).
     let mut world = thesis_with_sensor(late(16));
     let mut seen = Deliveries::default();
-    let mut rec = TraceRecorder::new(1, world.max_steps(), 2);
+    let mut rec = recorder(&world);
     world.run(&mut (&mut seen, &mut rec)).unwrap();
     assert_eq!(seen.count, world.steps() - 16);
     assert!((seen.lag_s - 1.0).abs() < 1e-9, "{}", seen.lag_s);
-    let late_ranges: Vec<f64> = rec
-        .rows
-        .iter()
-        .filter(|r| r.vehicle == 1 && r.t_s > 100.0)
-        .map(|r| r.telemetry.range_m)
+    let table = rec.finish().unwrap();
+    let late_ranges: Vec<f64> = table
+        .rows()
+        .filter(|(v, r)| *v == 1 && r.t_s > 100.0)
+        .map(|(_, r)| r.telemetry.range_m)
         .collect();
     let worst = late_ranges
         .iter()

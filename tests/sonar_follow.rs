@@ -2,8 +2,9 @@
 //! `thesis-sonar` against the ideal-sensor run, `lost-contact` finding its
 //! leader, a lost-and-found track, and reproducibility from the seed.
 
-use shoal::model::State;
-use shoal::output::{write_detections_csv, write_trace_csv};
+mod common;
+
+use shoal::output::{detections_csv, trace_csv};
 use shoal::run::{RunOutput, run};
 use shoal::scenario::{self, Override};
 use shoal::tracking::ContactState;
@@ -44,14 +45,17 @@ fn thesis_sonar_converges_and_keeps_the_commanded_range() {
     assert!(so.first_track_at_s.unwrap() < 1.0);
     assert!(so.range_est_rms_error_m.unwrap() < so.range_meas_rms_error_m.unwrap());
     // The trace's measured and estimated columns are there on the follower's rows.
-    let f_rows: Vec<_> = sonar.trace.rows.iter().filter(|r| r.vehicle == 1).collect();
+    let f_rows: Vec<_> = common::rows(&sonar)
+        .into_iter()
+        .filter(|r| r.vehicle == 1)
+        .collect();
     let with_meas = f_rows
         .iter()
         .filter(|r| r.telemetry.range_meas_m.is_finite())
         .count();
     let associated = sonar
         .trace
-        .detections
+        .detections()
         .iter()
         .filter(|d| d.associated)
         .count();
@@ -70,7 +74,10 @@ fn lost_contact_finds_the_leader_then_holds_formation() {
     let out = run_preset("lost-contact", &[]);
     let f = &out.summary.followers[0];
     let so = f.sonar.as_ref().unwrap();
-    let rows: Vec<_> = out.trace.rows.iter().filter(|r| r.vehicle == 1).collect();
+    let rows: Vec<_> = common::rows(&out)
+        .into_iter()
+        .filter(|r| r.vehicle == 1)
+        .collect();
     // At the start the leader is behind, out of view, and the follower searches.
     assert!(!rows[0].telemetry.target_in_fov);
     assert_ne!(rows[1].telemetry.contact, ContactState::Tracking);
@@ -97,10 +104,8 @@ fn a_lost_track_is_coasted_searched_for_and_reacquired() {
     let out = run_preset("thesis-sonar", &["vehicles.follower.sonar.fov_deg=30"]);
     let so = out.summary.followers[0].sonar.as_ref().unwrap();
     assert!(!so.track_losses.is_empty());
-    let states: Vec<ContactState> = out
-        .trace
-        .rows
-        .iter()
+    let states: Vec<ContactState> = common::rows(&out)
+        .into_iter()
         .filter(|r| r.vehicle == 1)
         .map(|r| r.telemetry.contact)
         .collect();
@@ -118,7 +123,7 @@ fn a_lost_track_is_coasted_searched_for_and_reacquired() {
         }
     }
     assert!(states.contains(&ContactState::Lost));
-    for r in &out.trace.rows {
+    for r in &common::rows(&out) {
         assert!(r.state.is_finite());
     }
     // Clutter does not capture the coasting track: the follower stays close.
@@ -128,12 +133,7 @@ fn a_lost_track_is_coasted_searched_for_and_reacquired() {
 
 #[test]
 fn same_seed_same_bits_other_seed_other_noise() {
-    let csv = |o: &RunOutput| {
-        (
-            write_trace_csv(&o.trace.rows, &o.summary.vehicles),
-            write_detections_csv(&o.trace.detections, &o.summary.vehicles),
-        )
-    };
+    let csv = |o: &RunOutput| (trace_csv(&o.trace), detections_csv(&o.trace));
     let short = "simulation.duration_s=60";
     let a = csv(&run_preset("thesis-sonar", &[short]));
     let b = csv(&run_preset("thesis-sonar", &[short]));
@@ -180,7 +180,7 @@ fn a_column_of_twenty_sees_each_other_through_the_grid() {
         assert!(a.range_rms_error_m < 0.5, "{}: {a:?}", f.name);
     }
     assert!(others > 0);
-    for r in &out.trace.rows {
+    for r in &common::rows(&out) {
         assert!(r.state.is_finite());
     }
 }
@@ -209,9 +209,9 @@ fn a_weak_sonar_misses_and_the_counts_add_up() {
         so.detections,
         so.target_detections + so.false_detections + so.other_vehicle_detections
     );
-    assert_eq!(out.trace.detections.len() as u64, so.detections);
+    assert_eq!(out.trace.detections().len() as u64, so.detections);
     assert!(so.first_track_at_s.is_some());
-    for r in &out.trace.rows {
+    for r in &common::rows(&out) {
         assert!(r.state.is_finite());
     }
 }
@@ -231,9 +231,8 @@ fn the_estimated_heading_speed_law_holds_formation_too() {
     let f = &track.summary.followers[0];
     assert!(f.after_convergence.as_ref().unwrap().range_rms_error_m < 0.2);
     let speeds = |o: &RunOutput| -> Vec<f64> {
-        o.trace
-            .rows
-            .iter()
+        common::rows(o)
+            .into_iter()
             .filter(|r| r.vehicle == 1)
             .map(|r| r.telemetry.speed_mps)
             .collect()

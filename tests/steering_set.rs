@@ -18,17 +18,20 @@ fn the_key_gives_prestero_linearised_at_the_model_speed() {
     let l = preset(&["vehicles.leader.model.coefficients=prestero"]).unwrap();
     let sc = &l.scenario;
     assert_eq!(
-        sc.vehicles["leader"].model,
+        sc.vehicles["leader"].steering_params().unwrap(),
         SteeringParams::prestero_at(1.543)
     );
-    assert_eq!(sc.vehicles["follower"].model, SteeringParams::REMUS100);
+    assert_eq!(
+        sc.vehicles["follower"].steering_params().unwrap(),
+        SteeringParams::REMUS100
+    );
     let l = preset(&[
         "vehicles.follower.model.coefficients=prestero",
         "vehicles.follower.model.speed_mps=1.8",
     ])
     .unwrap();
     assert_eq!(
-        l.scenario.vehicles["follower"].model,
+        l.scenario.vehicles["follower"].steering_params().unwrap(),
         SteeringParams::prestero_at(1.8)
     );
     // A coefficient given replaces the set's value, whichever comes first.
@@ -37,7 +40,7 @@ fn the_key_gives_prestero_linearised_at_the_model_speed() {
         "vehicles.leader.model.coefficients=prestero",
     ])
     .unwrap();
-    let m = l.scenario.vehicles["leader"].model;
+    let m = l.scenario.vehicles["leader"].steering_params().unwrap();
     assert_eq!(
         m,
         SteeringParams {
@@ -47,15 +50,19 @@ fn the_key_gives_prestero_linearised_at_the_model_speed() {
     );
     // The run directory's scenario.toml reads back to the same model.
     let again = scenario::load(&l.resolved_toml, "resolved", "thesis-depth", &[]).unwrap();
-    assert_eq!(again.scenario.vehicles["leader"].model, m);
+    assert_eq!(
+        again.scenario.vehicles["leader"].steering_params().unwrap(),
+        m
+    );
 }
 
 #[test]
 fn the_default_is_the_thesis_set() {
     let l = preset(&[]).unwrap();
     for v in l.scenario.vehicles.values() {
-        assert_eq!(v.model, SteeringParams::REMUS100);
-        assert_eq!(v.model.coefficients, SteeringSet::Thesis);
+        let m = v.steering_params().unwrap();
+        assert_eq!(m, SteeringParams::REMUS100);
+        assert_eq!(m.coefficients, SteeringSet::Thesis);
     }
 }
 

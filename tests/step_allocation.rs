@@ -100,7 +100,7 @@ fn the_thesis_mission_in_both_planes_steps_without_allocating() {
     let sc = shoal::scenario::load(p.toml, "preset thesis-depth", "thesis-depth", &[])
         .unwrap()
         .scenario;
-    let mut built = shoal::scenario::build_depth(&sc).unwrap();
+    let mut built = shoal::scenario::build(&sc).unwrap();
     let mut obs = shoal::sim::NoObserver;
     ARMED.with(|a| a.set(true));
     for _ in 0..4000 {

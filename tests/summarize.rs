@@ -3,8 +3,9 @@
 
 mod common;
 
-use shoal::output::write_trace_csv;
-use shoal::run::{self, TraceRecorder};
+use shoal::output::trace_csv;
+use shoal::record::{Recorder, Schema, Table};
+use shoal::run;
 
 #[test]
 fn a_world_stepped_from_outside_summarizes_as_run_does() {
@@ -13,7 +14,9 @@ fn a_world_stepped_from_outside_summarizes_as_run_does() {
         let want = run::run(&sc, None).unwrap();
         let built = shoal::scenario::build(&sc).unwrap();
         let (mut world, mut metrics) = (built.world, built.metrics);
-        let mut trace = TraceRecorder::new(1, world.max_steps(), world.vehicles().len());
+        let schema = Schema::of(&world);
+        let table = Table::new(schema.clone(), run::names(&world), 1, usize::MAX);
+        let mut trace = Recorder::new(1, schema.state_dim(), table);
         let stop = loop {
             if let Some(stop) = world.step(&mut (&mut trace, &mut metrics)).unwrap() {
                 break stop;
@@ -23,10 +26,7 @@ fn a_world_stepped_from_outside_summarizes_as_run_does() {
         assert_eq!(got, want.summary, "{preset}");
         assert_eq!(got.timing, None);
         // The rows hold NaN (no target): compared as the trace's text.
-        let names = &want.summary.vehicles;
-        assert!(
-            write_trace_csv(&trace.rows, names) == write_trace_csv(&want.trace.rows, names),
-            "{preset}"
-        );
+        let trace = trace.finish().unwrap();
+        assert!(trace_csv(&trace) == trace_csv(&want.trace), "{preset}");
     }
 }

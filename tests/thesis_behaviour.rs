@@ -143,7 +143,7 @@ fn flip_sliding_surface(world: &mut shoal::sim::World, b: &nalgebra::Vector3<f64
 fn sliding_surface_with_the_wrong_sign_turns_the_leader_away() {
     let sc = preset("thesis", &[]);
     let mut built = scenario::build(&sc).unwrap();
-    let b = built.world.vehicles()[0].dynamics.b;
+    let (_, b) = sc.vehicles["leader"].heading_plant().unwrap();
     flip_sliding_surface(&mut built.world, &b);
     let mut metrics = built.metrics;
     built.world.run(&mut metrics).unwrap();
@@ -159,9 +159,9 @@ fn sliding_surface_with_the_wrong_sign_turns_the_leader_away() {
         world.step(&mut NoObserver).unwrap();
     }
     assert!(
-        world.states()[0].r_radps < 0.0,
+        world.poses()[0].r_radps < 0.0,
         "turning west toward... {}",
-        world.states()[0].r_radps
+        world.poses()[0].r_radps
     );
 }
 
@@ -189,8 +189,6 @@ fn same_scenario_same_bits() {
     let a = run(&preset("thesis-current", &[]));
     let b = run(&preset("thesis-current", &[]));
     // NaN cells (range for the leader) compare unequal, so compare the CSV text.
-    let csv = |o: &shoal::run::RunOutput| {
-        shoal::output::write_trace_csv(&o.trace.rows, &o.summary.vehicles)
-    };
+    let csv = |o: &shoal::run::RunOutput| shoal::output::trace_csv(&o.trace);
     assert!(csv(&a) == csv(&b), "two runs of one scenario differ");
 }

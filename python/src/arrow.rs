@@ -20,7 +20,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyCapsule, PyList};
-use shoal::run::{DetectionRow, TraceRow, VerticalRow};
+use shoal::record as rec;
 use shoal::sweep::{Cell, Column, Kind, SEED_KEY, Status, Table as SweepTable};
 
 use crate::errors::guard;
@@ -65,21 +65,6 @@ impl PyTable {
     }
 }
 
-fn f64s(values: impl Iterator<Item = f64>) -> ArrayRef {
-    Arc::new(Float64Array::from_iter_values(values))
-}
-
-/// NaN as null (an empty cell of the CSV).
-fn opt_f64s(values: impl Iterator<Item = f64>) -> ArrayRef {
-    Arc::new(Float64Array::from_iter(
-        values.map(|v| (!v.is_nan()).then_some(v)),
-    ))
-}
-
-fn texts<'a>(values: impl Iterator<Item = &'a str>) -> ArrayRef {
-    Arc::new(StringArray::from_iter_values(values))
-}
-
 fn batch(columns: Vec<(&str, ArrayRef)>) -> RecordBatch {
     let fields: Vec<Field> = columns
         .iter()
@@ -95,128 +80,63 @@ fn batch(columns: Vec<(&str, ArrayRef)>) -> RecordBatch {
     RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays).expect("columns of one length")
 }
 
-/// The trace, with `trace.csv`'s columns: states as recorded, and the cells
-/// the CSV leaves empty as nulls.
-///
-/// A run with a vertical plane (`vertical`, one entry per row) adds
-/// `trace.csv`'s vertical columns, `z_m, theta_rad, w_mps, q_radps, stern_rad,
-/// depth_cmd_m`, and `altitude_m` over a seabed (null without one).
-pub fn trace_batch(rows: &[TraceRow], vertical: &[VerticalRow], names: &[String]) -> RecordBatch {
-    let name = |r: &TraceRow| names[r.vehicle as usize].as_str();
-    let mut columns = vec![
-        ("t_s", f64s(rows.iter().map(|r| r.t_s))),
-        ("vehicle", texts(rows.iter().map(name))),
-        ("x_m", f64s(rows.iter().map(|r| r.state.x_m))),
-        ("y_m", f64s(rows.iter().map(|r| r.state.y_m))),
-        ("psi_rad", f64s(rows.iter().map(|r| r.state.psi_rad))),
-        ("v_mps", f64s(rows.iter().map(|r| r.state.v_mps))),
-        ("r_radps", f64s(rows.iter().map(|r| r.state.r_radps))),
-        (
-            "rudder_rad",
-            f64s(rows.iter().map(|r| r.telemetry.rudder_rad)),
-        ),
-        (
-            "speed_mps",
-            f64s(rows.iter().map(|r| r.telemetry.speed_mps)),
-        ),
-        (
-            "waypoint",
-            Arc::new(Int64Array::from_iter(rows.iter().map(|r| {
-                let w = r.telemetry.waypoint;
-                (w > 0).then_some(i64::from(w))
-            }))),
-        ),
-        (
-            "range_m",
-            opt_f64s(rows.iter().map(|r| r.telemetry.range_m)),
-        ),
-        (
-            "bearing_rad",
-            Arc::new(Float64Array::from_iter(rows.iter().map(|r| {
-                // The CSV leaves both empty when the range is.
-                (!r.telemetry.range_m.is_nan()).then_some(r.telemetry.bearing_rad)
-            }))),
-        ),
-        (
-            "contact",
-            texts(rows.iter().map(|r| r.telemetry.contact.as_str())),
-        ),
-        (
-            "step",
-            Arc::new(Int64Array::from_iter_values(
-                rows.iter().map(|r| r.step as i64),
-            )),
-        ),
-        (
-            "range_meas_m",
-            opt_f64s(rows.iter().map(|r| r.telemetry.range_meas_m)),
-        ),
-        (
-            "bearing_meas_rad",
-            opt_f64s(rows.iter().map(|r| r.telemetry.bearing_meas_rad)),
-        ),
-        (
-            "range_est_m",
-            opt_f64s(rows.iter().map(|r| r.telemetry.range_est_m)),
-        ),
-        (
-            "bearing_est_rad",
-            opt_f64s(rows.iter().map(|r| r.telemetry.bearing_est_rad)),
-        ),
-        (
-            "slot_x_m",
-            opt_f64s(rows.iter().map(|r| r.telemetry.slot_x_m)),
-        ),
-        (
-            "slot_y_m",
-            opt_f64s(rows.iter().map(|r| r.telemetry.slot_y_m)),
-        ),
-    ];
-    if !vertical.is_empty() {
-        let v = vertical;
-        columns.extend([
-            ("z_m", f64s(v.iter().map(|v| v.z_m))),
-            ("theta_rad", f64s(v.iter().map(|v| v.theta_rad))),
-            ("w_mps", f64s(v.iter().map(|v| v.w_mps))),
-            ("q_radps", f64s(v.iter().map(|v| v.q_radps))),
-            (
-                "stern_rad",
-                f64s(rows.iter().map(|r| r.telemetry.stern_rad)),
-            ),
-            (
-                "depth_cmd_m",
-                f64s(rows.iter().map(|r| r.telemetry.depth_cmd_m)),
-            ),
-            ("altitude_m", opt_f64s(v.iter().map(|v| v.altitude_m))),
-        ]);
-    }
+/// The trace, with the columns of the run's record (those `trace.csv` has,
+/// from the same declaration): reals as float64 with nulls where the CSV
+/// leaves a cell empty, counts and indices as int64, names and words as
+/// strings.
+pub fn trace_batch(t: &rec::Table) -> RecordBatch {
+    let columns = t
+        .schema()
+        .columns()
+        .iter()
+        .map(|c| (c.name, array_of(c.kind, t.values(c))))
+        .collect();
     batch(columns)
 }
 
+/// One column's values as an Arrow array of its kind.
+fn array_of<'a>(kind: rec::Kind, values: impl Iterator<Item = rec::Value<'a>>) -> ArrayRef {
+    use rec::Value as V;
+    match kind {
+        rec::Kind::Real => Arc::new(Float64Array::from_iter(values.map(|v| match v {
+            V::Real(x) if !x.is_nan() => Some(x),
+            _ => None,
+        }))),
+        rec::Kind::Count | rec::Kind::Index => {
+            Arc::new(Int64Array::from_iter(values.map(|v| match v {
+                V::Count(n) => Some(n as i64),
+                V::Index(0) => None,
+                V::Index(n) => Some(n as i64),
+                _ => None,
+            })))
+        }
+        rec::Kind::Vehicle | rec::Kind::Word => {
+            Arc::new(StringArray::from_iter(values.map(|v| match v {
+                V::Vehicle(s) => Some(s),
+                V::Word(s) => Some(s),
+                _ => None,
+            })))
+        }
+        rec::Kind::Flag => Arc::new(BooleanArray::from_iter(values.map(|v| match v {
+            V::Flag(b) => Some(b),
+            _ => None,
+        }))),
+    }
+}
+
 /// The detections, with `detections.csv`'s columns (`associated` a bool).
-pub fn detections_batch(rows: &[DetectionRow], names: &[String]) -> RecordBatch {
-    batch(vec![
-        ("t_s", f64s(rows.iter().map(|r| r.t_s))),
-        (
-            "vehicle",
-            texts(rows.iter().map(|r| names[r.vehicle as usize].as_str())),
-        ),
-        ("range_m", f64s(rows.iter().map(|r| r.detection.range_m))),
-        (
-            "bearing_rad",
-            f64s(rows.iter().map(|r| r.detection.bearing_rad)),
-        ),
-        (
-            "intensity_db",
-            f64s(rows.iter().map(|r| r.detection.intensity_db)),
-        ),
-        (
-            "associated",
-            Arc::new(BooleanArray::from_iter(
-                rows.iter().map(|r| Some(r.associated)),
-            )),
-        ),
-    ])
+pub fn detections_batch(t: &rec::Table) -> RecordBatch {
+    let names = t.names();
+    let rows = t.detections();
+    let columns = rec::DETECTION_COLUMNS
+        .iter()
+        .enumerate()
+        .map(|(k, &(name, _, kind, _))| {
+            let values = rows.iter().map(move |r| rec::detection_values(r, names)[k]);
+            (name, array_of(kind, values))
+        })
+        .collect();
+    batch(columns)
 }
 
 /// Columns of cells, typed as `runs.parquet` types them (a column of whole

@@ -42,7 +42,7 @@ use shoal::scenario::{self, Scenario};
 use shoal::sim::{NoObserver, StopReason, World};
 use shoal::spatial::VehicleId;
 
-use crate::errors::{self, guard};
+use crate::errors::guard;
 use crate::scenario::PyScenario;
 
 /// Values in an agent's observation.
@@ -280,7 +280,7 @@ impl Episode {
                 (None, _) => (0.0, 0.0, 0.0, 0.0),
             };
             a.last = now;
-            let r_radps = self.world.states()[a.id].r_radps;
+            let r_radps = self.world.poses()[a.id].r_radps;
             let values = [
                 range,
                 bearing,
@@ -414,12 +414,6 @@ impl PyEnvCore {
         guard(|| {
             let source = PyScenario::resolve(scenario)?;
             let base = source.scenario.clone();
-            if base.has_depth() {
-                return Err(errors::bad_input(&format!(
-                    "{}: the environments fly the horizontal plane only, and this scenario has a vertical plane (depth tables); shoal.run runs it",
-                    source.source
-                )));
-            }
             if agents.is_empty() {
                 return Err(PyValueError::new_err(
                     "an environment needs at least one agent",

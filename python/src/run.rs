@@ -6,11 +6,11 @@ use std::time::Instant;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use shoal::metrics::Metrics;
 use shoal::output::run_writer::{RunWriter, WriteOptions};
-use shoal::run::{RunOutput, Summary, Timing, TraceRecorder};
+use shoal::record::{Schema, Table};
+use shoal::run::{Recording, RunError, RunOutput, Summary, Timing};
 use shoal::scenario::{self, Invalid, Override, Scenario};
-use shoal::sim::{SimError, StopReason, World};
+use shoal::sim::{SimError, StopReason};
 
 use crate::arrow::{self, PyTable};
 use crate::errors::{self, guard};
@@ -28,6 +28,8 @@ pub enum Failure {
     Sim(SimError),
     /// Ctrl-C.
     Interrupted,
+    /// The record could not be kept.
+    Record(String),
 }
 
 impl Failure {
@@ -37,64 +39,46 @@ impl Failure {
             Failure::Build(inv) => sc.build_error(inv),
             Failure::Sim(e) => errors::diverged(&sc.source, &e),
             Failure::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
+            Failure::Record(m) => errors::internal(&m),
         }
     }
 }
 
-/// Steps `world` to its end with `obs` watching, asking `poll` every 64
-/// steps whether to stop.
-pub fn step_to_end<O: shoal::sim::Observer>(
-    world: &mut World,
-    obs: &mut O,
-    poll: &dyn Fn() -> bool,
-) -> Result<StopReason, Failure> {
-    loop {
-        if let Some(reason) = world.step(obs).map_err(Failure::Sim)? {
-            return Ok(reason);
-        }
-        if world.steps().is_multiple_of(64) && poll() {
-            return Err(Failure::Interrupted);
+impl From<RunError> for Failure {
+    fn from(e: RunError) -> Failure {
+        match e {
+            RunError::Build(inv) => Failure::Build(inv),
+            RunError::Sim(e) => Failure::Sim(e),
+            RunError::Interrupted => Failure::Interrupted,
+            RunError::Record(e) => Failure::Record(e.to_string()),
         }
     }
 }
 
-/// Builds and runs `sc` as `shoal run` does (`run::run`): the trace every
-/// `output.record_every` steps (none unless `record`), the metrics every
-/// step, and the summary with the wall time of the whole.
-///
-/// A scenario with a vertical plane runs through the library's own loop in
-/// both planes (`run::run`), which Ctrl-C stops only at its end.
+/// Builds and runs `sc` as `shoal run` does (`run::execute`): the trace every
+/// `output.record_every` steps into a table in memory (none unless
+/// `record`), the metrics every step, and the summary with the wall time of
+/// the whole; `poll` is asked every few steps whether to stop.
 pub fn execute(sc: &Scenario, record: bool, poll: &dyn Fn() -> bool) -> Result<RunOutput, Failure> {
     let started = Instant::now();
-    if sc.has_depth() {
-        let every = if record { None } else { Some(u64::MAX) };
-        let mut out = shoal::run::run(sc, every).map_err(|e| match e {
-            shoal::run::RunError::Build(inv) => Failure::Build(inv),
-            shoal::run::RunError::Sim(e) => Failure::Sim(e),
-        })?;
-        out.summary.timing = Some(timing(&out.summary, started.elapsed().as_secs_f64()));
-        return Ok(out);
-    }
     let built = scenario::build(sc).map_err(Failure::Build)?;
-    let (mut world, mut metrics) = (built.world, built.metrics);
-    let n = world.vehicles().len();
-    let stop;
-    let trace = if record {
-        let mut trace = TraceRecorder::new(sc.output.record_every, world.max_steps(), n);
-        trace.reserve_detections(&world);
-        stop = step_to_end(&mut world, &mut (&mut trace, &mut metrics), poll)?;
-        trace
-    } else {
-        stop = step_to_end(&mut world, &mut metrics, poll)?;
-        TraceRecorder::new(1, 0, 0)
-    };
-    let mut summary = shoal::run::summarize(sc, &world, stop, &metrics);
-    summary.timing = Some(timing(&summary, started.elapsed().as_secs_f64()));
+    let every = sc.output.record_every;
+    let mut table = Table::new(
+        Schema::of(&built.world),
+        shoal::run::names(&built.world),
+        every,
+        usize::MAX,
+    );
+    let recording = record.then_some(Recording {
+        every,
+        sink: &mut table,
+    });
+    let mut done = shoal::run::execute(sc, built, recording, Some(poll))?;
+    done.summary.timing = Some(timing(&done.summary, started.elapsed().as_secs_f64()));
     Ok(RunOutput {
-        trace,
-        fleet: metrics.samples().to_vec(),
-        summary,
-        vertical: Vec::new(),
+        trace: table,
+        fleet: done.fleet,
+        summary: done.summary,
     })
 }
 
@@ -105,22 +89,6 @@ pub fn timing(s: &Summary, wall: f64) -> Timing {
         wall_time_s: wall,
         real_time_factor: s.end_time_s / wall.max(1e-12),
         vehicle_steps_per_s: s.steps as f64 * n / wall.max(1e-12),
-    }
-}
-
-/// The metrics of a finished world as a run's output (no trace).
-pub fn output_of(
-    sc: &Scenario,
-    world: &World,
-    stop: StopReason,
-    metrics: &Metrics,
-    trace: TraceRecorder,
-) -> RunOutput {
-    RunOutput {
-        summary: shoal::run::summarize(sc, world, stop, metrics),
-        fleet: metrics.samples().to_vec(),
-        trace,
-        vertical: Vec::new(),
     }
 }
 
@@ -222,8 +190,7 @@ impl PyRun {
         guard(|| {
             self.recorded()?;
             let t = self.trace.get_or_try_init(py, || {
-                let o = &self.output;
-                let b = arrow::trace_batch(&o.trace.rows, &o.vertical, &o.summary.vehicles);
+                let b = arrow::trace_batch(&self.output.trace);
                 Py::new(py, PyTable::new(b, "trace"))
             })?;
             Ok(t.clone_ref(py))
@@ -237,10 +204,7 @@ impl PyRun {
         guard(|| {
             self.recorded()?;
             let t = self.detections.get_or_try_init(py, || {
-                let b = arrow::detections_batch(
-                    &self.output.trace.detections,
-                    &self.output.summary.vehicles,
-                );
+                let b = arrow::detections_batch(&self.output.trace);
                 Py::new(py, PyTable::new(b, "detections"))
             })?;
             Ok(t.clone_ref(py))

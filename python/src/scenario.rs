@@ -352,12 +352,7 @@ impl PyScenario {
     /// steps at most, and how large its trace can grow.
     fn check<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
-            if self.scenario.has_depth() {
-                scenario::build_depth(&self.scenario).map(|_| ())
-            } else {
-                scenario::build(&self.scenario).map(|_| ())
-            }
-            .map_err(|e| self.build_error(e))?;
+            scenario::build(&self.scenario).map_err(|e| self.build_error(e))?;
             let sc = &self.scenario;
             let size = trace_size(sc);
             let d = PyDict::new(py);

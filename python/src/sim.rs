@@ -8,7 +8,8 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use shoal::control::Command;
 use shoal::metrics::Metrics;
-use shoal::run::TraceRecorder;
+use shoal::record::{Column, Kind, Recorder, Row, Schema, Table};
+use shoal::run::RunOutput;
 use shoal::scenario;
 use shoal::sensor::Contact;
 use shoal::sim::{Pilot, SimError, StopReason, World};
@@ -25,45 +26,33 @@ pub enum VehicleRef {
     Index(usize),
 }
 
-/// The field names of `Sim.states()`.
-pub const STATE_FIELDS: [&str; 5] = ["x_m", "y_m", "psi_rad", "v_mps", "r_radps"];
-/// The field names of `Sim.telemetry()`.
-pub const TELEMETRY_FIELDS: [&str; 10] = [
-    "rudder_rad",
-    "speed_mps",
-    "range_m",
-    "bearing_rad",
-    "range_meas_m",
-    "bearing_meas_rad",
-    "range_est_m",
-    "bearing_est_rad",
-    "slot_x_m",
-    "slot_y_m",
-];
 /// The field names of `Measurements.detections`.
 pub const DETECTION_FIELDS: [&str; 3] = ["range_m", "bearing_rad", "intensity_db"];
 
-static STATE_DTYPE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-static TELEMETRY_DTYPE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static DETECTION_DTYPE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
-/// A NumPy structured array of `rows` records of `fields` (all float64)
-/// from their values, record by record.
+/// The NumPy dtype of records of `fields`, all float64.
+fn dtype<'py>(py: Python<'py>, fields: &[&str]) -> PyResult<Bound<'py, PyAny>> {
+    let spec: Vec<(&str, &str)> = fields.iter().map(|f| (*f, "<f8")).collect();
+    py.import("numpy")?.getattr("dtype")?.call1((spec,))
+}
+
+/// A NumPy structured array of records of `fields` (all float64) from their
+/// values, record by record; the dtype made once into `cache` when given.
 pub fn records<'py>(
     py: Python<'py>,
-    cache: &PyOnceLock<Py<PyAny>>,
+    cache: Option<&PyOnceLock<Py<PyAny>>>,
     fields: &[&str],
     values: Vec<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let dtype = cache.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-        let spec: Vec<(&str, &str)> = fields.iter().map(|f| (*f, "<f8")).collect();
-        Ok(py
-            .import("numpy")?
-            .getattr("dtype")?
-            .call1((spec,))?
-            .unbind())
-    })?;
-    PyArray1::from_vec(py, values).call_method1("view", (dtype.bind(py),))
+    let dtype = match cache {
+        Some(c) => c
+            .get_or_try_init(py, || dtype(py, fields).map(Bound::unbind))?
+            .bind(py)
+            .clone(),
+        None => dtype(py, fields)?,
+    };
+    PyArray1::from_vec(py, values).call_method1("view", (dtype,))
 }
 
 /// A step's measurements of one vehicle's sensor.
@@ -90,7 +79,7 @@ impl PyMeasurements {
     fn detections<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         records(
             py,
-            &DETECTION_DTYPE,
+            Some(&DETECTION_DTYPE),
             &DETECTION_FIELDS,
             self.detections.clone(),
         )
@@ -194,7 +183,8 @@ impl PyEstimate {
 #[pyclass(name = "Sim", module = "shoal")]
 pub struct PySim {
     world: World,
-    trace: Option<TraceRecorder>,
+    trace: Option<Recorder<Table>>,
+    schema: Schema,
     metrics: Metrics,
     scenario: PyScenario,
     names: Vec<String>,
@@ -279,12 +269,6 @@ impl PySim {
     fn new(scenario: &Bound<'_, PyAny>, every: Option<u64>) -> PyResult<PySim> {
         guard(|| {
             let mut sc = PyScenario::resolve(scenario)?;
-            if sc.scenario.has_depth() {
-                return Err(errors::bad_input(&format!(
-                    "{}: shoal.Sim steps the horizontal plane only, and this scenario has a vertical plane (depth tables); shoal.run runs it",
-                    sc.source
-                )));
-            }
             if let Some(n) = every {
                 if n == 0 {
                     return Err(errors::bad_input("every must be at least 1"));
@@ -293,16 +277,16 @@ impl PySim {
             }
             let built = scenario::build(&sc.scenario).map_err(|e| sc.build_error(e))?;
             let world = built.world;
-            let mut trace = TraceRecorder::new(
-                sc.scenario.output.record_every,
-                world.max_steps(),
-                world.vehicles().len(),
-            );
-            trace.reserve_detections(&world);
+            let every = sc.scenario.output.record_every;
+            let schema = Schema::of(&world);
+            let names = shoal::run::names(&world);
+            let table = Table::new(schema.clone(), names.clone(), every, usize::MAX);
+            let trace = Recorder::new(every, schema.state_dim(), table);
             Ok(PySim {
-                names: world.vehicles().iter().map(|v| v.name.clone()).collect(),
+                names,
                 world,
                 trace: Some(trace),
+                schema,
                 metrics: built.metrics,
                 scenario: sc,
                 stop: None,
@@ -418,44 +402,60 @@ impl PySim {
     }
 
     /// Every vehicle's state now: a NumPy structured array, one record per
-    /// vehicle in arena order, fields `x_m` (north), `y_m` (east), `psi_rad`
-    /// (heading clockwise from north, not wrapped), `v_mps` (sway), `r_radps`
-    /// (yaw rate). `numpy.lib.recfunctions.structured_to_unstructured(s)`
-    /// makes it an (n, 5) float array.
+    /// vehicle in arena order, a float64 field per component of its model's
+    /// state, as the trace names them (the thesis's vehicle: `x_m` north,
+    /// `y_m` east, `psi_rad` heading clockwise from north, not wrapped,
+    /// `v_mps` sway, `r_radps` yaw rate).
+    /// `numpy.lib.recfunctions.structured_to_unstructured(s)` makes it an
+    /// (n, components) float array.
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let mut v = Vec::with_capacity(self.names.len() * 5);
-            for s in self.world.states() {
-                v.extend_from_slice(&[s.x_m, s.y_m, s.psi_rad, s.v_mps, s.r_radps]);
+            let fields: Vec<&str> = self
+                .schema
+                .columns()
+                .iter()
+                .filter(|c| c.is_state())
+                .map(|c| c.name)
+                .collect();
+            let dim = fields.len();
+            let mut v = vec![0.0; self.names.len() * dim];
+            let states = self.world.states();
+            for (i, out) in v.chunks_mut(dim.max(1)).enumerate().take(self.names.len()) {
+                states.write(i, out);
             }
-            records(py, &STATE_DTYPE, &STATE_FIELDS, v)
+            records(py, None, &fields, v)
         })
     }
 
     /// What each vehicle computed in the last step, from its state at that
     /// step's start (as the trace records it): a NumPy structured array with
-    /// fields `rudder_rad`, `speed_mps` (applied), `range_m`, `bearing_rad`
-    /// (true, to the target), `range_meas_m`, `bearing_meas_rad` (the
-    /// detection used), `range_est_m`, `bearing_est_rad` (a tracker's
-    /// estimate), `slot_x_m`, `slot_y_m` (the slot, true); NaN where none.
+    /// a float64 field for each real column of the trace beyond the time and
+    /// the state (`rudder_rad`, `speed_mps` applied; `range_m`, `bearing_rad`
+    /// true, to the target; `range_meas_m`, `bearing_meas_rad` the detection
+    /// used; `range_est_m`, `bearing_est_rad` an estimate; `slot_x_m`,
+    /// `slot_y_m` the slot, true; and the columns of the run's features);
+    /// NaN where none.
     fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let mut v = Vec::with_capacity(self.names.len() * TELEMETRY_FIELDS.len());
-            for t in self.world.telemetry() {
-                v.extend_from_slice(&[
-                    t.rudder_rad,
-                    t.speed_mps,
-                    t.range_m,
-                    t.bearing_rad,
-                    t.range_meas_m,
-                    t.bearing_meas_rad,
-                    t.range_est_m,
-                    t.bearing_est_rad,
-                    t.slot_x_m,
-                    t.slot_y_m,
-                ]);
+            let columns: Vec<&Column> = self
+                .schema
+                .columns()
+                .iter()
+                .filter(|c| c.kind == Kind::Real && c.is_telemetry())
+                .collect();
+            let fields: Vec<&str> = columns.iter().map(|c| c.name).collect();
+            let mut v = Vec::with_capacity(self.names.len() * fields.len());
+            for (t, name) in self.world.telemetry().iter().zip(&self.names) {
+                let row = Row {
+                    step: self.world.steps(),
+                    t_s: self.world.time_s(),
+                    vehicle: name,
+                    state: &[],
+                    telemetry: t,
+                };
+                v.extend(columns.iter().map(|c| c.value(&row).as_f64()));
             }
-            records(py, &TELEMETRY_DTYPE, &TELEMETRY_FIELDS, v)
+            records(py, None, &fields, v)
         })
     }
 
@@ -582,13 +582,19 @@ impl PySim {
             };
             let trace = self.trace.take().expect("a Sim not finished has its trace");
             self.finished = true;
-            let output = pyrun::output_of(
-                &self.scenario.scenario,
-                &self.world,
-                stop,
-                &self.metrics,
-                trace,
-            );
+            let table = trace
+                .finish()
+                .map_err(|e| errors::internal(&e.to_string()))?;
+            let output = RunOutput {
+                summary: shoal::run::summarize(
+                    &self.scenario.scenario,
+                    &self.world,
+                    stop,
+                    &self.metrics,
+                ),
+                fleet: self.metrics.samples().to_vec(),
+                trace: table,
+            };
             Ok(PyRun::new(output, self.scenario.clone(), true))
         })
     }

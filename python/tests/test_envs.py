@@ -170,9 +170,22 @@ def test_the_fleet_ends_together_and_keeps_missing_actions():
         env.step({})
 
 
-def test_a_scenario_with_a_vertical_plane_is_refused_by_name():
-    with pytest.raises(shoal.ScenarioError, match="horizontal plane only"):
-        FollowEnv("thesis-depth")
+def test_a_scenario_with_a_vertical_plane_is_flown_in_both_planes():
+    # The agent flies rudder and speed; the follower's own depth pilot holds
+    # its depth, 2 m above its leader.
+    env = FollowEnv("thesis-depth", start_jitter_m=0, start_jitter_deg=0)
+    obs, _ = env.reset(seed=0)
+    for _ in range(200):
+        obs, reward, terminated, truncated, _ = env.step(np.array([1.6, 0.0], np.float32))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        if terminated or truncated:
+            break
+    fleet = FleetEnv("dive-wedge")
+    fleet.reset(seed=0)
+    for _ in range(50):
+        if not fleet.agents:
+            break
+        fleet.step({a: np.array([1.5, 0.0], np.float32) for a in fleet.agents})
 
 
 def test_scenario_sensor_and_settings_are_chosen():

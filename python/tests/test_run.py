@@ -84,8 +84,7 @@ def test_detections_are_the_command_lines(cli, tmp_path):
 def test_a_depth_run_is_the_command_lines_in_both_planes(cli, tmp_path):
     """A scenario with a vertical plane runs in both planes, as `shoal run`
     runs it: the same trace bytes, the vertical columns in the Arrow trace,
-    the depth in the summary; the stepping API and the environments, which
-    fly the horizontal plane only, refuse it by name."""
+    the depth in the summary; the stepping API steps it too."""
     run_cli(cli, ["run", "dive-wedge", "--out", str(tmp_path / "cli"), "--no-plots"], tmp_path)
     run = shoal.run(shoal.Scenario.preset("dive-wedge"))
     out = run.save(tmp_path / "py", plots=False)
@@ -98,8 +97,11 @@ def test_a_depth_run_is_the_command_lines_in_both_planes(cli, tmp_path):
     assert [bits(v) for v in trace.column("z_m").to_pylist()] == [bits(v) for v in want.column("z_m").to_pylist()]
     depth = {d["name"]: d for d in run.summary["depth"]}
     assert depth["leader"]["depth_range_m"][1] > 45.0
-    with pytest.raises(shoal.ScenarioError, match="vertical plane"):
-        shoal.Sim(shoal.Scenario.preset("thesis-depth"))
+    sim = shoal.Sim(shoal.Scenario.preset("thesis-depth"))
+    sim.step(100)
+    states = sim.states()
+    assert states.dtype.names[:5] == ("x_m", "y_m", "z_m", "psi_rad", "theta_rad")
+    assert states["z_m"][0] == pytest.approx(5.0, abs=0.5)  # the leader on its first leg's depth
     assert shoal.Scenario.preset("thesis-depth").check()["vehicles"] == 2
 
 
@@ -213,34 +215,47 @@ def test_run_takes_a_preset_name_or_a_path(tmp_path):
     assert shoal.run("thesis", trace=False).summary["steps"] == 8690
 
 
-# The digests of tests/preset_golden.rs: trace.csv and detections.csv as the
-# code before the core's reshaping wrote them.
-GOLDEN = [
-    ("thesis", {}, "8de4796d3a3127dd98864a3f01d135a8cedfb0a7633700ab888f9956c0937e37", None),
-    ("thesis-sonar", {}, "18594605fa124be6933566bafc63773a0610e332c9fc783243e523f15aea6596",
-     "0a50c7f31849f8e62db8fe5fc751c187e16f3de4a7483587fb0a8d6a4d96d6c7"),
-    ("wedge-5-ideal", {}, "5ef4f592e2643f52a5517dbaf906a1011abec1a0161004d891c8245761c4e3c0",
-     "5e66e5fcb7b552bd5f98a0eeb244e900f44eba852f6db384dbb9f771506c0624"),
-    ("fleet-1000", {"simulation.duration_s": 10, "output.record_every": 8},
-     "64cfd321a2022ceda10f2bc3a1d83178785d633e21fd28be46d6eff1df806637",
-     "d10126a4f57f35f3d5cb4e64f1d8cbfd0b2e55c308b0f9c4cd6782fde61a5bee"),
-]
+# Presets run shortened here (their full runs take too long for a test):
+# the overrides tests/preset_values.rs runs them with.
+SHORTENED = {"fleet-1000": {"simulation.duration_s": 10, "output.record_every": 8}}
 
 
-@pytest.mark.parametrize("preset,sets,trace,detections", GOLDEN, ids=[g[0] for g in GOLDEN])
-def test_presets_keep_their_golden_traces_from_python(preset, sets, trace, detections, tmp_path):
-    import hashlib
+def numbers_equal_bitwise(got: pa.Table, want: pa.Table) -> None:
+    """Every column equal: reals by their bits (a null is NaN, as an empty
+    CSV cell is), the rest as text."""
+    assert got.column_names == want.column_names
+    assert got.num_rows == want.num_rows
+    for name in got.column_names:
+        a, b = got.column(name).to_pylist(), want.column(name).to_pylist()
+        if pa.types.is_floating(got.schema.field(name).type) or pa.types.is_floating(want.schema.field(name).type):
+            nan = lambda v: math.nan if v is None else float(v)
+            assert [bits(nan(x)) for x in a] == [bits(nan(y)) for y in b], name
+        else:
+            assert [None if v is None else str(v) for v in a] == [None if v is None else str(v) for v in b], name
 
+
+@pytest.mark.parametrize("preset", sorted(shoal.presets()))
+def test_every_preset_trace_is_the_command_lines_column_for_column(preset, cli, tmp_path):
+    """For every preset (the list, so a new one is covered without editing
+    this): `shoal.run`'s trace has the columns of the command line's
+    trace.csv, every number with the same bits; its detections too; and a
+    `Sim` stepped to the end gives the same trace."""
+    sets = SHORTENED.get(preset, {})
+    args = ["run", preset, "--out", str(tmp_path / "cli"), "--no-plots"]
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v}"]
+    run_cli(cli, args, tmp_path)
     sc = shoal.Scenario.preset(preset)
     for k, v in sets.items():
         sc.set(k, v)
-    out = shoal.run(sc).save(tmp_path / preset, plots=False)
-    digest = lambda name: hashlib.sha256((out / name).read_bytes()).hexdigest()
-    assert digest("trace.csv") == trace
-    if detections:
-        assert digest("detections.csv") == detections
-    # Stepped from Python, the same.
+    run = shoal.run(sc)
+    want = read_csv(tmp_path / "cli" / "trace.csv")
+    numbers_equal_bitwise(pa.table(run.trace), want)
+    if (tmp_path / "cli" / "detections.csv").exists():
+        numbers_equal_bitwise(pa.table(run.detections), pacsv.read_csv(tmp_path / "cli" / "detections.csv",
+                              convert_options=pacsv.ConvertOptions(column_types={"associated": pa.bool_()})))
+    if preset in SHORTENED or len(run.vehicles) > 20:
+        return
     sim = shoal.Sim(sc)
     sim.step(10**9)
-    out = sim.finish().save(tmp_path / f"{preset}-sim", plots=False)
-    assert digest("trace.csv") == trace
+    numbers_equal_bitwise(pa.table(sim.finish().trace), want)

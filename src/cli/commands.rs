@@ -159,12 +159,15 @@ pub fn run(
     // Refuse the directory before running, not after.
     let writer = RunWriter::prepare(&out).map_err(|e| write_failure(e, "--out"))?;
     let started = Instant::now();
-    let mut result = run::run(&sc, None).map_err(|e| match e {
-        run::RunError::Build(problem) => input.build_failure(problem),
-        e => run_failure(&input.loaded.source, e),
-    })?;
+    let built = scenario::build(&sc).map_err(|e| input.build_failure(e))?;
+    // The trace streams into the staging directory as the run goes.
+    let mut staged = writer
+        .start(&sc, &built.world, sc.output.record_every)
+        .map_err(|e| write_failure(e, "--out"))?;
+    let mut done = run::execute(&sc, built, Some(staged.recording()), None)
+        .map_err(|e| run_failure(&input.loaded.source, e))?;
     let wall = started.elapsed().as_secs_f64();
-    let s = &mut result.summary;
+    let s = &mut done.summary;
     let n = s.vehicles.len() as f64;
     s.timing = Some(Timing {
         wall_time_s: wall,
@@ -176,10 +179,11 @@ pub fn run(
         html: viewers.html,
         mcap: viewers.mcap,
     };
-    let written = writer
-        .write(&result, &sc, opts)
+    let summary = done.summary.clone();
+    let written = staged
+        .finish(&sc, done, opts)
         .map_err(|e| write_failure(e, "--out"))?;
-    super::summary::print_summary(&result.summary, &written);
+    super::summary::print_summary(&summary, &written);
     Ok(())
 }
 
@@ -190,6 +194,8 @@ fn run_failure(source: &str, e: run::RunError) -> Failure {
     match e {
         run::RunError::Build(_) => bad_input(message),
         run::RunError::Sim(_) => failed(message),
+        run::RunError::Record(_) => io_failure(message),
+        run::RunError::Interrupted => failed(message),
     }
 }
 
@@ -269,7 +275,11 @@ pub fn model(args: &ScenarioArgs) -> Result<(), Failure> {
     let loaded = &input.loaded;
     let sc = &loaded.scenario;
     for (name, spec) in &sc.vehicles {
-        let m = SteeringModel::new(spec.model).map_err(|e| {
+        let Some(params) = spec.steering_params() else {
+            say!("vehicle {name}: model kind {}", spec.model.kind());
+            continue;
+        };
+        let m = SteeringModel::new(params).map_err(|e| {
             bad_input(format!(
                 "{}: key 'vehicles.{name}.model': {e}",
                 loaded.source
@@ -296,7 +306,7 @@ pub fn model(args: &ScenarioArgs) -> Result<(), Failure> {
         let limit = autopilot.map_or(deg_to_rad(9.0), |a| a.rudder_limit_rad);
         print_turn(&m, limit);
         if let Some(d) = &spec.depth {
-            super::model_depth::print_vehicle(d, &spec.model).map_err(|e| {
+            super::model_depth::print_vehicle(d, &params).map_err(|e| {
                 bad_input(format!(
                     "{}: key 'vehicles.{name}.depth': {e}",
                     loaded.source

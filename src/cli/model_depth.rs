@@ -30,7 +30,7 @@ fn unstable(p: &[(f64, f64)]) -> &'static str {
 
 /// A vehicle's vertical plane, as built from its `depth` table.
 pub fn print_vehicle(depth: &DepthSpec, steering: &SteeringParams) -> Result<(), String> {
-    let m = VerticalModel::new(depth.params(steering))?;
+    let m = VerticalModel::new(depth.choice().params(steering))?;
     let p = &m.params;
     say!(
         "  vertical plane ({:?}): Iyy = {} kg m^2, zG = {} m, U = {} m/s, M_theta = -zG W = {:.4} N m/rad",

@@ -25,7 +25,10 @@ pub fn describe(p: &SteeringParams) -> String {
 pub fn summary(sc: &Scenario) -> String {
     let mut groups: Vec<(String, Vec<&str>)> = Vec::new();
     for (name, v) in &sc.vehicles {
-        let d = describe(&v.model);
+        let d = match v.steering_params() {
+            Some(p) => describe(&p),
+            None => format!("model kind {}", v.model.kind()),
+        };
         match groups.iter_mut().find(|g| g.0 == d) {
             Some(g) => g.1.push(name),
             None => groups.push((d, vec![name])),

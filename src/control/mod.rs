@@ -15,15 +15,4 @@ pub use pole_placement::{ControlDesignError, ackermann};
 pub use reference::AngleReference;
 pub use sliding::{SlidingModeHeading, SlidingModeParams, sliding_surface};
 
-/// What a pilot asks of its vehicle's actuators in one step (the actuate stage
-/// limits it to what they can deliver).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Command {
-    /// Rudder angle, rad (for REMUS, B2 < 0: a positive rudder turns to port).
-    pub rudder_rad: f64,
-    /// Forward speed through the water, m/s.
-    pub speed_mps: f64,
-    /// Stern-plane angle, rad (positive pitches the nose down; 0 without a
-    /// vertical plane).
-    pub stern_rad: f64,
-}
+pub use crate::model::Command;

@@ -4,9 +4,7 @@
 
 use serde::Serialize;
 
-use crate::model::DepthState;
-use crate::ocean::Seabed;
-use crate::sim::{Observer, StepView};
+use crate::sim::StepView;
 
 /// One vehicle's depth keeping over a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -58,12 +56,13 @@ struct Acc {
 pub struct DepthStats {
     acc: Vec<Acc>,
     steps: u64,
-    seabed: Option<Seabed>,
+    seabed: bool,
 }
 
 impl DepthStats {
-    /// Statistics for `n` vehicles over `seabed` (if any).
-    pub fn new(n: usize, seabed: Option<Seabed>) -> Self {
+    /// Statistics for `n` vehicles, over a seabed or not (the altitudes are
+    /// the world's, in each vehicle's telemetry).
+    pub fn new(n: usize, seabed: bool) -> Self {
         let acc = Acc {
             sq: 0.0,
             max_abs: 0.0,
@@ -98,18 +97,19 @@ impl DepthStats {
                 max_abs_pitch_deg: a.pitch.to_degrees(),
                 max_abs_stern_deg: a.stern_max.to_degrees(),
                 mean_abs_stern_deg: (a.stern_sum / n).to_degrees(),
-                min_altitude_m: self.seabed.as_ref().map(|_| a.altitude),
+                min_altitude_m: self.seabed.then_some(a.altitude),
                 bottom_hit_s: a.hit_s,
-                bottom_steps: self.seabed.as_ref().map(|_| a.bottom_steps),
+                bottom_steps: self.seabed.then_some(a.bottom_steps),
             })
             .collect()
     }
 }
 
-impl Observer<DepthState> for DepthStats {
-    fn on_step(&mut self, view: &StepView<'_, DepthState>) {
+impl DepthStats {
+    /// One step of every vehicle.
+    pub fn on_step(&mut self, view: &StepView<'_>) {
         self.steps += 1;
-        for ((a, s), t) in self.acc.iter_mut().zip(view.states).zip(view.telemetry) {
+        for ((a, s), t) in self.acc.iter_mut().zip(view.poses).zip(view.telemetry) {
             let e = s.z_m - t.depth_cmd_m;
             a.sq += e * e;
             a.max_abs = a.max_abs.max(e.abs());
@@ -118,8 +118,8 @@ impl Observer<DepthState> for DepthStats {
             a.pitch = a.pitch.max(s.theta_rad.abs());
             a.stern_max = a.stern_max.max(t.stern_rad.abs());
             a.stern_sum += t.stern_rad.abs();
-            if let Some(b) = &self.seabed {
-                let h = b.altitude_m(s.x_m, s.y_m, s.z_m);
+            if self.seabed {
+                let h = t.altitude_m;
                 a.altitude = a.altitude.min(h);
                 if h <= 0.0 {
                     a.bottom_steps += 1;

@@ -179,6 +179,8 @@ pub struct Metrics {
     dt_s: f64,
     /// Obstacle statistics (absent with no obstacles).
     obstacles: Option<ObstacleAcc>,
+    /// Depth keeping (absent without a vertical plane).
+    depth: Option<DepthStats>,
 }
 
 /// Fleet samples allocated at the start (more are added as the run goes).
@@ -273,6 +275,7 @@ impl Metrics {
             ),
             dt_s: 0.0,
             obstacles: None,
+            depth: None,
         }
     }
 
@@ -302,6 +305,17 @@ impl Metrics {
     pub fn with_obstacles(mut self, acc: ObstacleAcc) -> Metrics {
         self.obstacles = Some(acc);
         self
+    }
+
+    /// With depth keeping statistics of every vehicle.
+    pub fn with_depth(mut self, stats: DepthStats) -> Metrics {
+        self.depth = Some(stats);
+        self
+    }
+
+    /// The depth keeping of each vehicle (names in arena order), when kept.
+    pub fn depth(&self, names: &[String]) -> Option<Vec<DepthSummary>> {
+        self.depth.as_ref().map(|d| d.summary(names))
     }
 
     /// The obstacle statistics, when kept.
@@ -372,7 +386,7 @@ impl Metrics {
 impl FollowerAcc {
     /// One step of this follower; returns its distance from its slot (NaN for none).
     #[inline(always)]
-    fn on_step<S>(&mut self, view: &StepView<'_, S>, tol_m: f64, straight: bool) -> f64 {
+    fn on_step(&mut self, view: &StepView<'_>, tol_m: f64, straight: bool) -> f64 {
         let f = self;
         let own = &view.poses[f.spec.vehicle];
         let slot_err = view.telemetry[f.spec.vehicle].slot_error_m(own.x_m, own.y_m);
@@ -420,7 +434,7 @@ const PARALLEL_FROM: usize = 256;
 impl Metrics {
     /// The effort statistics' step, on a straight leg or not: on all cores
     /// for large fleets.
-    fn effort_step<S>(&mut self, view: &StepView<'_, S>, straight: bool) {
+    fn effort_step(&mut self, view: &StepView<'_>, straight: bool) {
         if self.effort.is_empty() {
             return;
         }
@@ -441,8 +455,8 @@ impl Metrics {
     }
 }
 
-impl<S: Sync> Observer<S> for Metrics {
-    fn on_step(&mut self, view: &StepView<'_, S>) {
+impl Observer for Metrics {
+    fn on_step(&mut self, view: &StepView<'_>) {
         let straight = self.legs.straight(view.t_s, |i| view.poses[i].r_radps);
         self.effort_step(view, straight);
         // Each follower's accumulator on its own (on all cores for large fleets),
@@ -489,6 +503,9 @@ impl<S: Sync> Observer<S> for Metrics {
         }
         if let Some(o) = &mut self.obstacles {
             o.on_step(view);
+        }
+        if let Some(d) = &mut self.depth {
+            d.on_step(view);
         }
         if self.fleet_series && view.step.is_multiple_of(self.every) {
             let n = self.followers.len().max(1) as f64;

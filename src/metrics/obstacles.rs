@@ -132,7 +132,7 @@ impl ObstacleAcc {
     }
 
     /// One step.
-    pub fn on_step<S>(&mut self, view: &StepView<'_, S>) {
+    pub fn on_step(&mut self, view: &StepView<'_>) {
         self.steps += 1;
         for (i, (p, tel)) in view.poses.iter().zip(view.telemetry).enumerate() {
             let a = &mut self.per[i];

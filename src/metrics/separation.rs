@@ -163,14 +163,14 @@ impl Separation {
     }
 
     /// Looks at one step.
-    pub fn on_step<S>(&mut self, view: &StepView<'_, S>) {
+    pub fn on_step(&mut self, view: &StepView<'_>) {
         self.index(view);
         self.scan(view);
     }
 
     /// The first part of [`Separation::on_step`]: bins the positions in the
     /// grid (so that it can run beside other work of the step).
-    pub fn index<S>(&mut self, view: &StepView<'_, S>) {
+    pub fn index(&mut self, view: &StepView<'_>) {
         let states = view.poses;
         if states.len() >= 2 && states.len() > SMALL_FLEET {
             self.grid.rebuild(states.iter().map(|s| (s.x_m, s.y_m)));
@@ -178,7 +178,7 @@ impl Separation {
     }
 
     /// The rest of [`Separation::on_step`], after [`Separation::index`].
-    pub fn scan<S>(&mut self, view: &StepView<'_, S>) {
+    pub fn scan(&mut self, view: &StepView<'_>) {
         let poses = view.poses;
         if poses.len() < 2 {
             return;
@@ -406,16 +406,12 @@ mod tests {
     }
 
     /// The view of a step of vehicles at `poses`.
-    fn view<'a>(
-        step: u64,
-        t_s: f64,
-        poses: &'a [Pose],
-        tel: &'a [Telemetry],
-    ) -> StepView<'a, VehicleState> {
+    fn view<'a>(step: u64, t_s: f64, poses: &'a [Pose], tel: &'a [Telemetry]) -> StepView<'a> {
+        const NONE: &Vec<VehicleState> = &Vec::new();
         StepView {
             step,
             t_s,
-            states: &[],
+            states: NONE,
             poses,
             telemetry: tel,
         }

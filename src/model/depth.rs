@@ -1,5 +1,5 @@
-//! REMUS 100 in both planes: the steering model and the vertical plane side
-//! by side, decoupled (Healey and Lienard 1993), a second [`Dynamics`].
+//! The thesis's vehicle in both planes: the steering model and the vertical
+//! plane side by side, decoupled (Healey and Lienard 1993), a second [`Model`].
 //!
 //! ```text
 //! [vdot, rdot] = steering(v, r, delta_r, U),      psidot = r
@@ -11,87 +11,47 @@
 //! (Fossen 2011, Eq. 2.18, with roll zero and the sway terms of the pitched
 //! frame dropped, as the decoupling does; the current has no vertical part.)
 
-use super::dynamics::{Breach, Dynamics, Input, Pose, State};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+
+use super::command::Command;
+use super::dynamics::{ActuatorInfo, Applied, Breach, Model, SpeedInput};
+use super::horizontal::Steering;
 use super::kinematics::kinematics;
+use super::pose::{Pose, Start};
+use super::state::State;
 use super::steering::SteeringModel;
+use super::surface::Surface;
 use super::vertical::VerticalModel;
 
-/// The state of a vehicle in both planes: position (X north, Y east, z down,
-/// m), heading and pitch (rad), sway, heave (m/s), yaw and pitch rate (rad/s).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct DepthState {
-    /// North, m.
-    pub x_m: f64,
-    /// East, m.
-    pub y_m: f64,
-    /// Depth, m, positive down.
-    pub z_m: f64,
-    /// Heading, rad, clockwise from north.
-    pub psi_rad: f64,
-    /// Pitch, rad, positive nose up.
-    pub theta_rad: f64,
-    /// Sway, m/s.
-    pub v_mps: f64,
-    /// Yaw rate, rad/s.
-    pub r_radps: f64,
-    /// Heave, m/s, positive down.
-    pub w_mps: f64,
-    /// Pitch rate, rad/s.
-    pub q_radps: f64,
-}
-
-macro_rules! each {
-    ($a:expr, $b:expr, $op:tt) => {
-        DepthState {
-            x_m: $a.x_m $op $b.x_m,
-            y_m: $a.y_m $op $b.y_m,
-            z_m: $a.z_m $op $b.z_m,
-            psi_rad: $a.psi_rad $op $b.psi_rad,
-            theta_rad: $a.theta_rad $op $b.theta_rad,
-            v_mps: $a.v_mps $op $b.v_mps,
-            r_radps: $a.r_radps $op $b.r_radps,
-            w_mps: $a.w_mps $op $b.w_mps,
-            q_radps: $a.q_radps $op $b.q_radps,
-        }
-    };
-}
-
-impl std::ops::Add for DepthState {
-    type Output = DepthState;
-    #[inline]
-    fn add(self, o: DepthState) -> DepthState {
-        each!(self, o, +)
-    }
-}
-
-/// Every component `v`.
-const fn splat(v: f64) -> DepthState {
-    DepthState {
-        x_m: v,
-        y_m: v,
-        z_m: v,
-        psi_rad: v,
-        theta_rad: v,
-        v_mps: v,
-        r_radps: v,
-        w_mps: v,
-        q_radps: v,
-    }
-}
-
-impl std::ops::Mul<f64> for DepthState {
-    type Output = DepthState;
-    #[inline]
-    fn mul(self, h: f64) -> DepthState {
-        each!(self, splat(h), *)
-    }
-}
-
-impl std::ops::Div<f64> for DepthState {
-    type Output = DepthState;
-    #[inline]
-    fn div(self, n: f64) -> DepthState {
-        each!(self, splat(n), /)
+crate::state_vector! {
+    /// The state of a vehicle in both planes: position (X north, Y east, z down,
+    /// m), heading and pitch (rad), sway, heave (m/s), yaw and pitch rate (rad/s).
+    ///
+    /// The appendix's lag is in the horizontal plane's `[psi, v, r]` only (the
+    /// published figures contain it; the appendix has no vertical plane).
+    /// Lagging the vertical plane too would put a step's delay inside the
+    /// depth loop that no vehicle has; with fin servos it is enough to drive
+    /// thesis-depth's high-gain depth autopilot unstable (`tests/depth.rs`,
+    /// `stern_planes_follow_their_servo`).
+    pub struct DepthState {
+        /// North, m.
+        x_m: now "m",
+        /// East, m.
+        y_m: now "m",
+        /// Depth, m, positive down.
+        z_m: now "m",
+        /// Heading, rad, clockwise from north.
+        psi_rad: lag "rad",
+        /// Pitch, rad, positive nose up.
+        theta_rad: now "rad",
+        /// Sway, m/s.
+        v_mps: lag "m/s",
+        /// Yaw rate, rad/s.
+        r_radps: lag "rad/s",
+        /// Heave, m/s, positive down.
+        w_mps: now "m/s",
+        /// Pitch rate, rad/s.
+        q_radps: now "rad/s",
     }
 }
 
@@ -115,80 +75,85 @@ impl State for DepthState {
             q_radps: self.q_radps,
         }
     }
+}
 
-    /// The appendix's lag is in the horizontal plane's `[v, r, psi]` only
-    /// (the published figures contain it; the appendix has no vertical
-    /// plane): those from `before`, the positions and the vertical plane's
-    /// `[w, q, theta]` from `now`. Lagging the vertical plane too would put a
-    /// step's delay inside the depth loop that no vehicle has; with fin
-    /// servos it is enough to drive thesis-depth's high-gain depth autopilot
-    /// unstable (`tests/depth.rs`, `stern_planes_follow_their_servo`).
+/// What the hull of a [`SteeringDepth`] vehicle sees over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DepthInput {
+    /// Rudder angle, rad.
+    pub rudder_rad: f64,
+    /// Forward speed through the water U, m/s.
+    pub speed_mps: f64,
+    /// Stern-plane angle, rad (positive pitches the nose down).
+    pub stern_rad: f64,
+}
+
+impl SpeedInput for DepthInput {
     #[inline]
-    fn lagged(now: &Self, before: &Self) -> Self {
-        DepthState {
-            psi_rad: before.psi_rad,
-            v_mps: before.v_mps,
-            r_radps: before.r_radps,
-            ..*now
+    fn speed_mps(&self) -> f64 {
+        self.speed_mps
+    }
+    #[inline]
+    fn with_speed(self, u_mps: f64) -> Self {
+        DepthInput {
+            speed_mps: u_mps,
+            ..self
         }
-    }
-
-    #[inline]
-    fn is_finite(&self) -> bool {
-        [
-            self.x_m,
-            self.y_m,
-            self.z_m,
-            self.psi_rad,
-            self.theta_rad,
-            self.v_mps,
-            self.r_radps,
-            self.w_mps,
-            self.q_radps,
-        ]
-        .iter()
-        .all(|v| v.is_finite())
-    }
-
-    fn components(&self) -> Vec<(&'static str, f64)> {
-        vec![
-            ("x_m", self.x_m),
-            ("y_m", self.y_m),
-            ("z_m", self.z_m),
-            ("psi_rad", self.psi_rad),
-            ("theta_rad", self.theta_rad),
-            ("v_mps", self.v_mps),
-            ("r_radps", self.r_radps),
-            ("w_mps", self.w_mps),
-            ("q_radps", self.q_radps),
-        ]
     }
 }
 
-/// REMUS 100 in both planes.
+/// The thesis's vehicle in both planes: the steering model and the vertical
+/// plane side by side, decoupled, with the rudder and the stern planes.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Remus3d {
+pub struct SteeringDepth {
     /// The horizontal plane.
     pub steering: SteeringModel,
     /// The vertical plane.
     pub vertical: VerticalModel,
+    /// The rudder.
+    pub rudder: Surface,
+    /// The stern planes (their limit is the depth autopilot's: ideal planes
+    /// are as commanded).
+    pub stern: Surface,
 }
 
-impl Remus3d {
+impl SteeringDepth {
     /// The largest pitch the decoupled model stands for, rad (beyond it the
     /// hull would be past vertical).
     pub const PITCH_LIMIT_RAD: f64 = std::f64::consts::FRAC_PI_2;
 }
 
-impl Dynamics for Remus3d {
+impl Model for SteeringDepth {
     type State = DepthState;
+    type Input = DepthInput;
+
+    fn initial_state(&self, s: &Start) -> DepthState {
+        DepthState {
+            x_m: s.x_m,
+            y_m: s.y_m,
+            z_m: s.z_m,
+            psi_rad: s.psi_rad,
+            v_mps: s.v_mps,
+            r_radps: s.r_radps,
+            ..DepthState::default()
+        }
+    }
+
+    #[inline]
+    fn actuate(&mut self, command: &Command, _state: &DepthState) -> DepthInput {
+        DepthInput {
+            rudder_rad: self.rudder.step(command.rudder_rad),
+            speed_mps: Steering::speed_of(command),
+            stern_rad: self.stern.step(command.stern_rad),
+        }
+    }
 
     #[inline]
     fn derivative(
         &self,
         s: &DepthState,
         pose: &Pose,
-        input: &Input,
+        input: &DepthInput,
         current_mps: (f64, f64),
     ) -> DepthState {
         let u = input.speed_mps;
@@ -214,68 +179,84 @@ impl Dynamics for Remus3d {
         }
     }
 
-    /// What [`Remus3d::breach`] finds nothing in, without naming it (the
-    /// per-step check allocates nothing).
-    #[inline]
-    fn admits(&self, s: &DepthState) -> bool {
-        let e = &self.steering.envelope;
-        s.is_finite()
-            && s.r_radps.abs() <= e.r_max_radps
-            && s.v_mps.abs() <= e.v_max_mps
-            && s.theta_rad.abs() <= Self::PITCH_LIMIT_RAD
-    }
-
-    fn breach(&self, s: &DepthState) -> Option<Breach> {
-        if let Some((quantity, value)) = s.components().into_iter().find(|(_, v)| !v.is_finite()) {
-            return Some(Breach::NonFinite { quantity, value });
-        }
-        let e = &self.steering.envelope;
-        let why = e.why;
-        for (quantity, value, limit, why) in [
-            ("r_radps", s.r_radps, e.r_max_radps, why),
-            ("v_mps", s.v_mps, e.v_max_mps, why),
-            (
-                "theta_rad",
-                s.theta_rad,
-                Self::PITCH_LIMIT_RAD,
-                "a hull past vertical, outside the decoupled model",
-            ),
-        ] {
-            if value.abs() > limit {
-                return Some(Breach::Beyond {
-                    quantity,
-                    value,
-                    limit,
-                    why,
-                });
-            }
-        }
-        None
-    }
-
     #[inline]
     fn velocity_over_ground(
         &self,
         s: &DepthState,
         pose: &Pose,
-        input: &Input,
+        input: &DepthInput,
         current_mps: (f64, f64),
     ) -> (f64, f64) {
         let (cos_t, sin_t) = pose.pitch_trig();
         let u_h = input.speed_mps * cos_t + s.w_mps * sin_t;
         kinematics(current_mps, u_h, s.v_mps, pose.cos_psi, pose.sin_psi)
     }
+
+    #[inline]
+    fn applied(&self, input: &DepthInput, _state: &DepthState) -> Applied {
+        Applied {
+            rudder_rad: input.rudder_rad,
+            speed_mps: input.speed_mps,
+            stern_rad: input.stern_rad,
+            ..Applied::default()
+        }
+    }
+
+    fn actuators(&self) -> ActuatorInfo {
+        Steering::info(&self.rudder, &self.steering)
+    }
+
+    fn is_physical(&self) -> bool {
+        self.rudder.is_servo() || self.stern.is_servo()
+    }
+
+    fn heading_plant(&self) -> (Matrix3<f64>, Vector3<f64>) {
+        (self.steering.a, self.steering.b)
+    }
+
+    fn depth_plant(&self) -> Option<(Matrix4<f64>, Vector4<f64>)> {
+        Some((self.vertical.a, self.vertical.b))
+    }
+
+    /// What [`SteeringDepth::breach`] finds nothing in, without naming it (the
+    /// per-step check allocates nothing).
+    #[inline]
+    fn admits(&self, s: &DepthState) -> bool {
+        let e = &self.steering.envelope;
+        crate::model::Vector::is_finite(s)
+            && s.r_radps.abs() <= e.r_max_radps
+            && s.v_mps.abs() <= e.v_max_mps
+            && s.theta_rad.abs() <= Self::PITCH_LIMIT_RAD
+    }
+
+    fn breach(&self, s: &DepthState) -> Option<Breach> {
+        let e = &self.steering.envelope;
+        Breach::non_finite(s).or_else(|| {
+            Breach::beyond(&[
+                ("r_radps", s.r_radps, e.r_max_radps, e.why),
+                ("v_mps", s.v_mps, e.v_max_mps, e.why),
+                (
+                    "theta_rad",
+                    s.theta_rad,
+                    Self::PITCH_LIMIT_RAD,
+                    "a hull past vertical, outside the decoupled model",
+                ),
+            ])
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{SteeringParams, VerticalParams};
+    use crate::model::{SteeringInput, SteeringParams, VehicleState, VerticalParams};
 
-    fn hull() -> Remus3d {
-        Remus3d {
+    fn hull() -> SteeringDepth {
+        SteeringDepth {
             steering: SteeringModel::new(SteeringParams::REMUS100).unwrap(),
             vertical: VerticalModel::new(VerticalParams::thesis_mirrored()).unwrap(),
+            rudder: Surface::ideal(f64::INFINITY),
+            stern: Surface::ideal(f64::INFINITY),
         }
     }
 
@@ -290,22 +271,25 @@ mod tests {
             r_radps: -0.02,
             ..DepthState::default()
         };
-        let input = Input {
+        let input = DepthInput {
             rudder_rad: 0.1,
             speed_mps: 1.543,
             stern_rad: 0.0,
         };
         let d = h.derivative(&s, &s.pose(), &input, (0.1, -0.2));
-        let flat = crate::model::VehicleState {
+        let flat = VehicleState {
             x_m: 3.0,
             y_m: 0.0,
             psi_rad: 0.4,
             v_mps: 0.05,
             r_radps: -0.02,
         };
-        let f = h
-            .steering
-            .derivative(&flat, &flat.pose(), &input, (0.1, -0.2));
+        let plane = Steering::new(h.steering.clone(), h.rudder);
+        let flat_input = SteeringInput {
+            rudder_rad: 0.1,
+            speed_mps: 1.543,
+        };
+        let f = plane.derivative(&flat, &flat.pose(), &flat_input, (0.1, -0.2));
         assert_eq!(
             (d.x_m, d.y_m, d.psi_rad, d.v_mps, d.r_radps),
             (f.x_m, f.y_m, f.psi_rad, f.v_mps, f.r_radps)
@@ -325,9 +309,9 @@ mod tests {
             w_mps: 0.04,
             ..DepthState::default()
         };
-        let input = Input {
+        let input = DepthInput {
             speed_mps: 1.5,
-            ..Input::default()
+            ..DepthInput::default()
         };
         let d = h.derivative(&s, &s.pose(), &input, (0.0, 0.0));
         let speed = (d.x_m.powi(2) + d.y_m.powi(2) + d.z_m.powi(2)).sqrt();

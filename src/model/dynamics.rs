@@ -1,132 +1,94 @@
-//! The seam every vehicle model plugs into: a state vector, the input it takes,
-//! and the state's time derivative (Fossen, *Handbook of Marine Craft
-//! Hydrodynamics and Motion Control*, 2011, Ch. 7: `xdot = f(x, u, t)`).
+//! The seam every vehicle model plugs into ([`Model`]): a state vector, the
+//! actuators that turn a command into the input the hull sees, and the
+//! state's time derivative (Fossen, *Handbook of Marine Craft Hydrodynamics
+//! and Motion Control*, 2011, Ch. 7: `xdot = f(x, u, t)`).
 //!
 //! The integrator (`sim::Integrator`) knows nothing of a model's fields: it
-//! adds, scales and splits [`State`]s and asks [`Dynamics::derivative`] for
+//! adds, scales and splits [`State`]s and asks [`Model::derivative`] for
 //! rates. The stages of a step see a vehicle through its [`Pose`], which every
-//! state provides.
+//! state provides, and its actuators through [`Applied`].
 
 use std::fmt::Debug;
-use std::ops::{Add, Div, Mul};
 
-/// Where a vehicle is and how it turns, as sensors, pilots and observers see it:
-/// position (X north, Y east, m), heading clockwise from north (rad, not
-/// wrapped) with its cosine and sine, and yaw rate (rad/s); with a vertical
-/// plane, depth, pitch, heave and pitch rate (zero without). Derived from the
-/// state once per step ([`State::pose`]).
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+
+use super::pose::{Pose, Start};
+use super::propulsion::Surge;
+use super::state::{State, Vector};
+use crate::control::Command;
+
+/// What a vehicle's actuators delivered over a step, in the vocabulary
+/// every model shares: what the record's common columns and the effort
+/// statistics read, whatever the model's own input is.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// North, m.
-    pub x_m: f64,
-    /// East, m.
-    pub y_m: f64,
-    /// Heading, rad, clockwise from north.
-    pub psi_rad: f64,
-    /// cos(psi).
-    pub cos_psi: f64,
-    /// sin(psi).
-    pub sin_psi: f64,
-    /// Yaw rate, rad/s.
-    pub r_radps: f64,
-    /// Depth, m, positive down (0 for a model without a vertical plane).
-    pub z_m: f64,
-    /// Pitch, rad, positive nose up.
-    pub theta_rad: f64,
-    /// cos(theta).
-    pub cos_theta: f64,
-    /// sin(theta).
-    pub sin_theta: f64,
-    /// Heave velocity, m/s, positive down.
-    pub w_mps: f64,
-    /// Pitch rate, rad/s.
-    pub q_radps: f64,
+pub struct Applied {
+    /// Rudder angle the hull saw over the step, rad (with a fin servo, the
+    /// fin's mean angle).
+    pub rudder_rad: f64,
+    /// Forward speed through the water, m/s (with propulsion, the speed at
+    /// the step's start, a state).
+    pub speed_mps: f64,
+    /// Stern-plane angle, rad (0 for a model without a vertical plane).
+    pub stern_rad: f64,
+    /// The propeller's thrust over the step, N (NaN without propulsion).
+    pub thrust_n: f64,
+    /// The work the thrust did over the step, J (NaN without propulsion):
+    /// the thrust times the distance run through the water.
+    pub thrust_work_j: f64,
 }
 
-impl Default for Pose {
+impl Default for Applied {
     fn default() -> Self {
-        Pose {
-            x_m: 0.0,
-            y_m: 0.0,
-            psi_rad: 0.0,
-            cos_psi: 1.0,
-            sin_psi: 0.0,
-            r_radps: 0.0,
-            z_m: 0.0,
-            theta_rad: 0.0,
-            cos_theta: 1.0,
-            sin_theta: 0.0,
-            w_mps: 0.0,
-            q_radps: 0.0,
+        Applied {
+            rudder_rad: 0.0,
+            speed_mps: 0.0,
+            stern_rad: 0.0,
+            thrust_n: f64::NAN,
+            thrust_work_j: f64::NAN,
         }
     }
 }
 
-impl Pose {
-    /// The heading's (cos, sin).
-    #[inline]
-    pub fn trig(&self) -> (f64, f64) {
-        (self.cos_psi, self.sin_psi)
-    }
-
-    /// The pitch's (cos, sin).
-    #[inline]
-    pub fn pitch_trig(&self) -> (f64, f64) {
-        (self.cos_theta, self.sin_theta)
-    }
+/// A vehicle's actuators as the statistics describe them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorInfo {
+    /// The rudder's deflection limit, rad (infinite: none, as the appendix's
+    /// follower).
+    pub rudder_limit_rad: f64,
+    /// The rudder servo's deflection limit, rad, when the rudder is a servo
+    /// (None: ideal, the rudder is the saturated command).
+    pub servo_limit_rad: Option<f64>,
+    /// Whether the speed is a state driven by thrust.
+    pub propulsion: bool,
+    /// The surge model the propulsive energy is priced with: the vehicle's
+    /// own with propulsion, else Prestero's at the vehicle's mass.
+    pub surge: Surge,
 }
 
-/// What the actuators deliver to the hull over one step (held constant over
-/// it): the rudder angle, the forward speed through the water, and the stern
-/// planes.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Input {
-    /// Rudder angle, rad (what it does is the model's: for REMUS, B2 < 0, a
-    /// positive rudder turns to port).
-    pub rudder_rad: f64,
-    /// Forward speed through the water U, m/s.
-    pub speed_mps: f64,
-    /// Stern-plane angle, rad (a model without a vertical plane ignores it).
-    pub stern_rad: f64,
-}
-
-/// A model's state vector: the vector space the integrator works in, and the
-/// pose it places the vehicle at.
+/// A vehicle model: the equations of motion of its state and the actuators
+/// (control surfaces, propulsion) that turn a pilot's [`Command`] into the
+/// input its hull sees (Fossen's vehicles: `u_control` in, the actuators'
+/// own state `u_actual` inside; *Handbook of Marine Craft Hydrodynamics and
+/// Motion Control*, 2021, Ch. 9).
 ///
-/// A rate (a state's time derivative) has the same type. `+`, `* h` and `/ n`
-/// act component by component.
-pub trait State:
-    Copy
-    + Debug
-    + Default
-    + PartialEq
-    + Send
-    + Sync
-    + Add<Output = Self>
-    + Mul<f64, Output = Self>
-    + Div<f64, Output = Self>
-    + 'static
-{
-    /// The pose at this state (one cosine and sine of the heading).
-    fn pose(&self) -> Pose;
-
-    /// The appendix's lagged Euler (thesis Appendix A): the rate whose
-    /// kinematic components (positions) are those of `now` and whose dynamic
-    /// components (velocities, attitude) are those of `before`, the rate of the
-    /// previous step.
-    fn lagged(now: &Self, before: &Self) -> Self;
-
-    /// True when every component is finite.
-    fn is_finite(&self) -> bool;
-
-    /// Each component's name (with its unit) and value, for reports.
-    fn components(&self) -> Vec<(&'static str, f64)>;
-}
-
-/// A vehicle's equations of motion.
-pub trait Dynamics: Debug + Send + Sync {
-    /// The state vector.
+/// A step calls [`Model::actuate`] once, then the integrator calls
+/// [`Model::derivative`] (once or more) with that input held over the step,
+/// then [`Model::settle`]. A model is one per vehicle, so its actuators'
+/// state is its own.
+pub trait Model: Debug + Clone + Send + Sync + 'static {
+    /// The state vector the integrator advances.
     type State: State;
+    /// What the hull sees over a step.
+    type Input: Copy + Debug + Default + Send + Sync + 'static;
+
+    /// The state of the vehicle at `start`.
+    fn initial_state(&self, start: &Start) -> Self::State;
+
+    /// The input over the step starting at `state` for `command`: the
+    /// command limited to what the actuators deliver, their dynamics (a fin
+    /// servo's lag and rate limit, a speed controller's thrust) advanced
+    /// over the step.
+    fn actuate(&mut self, command: &Command, state: &Self::State) -> Self::Input;
 
     /// `d state / dt` at `state` (whose pose is `pose`, computed once by the
     /// caller) under `input`, with the water moving at `current_mps` (north,
@@ -135,35 +97,73 @@ pub trait Dynamics: Debug + Send + Sync {
         &self,
         state: &Self::State,
         pose: &Pose,
-        input: &Input,
+        input: &Self::Input,
         current_mps: (f64, f64),
     ) -> Self::State;
 
+    /// The velocity over ground at `state` under `input`, m/s (north, east):
+    /// the position part of [`Model::derivative`].
+    fn velocity_over_ground(
+        &self,
+        state: &Self::State,
+        pose: &Pose,
+        input: &Self::Input,
+        current_mps: (f64, f64),
+    ) -> (f64, f64);
+
+    /// After the advance to `state`: closes what the actuators account for
+    /// over a step (the thrust's work), resetting a component that counts
+    /// within a step.
+    #[inline]
+    fn settle(&mut self, _state: &mut Self::State) {}
+
+    /// What the actuators delivered over the step with `input` from `state`.
+    fn applied(&self, input: &Self::Input, state: &Self::State) -> Applied;
+
+    /// The actuators, as the statistics describe them.
+    fn actuators(&self) -> ActuatorInfo;
+
+    /// Whether an actuator has dynamics (a servo, propulsion): a world with
+    /// one records the commands beside what was applied.
+    fn is_physical(&self) -> bool;
+
+    /// The forward speed through the water at `state`, when it is a state
+    /// (propulsion), m/s.
+    #[inline]
+    fn speed_state_mps(&self, _state: &Self::State) -> Option<f64> {
+        None
+    }
+
+    /// The linear steering plant `xdot = A x + B delta` on `[v, r, psi]`
+    /// that the heading autopilots are designed on (thesis Ch. IV.C).
+    fn heading_plant(&self) -> (Matrix3<f64>, Vector3<f64>);
+
+    /// The linear vertical plant on `[w, q, theta, z]` that the depth
+    /// autopilot is designed on, for a model with a vertical plane.
+    fn depth_plant(&self) -> Option<(Matrix4<f64>, Vector4<f64>)> {
+        None
+    }
+
     /// Whether `state` is one the vehicle can be in: finite, and within the
     /// model's physical envelope. The world stops a run as diverged when it is
-    /// not ([`Dynamics::breach`] says why).
+    /// not ([`Model::breach`] says why).
     fn admits(&self, state: &Self::State) -> bool {
         state.is_finite()
     }
 
     /// Why `state` is not admitted, if it is not.
     fn breach(&self, state: &Self::State) -> Option<Breach> {
-        state
-            .components()
-            .into_iter()
-            .find(|(_, v)| !v.is_finite())
-            .map(|(quantity, value)| Breach::NonFinite { quantity, value })
+        Breach::non_finite(state)
     }
+}
 
-    /// The velocity over ground at `state` under `input`, m/s (north, east):
-    /// the position part of [`Dynamics::derivative`].
-    fn velocity_over_ground(
-        &self,
-        state: &Self::State,
-        pose: &Pose,
-        input: &Input,
-        current_mps: (f64, f64),
-    ) -> (f64, f64);
+/// An input with a forward speed through the water, which propulsion
+/// ([`Propelled`](super::Propelled)) sets from its surge state.
+pub trait SpeedInput: Copy {
+    /// The forward speed through the water, m/s.
+    fn speed_mps(&self) -> f64;
+    /// The input with forward speed `u_mps`.
+    fn with_speed(self, u_mps: f64) -> Self;
 }
 
 /// Why a state is not one a vehicle can be in.
@@ -187,6 +187,36 @@ pub enum Breach {
         /// Where the limit comes from.
         why: &'static str,
     },
+}
+
+impl Breach {
+    /// The first non-finite component of `state`, if any.
+    pub fn non_finite<V: Vector>(state: &V) -> Option<Breach> {
+        let mut found = None;
+        state.visit(&mut |c, value| {
+            if found.is_none() && !value.is_finite() {
+                found = Some(Breach::NonFinite {
+                    quantity: c.name,
+                    value,
+                });
+            }
+        });
+        found
+    }
+
+    /// The first of `(quantity, value, limit, why)` whose magnitude is beyond
+    /// its limit, if any.
+    pub fn beyond(checks: &[(&'static str, f64, f64, &'static str)]) -> Option<Breach> {
+        checks
+            .iter()
+            .find(|(_, value, limit, _)| value.abs() > *limit)
+            .map(|&(quantity, value, limit, why)| Breach::Beyond {
+                quantity,
+                value,
+                limit,
+                why,
+            })
+    }
 }
 
 impl std::fmt::Display for Breach {

@@ -10,9 +10,6 @@
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use super::VehicleState;
-use super::dynamics::{Breach, Dynamics, Input, Pose};
-use super::kinematics::kinematics;
 use super::remus::{MassMatrix, SpeedDependence, SteeringParams};
 
 /// Sway and yaw accelerations (and psi rate) from one evaluation of the model.
@@ -214,83 +211,6 @@ impl SteeringModel {
             radius_m: u / x[1].abs(),
             drift_rad: x[0].atan2(u),
         })
-    }
-}
-
-/// The REMUS steering model as a vehicle's dynamics: state `[X, Y, psi, v, r]`,
-/// the kinematics with the current (thesis Eq. 17 as the appendix codes it,
-/// [`kinematics`]) and the sway-yaw model ([`SteeringModel::derivative`]).
-impl Dynamics for SteeringModel {
-    type State = VehicleState;
-
-    #[inline]
-    fn derivative(
-        &self,
-        s: &VehicleState,
-        pose: &Pose,
-        input: &Input,
-        current_mps: (f64, f64),
-    ) -> VehicleState {
-        let d = self.sway_yaw(s.v_mps, s.r_radps, input.rudder_rad, input.speed_mps);
-        let (xd, yd) = self.velocity_over_ground(s, pose, input, current_mps);
-        VehicleState {
-            x_m: xd,
-            y_m: yd,
-            psi_rad: d.psi_dot,
-            v_mps: d.v_dot,
-            r_radps: d.r_dot,
-        }
-    }
-
-    /// Finite, with sway and yaw rate inside the [`Envelope`] (NaN fails every
-    /// comparison, so it is refused too).
-    #[inline]
-    fn admits(&self, s: &VehicleState) -> bool {
-        let e = &self.envelope;
-        // The sum is finite exactly when each term is (but for an overflow
-        // beyond 1e308, itself a divergence).
-        (s.x_m + s.y_m + s.psi_rad).is_finite()
-            && s.v_mps.abs() <= e.v_max_mps
-            && s.r_radps.abs() <= e.r_max_radps
-    }
-
-    fn breach(&self, s: &VehicleState) -> Option<Breach> {
-        let non_finite = |quantity, value: f64| {
-            (!value.is_finite()).then_some(Breach::NonFinite { quantity, value })
-        };
-        let why = self.envelope.why;
-        let beyond = |quantity, value: f64, limit: f64| {
-            (value.abs() > limit).then_some(Breach::Beyond {
-                quantity,
-                value,
-                limit,
-                why,
-            })
-        };
-        non_finite("x_m", s.x_m)
-            .or_else(|| non_finite("y_m", s.y_m))
-            .or_else(|| non_finite("psi_rad", s.psi_rad))
-            .or_else(|| non_finite("v_mps", s.v_mps))
-            .or_else(|| non_finite("r_radps", s.r_radps))
-            .or_else(|| beyond("r_radps", s.r_radps, self.envelope.r_max_radps))
-            .or_else(|| beyond("v_mps", s.v_mps, self.envelope.v_max_mps))
-    }
-
-    #[inline]
-    fn velocity_over_ground(
-        &self,
-        s: &VehicleState,
-        pose: &Pose,
-        input: &Input,
-        current_mps: (f64, f64),
-    ) -> (f64, f64) {
-        kinematics(
-            current_mps,
-            input.speed_mps,
-            s.v_mps,
-            pose.cos_psi,
-            pose.sin_psi,
-        )
     }
 }
 

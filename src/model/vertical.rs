@@ -188,6 +188,42 @@ impl VerticalParams {
     }
 }
 
+/// Which vertical coefficients a vehicle has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VerticalSet {
+    /// Prestero 2001 ([`VerticalParams::PRESTERO`]).
+    #[default]
+    Prestero,
+    /// The vehicle's own steering coefficients mirrored by the hull's
+    /// symmetry ([`VerticalParams::mirrored`]), with Prestero's zG.
+    ThesisMirrored,
+}
+
+/// A vehicle's vertical coefficients as its depth table chooses them: a set,
+/// or every coefficient given (Prestero's where left out).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VerticalChoice {
+    /// The set (when `params` is not given).
+    pub set: VerticalSet,
+    /// Every coefficient.
+    pub params: Option<VerticalParams>,
+}
+
+impl VerticalChoice {
+    /// The vertical coefficients of a vehicle whose steering coefficients
+    /// are `steering`.
+    pub fn params(&self, steering: &SteeringParams) -> VerticalParams {
+        match (self.params, self.set) {
+            (Some(p), _) => p,
+            (None, VerticalSet::Prestero) => VerticalParams::PRESTERO,
+            (None, VerticalSet::ThesisMirrored) => {
+                VerticalParams::mirrored(steering, VerticalParams::PRESTERO.zg_m)
+            }
+        }
+    }
+}
+
 impl Default for VerticalParams {
     fn default() -> Self {
         Self::PRESTERO

@@ -1,237 +1,161 @@
-//! The tidy trace: one row per vehicle per recorded step.
+//! The tidy trace, `trace.csv` (one row per vehicle per recorded step), and
+//! `detections.csv`, written from the record's declaration
+//! ([`Schema`](crate::record::Schema)): the columns of the run's features,
+//! in order. Reals are written in their shortest round-trip form (`zmij`),
+//! so each reads back to the same bits; a missing value (NaN, an index of 0)
+//! is an empty cell; a flag is `1` or `0`.
+//!
+//! [`CsvSink`] writes them as the run goes, a chunk at a time, so the run's
+//! memory does not grow with its length.
 
-use std::fmt::Write as _;
+use std::io::Write;
 
-use rayon::prelude::*;
+use crate::record::{
+    Chunk, DETECTION_COLUMNS, DetectionRow, Schema, Sink, SinkError, Table, Value, detection_values,
+};
 
-use crate::run::{DetectionRow, TraceRow, VerticalRow};
-
-/// Columns of `trace.csv`, in order. Units are in the names; angles in radians.
-pub const TRACE_COLUMNS: &str = "t_s,vehicle,x_m,y_m,psi_rad,v_mps,r_radps,rudder_rad,speed_mps,waypoint,range_m,bearing_rad,contact,step,range_meas_m,bearing_meas_rad,range_est_m,bearing_est_rad,slot_x_m,slot_y_m";
-
-/// Columns appended to `trace.csv` when a vehicle of the run has actuators
-/// with dynamics (a fin servo, propulsion): what the pilot commanded, and the
-/// propeller's thrust.
-pub const COMMAND_COLUMNS: &str = "rudder_cmd_rad,speed_cmd_mps,thrust_n";
-/// The columns a run with a vertical plane adds to `trace.csv`, after the others.
-pub const VERTICAL_COLUMNS: &str = "z_m,theta_rad,w_mps,q_radps,stern_rad,depth_cmd_m";
-/// Columns after [`TRACE_COLUMNS`] in a run that keeps beliefs (some vehicle
-/// navigates by dead reckoning or has a modem): where each vehicle believes
-/// it is, and the position reports of its target that reached it in the step.
-pub const BELIEF_COLUMNS: &str = "x_est_m,y_est_m,reports";
-
-/// Columns of `detections.csv`.
-pub const DETECTION_COLUMNS: &str = "t_s,vehicle,range_m,bearing_rad,intensity_db,associated";
-
-fn cell(out: &mut String, v: f64) {
-    out.push(',');
-    if !v.is_nan() {
-        let _ = write!(out, "{v}");
-    }
+/// Writes a run's record as CSV into `trace` (and its detections into
+/// `detections`, when it has an fls sonar) as the chunks come.
+pub struct CsvSink<W: Write + Send> {
+    schema: Schema,
+    names: Vec<String>,
+    trace: W,
+    detections: Option<W>,
+    buf: Vec<u8>,
+    bytes: u64,
 }
 
-/// Renders the trace as CSV. Floats are printed with Rust's shortest
-/// round-trip form (full precision); cells that do not apply are empty
-/// (`waypoint` for followers; `range_m`, `bearing_rad`, `slot_x_m`, `slot_y_m`
-/// for vehicles with no target; the measured and estimated range and bearing
-/// when there is none). `contact` is a
-/// [`ContactState`](crate::tracking::ContactState) word.
-///
-/// A run with physical actuators (whose rows record the commands) has the
-/// [`COMMAND_COLUMNS`] after those, empty where they do not apply (a thrust
-/// for a vehicle without propulsion); a run that keeps beliefs has the
-/// [`BELIEF_COLUMNS`] after the others. A run with neither has exactly
-/// [`TRACE_COLUMNS`].
-pub fn write_trace_csv(rows: &[TraceRow], names: &[String]) -> String {
-    let commands = has_commands(rows);
-    let beliefs = has_beliefs(rows);
-    let mut out = String::with_capacity(rows.len() * 160 + 128);
-    out.push_str(TRACE_COLUMNS);
-    if commands {
-        out.push(',');
-        out.push_str(COMMAND_COLUMNS);
-    }
-    if beliefs {
-        out.push(',');
-        out.push_str(BELIEF_COLUMNS);
-    }
-    out.push('\n');
-    in_pieces(&mut out, rows, 160, |out, rows| {
-        trace_rows(out, rows, names, commands, beliefs)
-    });
-    out
-}
-
-/// Renders the trace of a run with a vertical plane: the columns of
-/// [`write_trace_csv`] (with the [`COMMAND_COLUMNS`] when its actuators are
-/// physical and the [`BELIEF_COLUMNS`] when it keeps beliefs), then
-/// [`VERTICAL_COLUMNS`] (`vertical[k]` is row k's), then
-/// `altitude_m` when the run has a seabed (its altitudes are numbers).
-pub fn write_trace_csv_vertical(
-    rows: &[TraceRow],
-    vertical: &[VerticalRow],
-    names: &[String],
-) -> String {
-    assert_eq!(rows.len(), vertical.len(), "a vertical row per trace row");
-    let commands = has_commands(rows);
-    let beliefs = has_beliefs(rows);
-    let mut out = String::with_capacity(rows.len() * 240 + 192);
-    out.push_str(TRACE_COLUMNS);
-    if commands {
-        out.push(',');
-        out.push_str(COMMAND_COLUMNS);
-    }
-    if beliefs {
-        out.push(',');
-        out.push_str(BELIEF_COLUMNS);
-    }
-    out.push(',');
-    out.push_str(VERTICAL_COLUMNS);
-    let seabed = vertical.first().is_some_and(|v| !v.altitude_m.is_nan());
-    if seabed {
-        out.push_str(",altitude_m");
-    }
-    out.push('\n');
-    for (r, v) in rows.iter().zip(vertical) {
-        trace_rows(&mut out, std::slice::from_ref(r), names, commands, beliefs);
-        out.pop();
-        let t = &r.telemetry;
-        let _ = write!(
-            out,
-            ",{},{},{},{},{},{}",
-            v.z_m, v.theta_rad, v.w_mps, v.q_radps, t.stern_rad, t.depth_cmd_m
-        );
-        if seabed {
-            let _ = write!(out, ",{}", v.altitude_m);
+impl<W: Write + Send> CsvSink<W> {
+    /// A sink for the trace of `schema` (vehicles `names`, arena order);
+    /// writes both headers now.
+    pub fn new(
+        schema: Schema,
+        names: Vec<String>,
+        mut trace: W,
+        mut detections: Option<W>,
+    ) -> std::io::Result<CsvSink<W>> {
+        let mut head = Vec::with_capacity(512);
+        trace_header(&schema, &mut head);
+        trace.write_all(&head)?;
+        let mut bytes = head.len() as u64;
+        if let Some(d) = &mut detections {
+            head.clear();
+            detections_header(&mut head);
+            d.write_all(&head)?;
+            bytes += head.len() as u64;
         }
-        out.push('\n');
-    }
-    out
-}
-
-/// Whether the rows come from a run with physical actuators (the commands
-/// recorded).
-fn has_commands(rows: &[TraceRow]) -> bool {
-    rows.iter().any(|r| r.telemetry.rudder_cmd_rad.is_finite())
-}
-
-/// Whether the rows come from a run that keeps beliefs (own position
-/// estimates recorded).
-pub fn has_beliefs(rows: &[TraceRow]) -> bool {
-    rows.iter().any(|r| !r.telemetry.x_est_m.is_nan())
-}
-
-/// Renders `rows` after the header in `out`: in pieces on all cores for long
-/// tables, joined in order, so the text is the same as from one piece.
-fn in_pieces<R: Sync>(
-    out: &mut String,
-    rows: &[R],
-    row_bytes: usize,
-    render: impl Fn(&mut String, &[R]) + Sync,
-) {
-    const PIECE: usize = 20_000;
-    if rows.len() <= PIECE {
-        render(out, rows);
-        return;
-    }
-    let pieces: Vec<String> = rows
-        .par_chunks(PIECE)
-        .map(|rows| {
-            let mut s = String::with_capacity(rows.len() * row_bytes);
-            render(&mut s, rows);
-            s
+        Ok(CsvSink {
+            schema,
+            names,
+            trace,
+            detections,
+            buf: Vec::with_capacity(1 << 20),
+            bytes,
         })
-        .collect();
-    for p in pieces {
-        out.push_str(&p);
+    }
+
+    /// Bytes written so far.
+    pub fn bytes(&self) -> u64 {
+        self.bytes
+    }
+
+    /// Flushes and returns the writers.
+    pub fn finish(mut self) -> std::io::Result<(W, Option<W>)> {
+        self.trace.flush()?;
+        if let Some(d) = &mut self.detections {
+            d.flush()?;
+        }
+        Ok((self.trace, self.detections))
     }
 }
 
-fn trace_rows(
-    out: &mut String,
-    rows: &[TraceRow],
-    names: &[String],
-    commands: bool,
-    beliefs: bool,
-) {
+impl<W: Write + Send> Sink for CsvSink<W> {
+    fn trace(&mut self, chunk: &Chunk) -> Result<(), SinkError> {
+        self.buf.clear();
+        trace_rows(&self.schema, &self.names, chunk, &mut self.buf);
+        self.bytes += self.buf.len() as u64;
+        self.trace
+            .write_all(&self.buf)
+            .map_err(|e| SinkError(format!("trace.csv: {e}")))
+    }
+
+    fn detections(&mut self, rows: &[DetectionRow]) -> Result<(), SinkError> {
+        let Some(d) = &mut self.detections else {
+            return Ok(());
+        };
+        self.buf.clear();
+        detection_rows(&self.names, rows, &mut self.buf);
+        self.bytes += self.buf.len() as u64;
+        d.write_all(&self.buf)
+            .map_err(|e| SinkError(format!("detections.csv: {e}")))
+    }
+}
+
+/// `trace.csv` of a table in memory.
+pub fn trace_csv(table: &Table) -> String {
+    let mut out = Vec::with_capacity(table.len() * 160 + 512);
+    trace_header(table.schema(), &mut out);
+    let cols = table.schema().columns();
+    for (_, row) in table.rows() {
+        write_row(cols.iter().map(|c| c.value(&row)), &mut out);
+    }
+    String::from_utf8(out).expect("CSV is UTF-8")
+}
+
+/// `detections.csv` of a table in memory.
+pub fn detections_csv(table: &Table) -> String {
+    let mut out = Vec::with_capacity(table.detections().len() * 64 + 64);
+    detections_header(&mut out);
+    detection_rows(table.names(), table.detections(), &mut out);
+    String::from_utf8(out).expect("CSV is UTF-8")
+}
+
+fn trace_header(schema: &Schema, out: &mut Vec<u8>) {
+    let names: Vec<&str> = schema.columns().iter().map(|c| c.name).collect();
+    out.extend_from_slice(names.join(",").as_bytes());
+    out.push(b'\n');
+}
+
+fn detections_header(out: &mut Vec<u8>) {
+    let names: Vec<&str> = DETECTION_COLUMNS.iter().map(|c| c.0).collect();
+    out.extend_from_slice(names.join(",").as_bytes());
+    out.push(b'\n');
+}
+
+fn trace_rows(schema: &Schema, names: &[String], chunk: &Chunk, out: &mut Vec<u8>) {
+    let cols = schema.columns();
+    for i in 0..chunk.len() {
+        let row = chunk.row(i, names);
+        write_row(cols.iter().map(|c| c.value(&row)), out);
+    }
+}
+
+fn detection_rows(names: &[String], rows: &[DetectionRow], out: &mut Vec<u8>) {
     for r in rows {
-        let s = &r.state;
-        let t = &r.telemetry;
-        let _ = write!(
-            out,
-            "{},{},{},{},{},{},{},{},{},",
-            r.t_s,
-            names[r.vehicle as usize],
-            s.x_m,
-            s.y_m,
-            s.psi_rad,
-            s.v_mps,
-            s.r_radps,
-            t.rudder_rad,
-            t.speed_mps
-        );
-        if t.waypoint > 0 {
-            let _ = write!(out, "{}", t.waypoint);
-        }
-        out.push(',');
-        if t.range_m.is_nan() {
-            let _ = write!(out, ",,{}", t.contact.as_str());
-        } else {
-            let _ = write!(
-                out,
-                "{},{},{}",
-                t.range_m,
-                t.bearing_rad,
-                t.contact.as_str()
-            );
-        }
-        let _ = write!(out, ",{}", r.step);
-        cell(out, t.range_meas_m);
-        cell(out, t.bearing_meas_rad);
-        cell(out, t.range_est_m);
-        cell(out, t.bearing_est_rad);
-        cell(out, t.slot_x_m);
-        cell(out, t.slot_y_m);
-        if commands {
-            cell(out, t.rudder_cmd_rad);
-            cell(out, t.speed_cmd_mps);
-            cell(out, t.thrust_n);
-        }
-        if beliefs {
-            cell(out, t.x_est_m);
-            cell(out, t.y_est_m);
-            let _ = write!(out, ",{}", t.reports);
-        }
-        out.push('\n');
+        write_row(detection_values(r, names).into_iter(), out);
     }
 }
 
-/// Renders `detections.csv`: one row per detection per ping, `associated` 1 when
-/// the observer's tracker used it for its target.
-pub fn write_detections_csv(rows: &[DetectionRow], names: &[String]) -> String {
-    let mut out = String::with_capacity(rows.len() * 64 + 64);
-    out.push_str(DETECTION_COLUMNS);
-    out.push('\n');
-    in_pieces(&mut out, rows, 64, |out, rows| {
-        detection_rows(out, rows, names)
-    });
-    out
-}
-
-fn detection_rows(out: &mut String, rows: &[DetectionRow], names: &[String]) {
-    for r in rows {
-        let d = &r.detection;
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{}",
-            r.t_s,
-            names[r.vehicle as usize],
-            d.range_m,
-            d.bearing_rad,
-            d.intensity_db,
-            r.associated as u8
-        );
+/// One row of cells, comma-separated, ended by a newline.
+#[inline]
+fn write_row<'a>(cells: impl Iterator<Item = Value<'a>>, out: &mut Vec<u8>) {
+    let mut reals = zmij::Buffer::new();
+    let mut counts = itoa::Buffer::new();
+    for (k, v) in cells.enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        match v {
+            Value::Real(x) if x.is_nan() => {}
+            Value::Real(x) => out.extend_from_slice(reals.format(x).as_bytes()),
+            Value::Index(0) => {}
+            Value::Count(n) | Value::Index(n) => out.extend_from_slice(counts.format(n).as_bytes()),
+            Value::Vehicle(s) => out.extend_from_slice(s.as_bytes()),
+            Value::Word(s) => out.extend_from_slice(s.as_bytes()),
+            Value::Flag(b) => out.push(if b { b'1' } else { b'0' }),
+        }
     }
+    out.push(b'\n');
 }
 
 #[cfg(test)]
@@ -239,17 +163,49 @@ mod tests {
     use super::*;
 
     #[test]
-    fn long_tables_render_the_same_in_pieces() {
-        let rows: Vec<u32> = (0..65_432).collect();
-        let render = |out: &mut String, rows: &[u32]| {
-            for r in rows {
-                let _ = writeln!(out, "{r},{}", r % 7);
-            }
-        };
-        let mut whole = String::new();
-        render(&mut whole, &rows);
-        let mut pieces = String::new();
-        in_pieces(&mut pieces, &rows, 8, render);
-        assert_eq!(whole, pieces);
+    fn every_real_reads_back_to_its_bits() {
+        let xs = [
+            0.0,
+            -0.0,
+            0.0625,
+            1.543,
+            -1.0 / 3.0,
+            1e-300,
+            f64::MIN_POSITIVE / 4.0,
+            123_456_789.123_456_78,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mut out = Vec::new();
+        write_row(xs.iter().map(|&x| Value::Real(x)), &mut out);
+        let text = String::from_utf8(out).unwrap();
+        let back: Vec<f64> = text
+            .trim_end()
+            .split(',')
+            .map(|c| c.parse().unwrap())
+            .collect();
+        for (x, y) in xs.iter().zip(&back) {
+            assert_eq!(x.to_bits(), y.to_bits(), "{x} came back as {y} ({text})");
+        }
+    }
+
+    #[test]
+    fn a_missing_value_is_an_empty_cell() {
+        let mut out = Vec::new();
+        write_row(
+            [
+                Value::Real(f64::NAN),
+                Value::Index(0),
+                Value::Index(3),
+                Value::Count(0),
+                Value::Flag(true),
+                Value::Word("lost"),
+            ]
+            .into_iter(),
+            &mut out,
+        );
+        assert_eq!(String::from_utf8(out).unwrap(), ",,3,0,1,lost\n");
     }
 }

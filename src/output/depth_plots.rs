@@ -9,10 +9,10 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::plots::Series;
 use super::plots::{
     Legend, Mark, PANEL, chart_with_legend, color, draw_png_svg, mesh, register_font,
 };
-use crate::run::RunOutput;
 
 type PlotResult = Result<(), Box<dyn Error>>;
 
@@ -27,36 +27,31 @@ struct Dive {
     run_m: Vec<f64>,
 }
 
-fn dives(r: &RunOutput) -> Vec<Dive> {
-    let names = &r.summary.vehicles;
-    let mut out: Vec<Dive> = names
+fn dives(series: &[Series]) -> Vec<Dive> {
+    series
         .iter()
-        .map(|n| Dive {
-            name: n.clone(),
-            t: Vec::new(),
-            z: Vec::new(),
-            z_cmd: Vec::new(),
-            pitch_deg: Vec::new(),
-            stern_deg: Vec::new(),
-            run_m: Vec::new(),
+        .map(|s| {
+            // The distance run over ground, from the recorded positions.
+            let mut run = 0.0;
+            let run_m = (0..s.t.len())
+                .map(|i| {
+                    if i > 0 {
+                        run += (s.x[i] - s.x[i - 1]).hypot(s.y[i] - s.y[i - 1]);
+                    }
+                    run
+                })
+                .collect();
+            Dive {
+                name: s.name.clone(),
+                t: s.t.clone(),
+                z: s.z.clone(),
+                z_cmd: s.depth_cmd.clone(),
+                pitch_deg: s.theta.iter().map(|t| t.to_degrees()).collect(),
+                stern_deg: s.stern.iter().map(|t| t.to_degrees()).collect(),
+                run_m,
+            }
         })
-        .collect();
-    let mut last: Vec<Option<(f64, f64)>> = vec![None; names.len()];
-    for (row, v) in r.trace.rows.iter().zip(&r.vertical) {
-        let i = row.vehicle as usize;
-        let d = &mut out[i];
-        let (x, y) = (row.state.x_m, row.state.y_m);
-        let run = d.run_m.last().copied().unwrap_or(0.0)
-            + last[i].map_or(0.0, |(x0, y0)| (x - x0).hypot(y - y0));
-        last[i] = Some((x, y));
-        d.t.push(row.t_s);
-        d.z.push(v.z_m);
-        d.z_cmd.push(row.telemetry.depth_cmd_m);
-        d.pitch_deg.push(v.theta_rad.to_degrees());
-        d.stern_deg.push(row.telemetry.stern_rad.to_degrees());
-        d.run_m.push(run);
-    }
-    out
+        .collect()
 }
 
 /// `c` halfway to white.
@@ -76,13 +71,13 @@ fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
 pub fn write_depth_plots(
     dir: &Path,
     title: &str,
-    r: &RunOutput,
+    series: &[Series],
 ) -> Result<Vec<String>, Box<dyn Error>> {
-    if r.vertical.is_empty() {
+    if series.iter().all(|s| s.z.is_empty()) {
         return Ok(Vec::new());
     }
     register_font();
-    let d = dives(r);
+    let d = dives(series);
     draw_png_svg(dir, "depth", (1000, 760), &|a| depth(a, title, &d), &|a| {
         depth(a, title, &d)
     })?;

@@ -21,7 +21,4 @@ pub mod sweep_plots;
 pub mod viewers;
 
 pub use atomic::{OutputDir, write_atomic};
-pub use csv::{
-    BELIEF_COLUMNS, COMMAND_COLUMNS, DETECTION_COLUMNS, TRACE_COLUMNS, has_beliefs,
-    write_detections_csv, write_trace_csv,
-};
+pub use csv::{CsvSink, detections_csv, trace_csv};

@@ -19,7 +19,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::angle::{rad_to_deg, ssa};
 use crate::metrics::FleetSample;
-use crate::run::{Summary, TraceRow};
+use crate::record::Table;
+use crate::run::Summary;
 
 type PlotResult = Result<(), Box<dyn Error>>;
 
@@ -242,29 +243,99 @@ pub struct Series {
     pub speed: Vec<f64>,
     /// Speed commanded, m/s (NaN where not recorded).
     pub speed_cmd: Vec<f64>,
+    /// Range of the detection the estimator used, m (NaN for none).
+    pub range_meas: Vec<f64>,
+    /// Its bearing, rad.
+    pub bearing_meas: Vec<f64>,
+    /// Estimated range, m (NaN for none).
+    pub range_est: Vec<f64>,
+    /// Estimated bearing, rad.
+    pub bearing_est: Vec<f64>,
+    /// Depth, m (a run with a vertical plane; empty without).
+    pub z: Vec<f64>,
+    /// Pitch, rad (likewise).
+    pub theta: Vec<f64>,
+    /// Depth commanded, m (likewise).
+    pub depth_cmd: Vec<f64>,
+    /// Stern planes applied, rad (likewise).
+    pub stern: Vec<f64>,
+    /// The contact state's word.
+    pub contact: Vec<&'static str>,
 }
 
-/// Splits trace rows into per-vehicle series.
-pub fn series(rows: &[TraceRow], names: &[String]) -> Vec<Series> {
-    let mut out: Vec<Series> = names
+/// The record's columns the series are drawn from, by name.
+const SERIES_COLUMNS: [&str; 18] = [
+    "t_s",
+    "x_m",
+    "y_m",
+    "psi_rad",
+    "range_m",
+    "bearing_rad",
+    "rudder_rad",
+    "rudder_cmd_rad",
+    "speed_mps",
+    "speed_cmd_mps",
+    "range_meas_m",
+    "bearing_meas_rad",
+    "range_est_m",
+    "bearing_est_rad",
+    "z_m",
+    "theta_rad",
+    "depth_cmd_m",
+    "stern_rad",
+];
+
+/// Splits a run's record into per-vehicle series: the one place the plots
+/// read the record. A column the run does not have leaves its series empty
+/// (the commands without physical actuators are NaN, as the record's
+/// telemetry holds them).
+pub fn series(table: &Table) -> Vec<Series> {
+    let mut out: Vec<Series> = table
+        .names()
         .iter()
         .map(|n| Series {
             name: n.clone(),
             ..Default::default()
         })
         .collect();
-    for r in rows {
-        let s = &mut out[r.vehicle as usize];
-        s.t.push(r.t_s);
-        s.x.push(r.state.x_m);
-        s.y.push(r.state.y_m);
-        s.psi.push(r.state.psi_rad);
-        s.range.push(r.telemetry.range_m);
-        s.bearing.push(r.telemetry.bearing_rad);
-        s.rudder.push(r.telemetry.rudder_rad);
-        s.rudder_cmd.push(r.telemetry.rudder_cmd_rad);
-        s.speed.push(r.telemetry.speed_mps);
-        s.speed_cmd.push(r.telemetry.speed_cmd_mps);
+    let schema = table.schema();
+    let columns = SERIES_COLUMNS.map(|n| schema.column(n).copied());
+    let always = |k: usize| k < 10;
+    let contact = schema.column("contact").copied();
+    for (v, row) in table.rows() {
+        let s = &mut out[v];
+        if let Some(crate::record::Value::Word(w)) = contact.map(|c| c.value(&row)) {
+            s.contact.push(w);
+        } else {
+            s.contact.push("none");
+        }
+        let lists: [&mut Vec<f64>; 18] = [
+            &mut s.t,
+            &mut s.x,
+            &mut s.y,
+            &mut s.psi,
+            &mut s.range,
+            &mut s.bearing,
+            &mut s.rudder,
+            &mut s.rudder_cmd,
+            &mut s.speed,
+            &mut s.speed_cmd,
+            &mut s.range_meas,
+            &mut s.bearing_meas,
+            &mut s.range_est,
+            &mut s.bearing_est,
+            &mut s.z,
+            &mut s.theta,
+            &mut s.depth_cmd,
+            &mut s.stern,
+        ];
+        for (k, (list, c)) in lists.into_iter().zip(&columns).enumerate() {
+            match c {
+                Some(c) => list.push(c.value(&row).as_f64()),
+                None if always(k) => list.push(f64::NAN),
+                None => {}
+            }
+        }
     }
     out
 }
@@ -2394,6 +2465,7 @@ mod tests {
             rudder_cmd: vec![0.0; 100],
             speed: vec![1.5; 100],
             speed_cmd: vec![1.5; 100],
+            ..Series::default()
         };
         let follower = Series {
             name: "follower".into(),

@@ -25,8 +25,11 @@
 //! let tmp = tempfile::tempdir().unwrap();
 //! let dir = tmp.path().join("thesis");
 //! let writer = RunWriter::prepare(&dir).unwrap(); // refuses before running, not after
-//! let run = shoal::run::run(&sc, Some(100)).unwrap();
-//! let written = writer.write(&run, &sc, WriteOptions::data_only()).unwrap();
+//! let built = shoal::scenario::build(&sc).unwrap();
+//! // The trace streams into the staging directory as the run goes.
+//! let mut staged = writer.start(&sc, &built.world, 100).unwrap();
+//! let done = shoal::run::execute(&sc, built, Some(staged.recording()), None).unwrap();
+//! let written = staged.finish(&sc, done, WriteOptions::data_only()).unwrap();
 //! assert_eq!(written.files, ["trace.csv", "summary.json", "scenario.toml"]);
 //! let back = shoal::output::run_dir::RunDir::load(&dir).unwrap();
 //! assert_eq!(back.frames(), 87);
@@ -40,15 +43,22 @@ pub use choice::{SONAR_PLOTS_MAX, has_fls, plot_input, sonar_plot_inputs, write_
 pub use size::{TraceSize, human_bytes, trace_size};
 pub use target::{MARKER, MARKER_FORMAT, Refusal, check_target, is_marked};
 
-use std::io;
+use std::fs::File;
+use std::io::{self, BufWriter};
 use std::path::{Path, PathBuf};
 
-use super::csv::write_trace_csv_vertical;
+use super::OutputDir;
+use super::csv::{CsvSink, detections_csv, trace_csv};
 use super::run_dir::RunDirError;
 use super::viewers::{self, ViewerError, Viewers};
-use super::{OutputDir, write_detections_csv, write_trace_csv};
-use crate::run::RunOutput;
+use crate::record::{Chunk, DetectionRow, Schema, Sink, SinkError, Table};
+use crate::run::{Finished, Recording, RunOutput};
 use crate::scenario::Scenario;
+use crate::sim::World;
+
+/// Rows of the trace a run directory's plots are drawn from at most (the
+/// trace in memory beside `trace.csv`, thinned evenly past it).
+pub const PLOT_ROWS: usize = 1 << 18;
 
 /// What to write besides the data files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -146,8 +156,47 @@ impl RunWriter {
         &self.target
     }
 
+    /// Opens the staging directory for a run of `sc` in `world`, recorded
+    /// every `every` steps: `trace.csv` (and `detections.csv` with an fls
+    /// sonar) are written into it as the run goes ([`Staged::recording`]).
+    pub fn start(&self, sc: &Scenario, world: &World, every: u64) -> Result<Staged, WriteError> {
+        let dir = OutputDir::create(&self.target).map_err(|source| WriteError::Io {
+            path: self.target.clone(),
+            source,
+        })?;
+        let open = |name: &str| {
+            File::create(dir.path(name))
+                .map(|f| BufWriter::with_capacity(1 << 20, f))
+                .map_err(|source| WriteError::Io {
+                    path: self.target.join(name),
+                    source,
+                })
+        };
+        let trace = open("trace.csv")?;
+        let detections = has_fls(sc).then(|| open("detections.csv")).transpose()?;
+        let schema = Schema::of(world);
+        let names = crate::run::names(world);
+        let csv =
+            CsvSink::new(schema.clone(), names.clone(), trace, detections).map_err(|source| {
+                WriteError::Io {
+                    path: self.target.join("trace.csv"),
+                    source,
+                }
+            })?;
+        Ok(Staged {
+            target: self.target.clone(),
+            dir,
+            every,
+            files: Files {
+                csv,
+                table: Table::new(schema, names, every, PLOT_ROWS),
+            },
+        })
+    }
+
     /// Writes the finished run of `sc` (the scenario exactly as run) with its
-    /// plots and viewers as asked, staged, then moved into place.
+    /// plots and viewers as asked, staged, then moved into place: the trace
+    /// from the run's table in memory.
     pub fn write(
         &self,
         run: &RunOutput,
@@ -158,40 +207,143 @@ impl RunWriter {
             path: self.target.clone(),
             source,
         })?;
-        let put = Staged {
+        let put = Put {
             dir: &staged,
             target: &self.target,
         };
-        put.file(MARKER, target::marker_text().as_bytes())?;
-        let files = write_data(run, sc, &put)?;
-        let mut plots = Vec::new();
-        if opts.plots && sc.output.plots {
-            plots = write_plots(&staged.path(""), sc, run).map_err(|e| WriteError::Plot {
-                dir: self.target.clone(),
-                message: e.to_string(),
-            })?;
+        put.file("trace.csv", trace_csv(&run.trace).as_bytes())?;
+        let mut files = vec!["trace.csv".to_string()];
+        if has_fls(sc) {
+            put.file("detections.csv", detections_csv(&run.trace).as_bytes())?;
+            files.push("detections.csv".to_string());
         }
-        let viewers = viewers::write_viewers(
-            &staged.path(""),
-            Viewers {
-                html: opts.html,
-                mcap: opts.mcap,
-            },
-        )
-        .map_err(|e| relocate(e.into(), &staged.path(""), &self.target))?;
-        // The target may have changed while the run went on: check it again.
-        check_target(&self.target)?;
-        let dir = staged.commit().map_err(|source| WriteError::Io {
-            path: self.target.clone(),
-            source,
-        })?;
-        Ok(Written {
-            dir,
-            files,
-            plots,
-            viewers,
-        })
+        finish(&self.target, staged, files, run, sc, opts)
     }
+}
+
+/// A run directory being written: its staging directory, the trace's files
+/// streaming into it, and the trace kept in memory for the plots.
+pub struct Staged {
+    target: PathBuf,
+    dir: OutputDir,
+    every: u64,
+    files: Files,
+}
+
+/// The sinks a run's record goes to: the CSV files and the table.
+struct Files {
+    csv: CsvSink<BufWriter<File>>,
+    table: Table,
+}
+
+impl Sink for Files {
+    fn trace(&mut self, chunk: &Chunk) -> Result<(), SinkError> {
+        self.csv.trace(chunk)?;
+        Sink::trace(&mut self.table, chunk)
+    }
+    fn detections(&mut self, rows: &[DetectionRow]) -> Result<(), SinkError> {
+        self.csv.detections(rows)?;
+        Sink::detections(&mut self.table, rows)
+    }
+}
+
+impl Staged {
+    /// The recording the run is given.
+    pub fn recording(&mut self) -> Recording<'_> {
+        Recording {
+            every: self.every,
+            sink: &mut self.files,
+        }
+    }
+
+    /// Bytes of `trace.csv` and `detections.csv` written so far.
+    pub fn bytes(&self) -> u64 {
+        self.files.csv.bytes()
+    }
+
+    /// Closes the trace's files, writes the rest of the run directory for the
+    /// finished run `done` of `sc` (summary, scenario, plots, viewers) and
+    /// moves it into place.
+    pub fn finish(
+        self,
+        sc: &Scenario,
+        done: Finished,
+        opts: WriteOptions,
+    ) -> Result<Written, WriteError> {
+        let Files { csv, table } = self.files;
+        let io = |name: &str| {
+            let path = self.target.join(name);
+            move |source| WriteError::Io { path, source }
+        };
+        let (trace, detections) = csv.finish().map_err(io("trace.csv"))?;
+        sync(trace).map_err(io("trace.csv"))?;
+        let mut files = vec!["trace.csv".to_string()];
+        if let Some(d) = detections {
+            sync(d).map_err(io("detections.csv"))?;
+            files.push("detections.csv".to_string());
+        }
+        let run = RunOutput {
+            trace: table,
+            fleet: done.fleet,
+            summary: done.summary,
+        };
+        finish(&self.target, self.dir, files, &run, sc, opts)
+    }
+}
+
+/// Flushes a buffered file and syncs it to disk.
+fn sync(w: BufWriter<File>) -> io::Result<()> {
+    w.into_inner().map_err(|e| e.into_error())?.sync_all()
+}
+
+/// The rest of a staged run directory after its trace files: the marker,
+/// summary, scenario, plots and viewers; then it is moved into place.
+fn finish(
+    target: &Path,
+    staged: OutputDir,
+    mut files: Vec<String>,
+    run: &RunOutput,
+    sc: &Scenario,
+    opts: WriteOptions,
+) -> Result<Written, WriteError> {
+    let put = Put {
+        dir: &staged,
+        target,
+    };
+    put.file(MARKER, target::marker_text().as_bytes())?;
+    let json = serde_json::to_string_pretty(&run.summary).expect("a summary serialises");
+    put.file("summary.json", json.as_bytes())?;
+    files.push("summary.json".to_string());
+    let toml = toml::to_string(sc).expect("a scenario serialises");
+    put.file("scenario.toml", toml.as_bytes())?;
+    files.push("scenario.toml".to_string());
+    let mut plots = Vec::new();
+    if opts.plots && sc.output.plots {
+        plots = write_plots(&staged.path(""), sc, run).map_err(|e| WriteError::Plot {
+            dir: target.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    }
+    let viewers = viewers::write_viewers(
+        &staged.path(""),
+        Viewers {
+            html: opts.html,
+            mcap: opts.mcap,
+        },
+    )
+    .map_err(|e| relocate(e.into(), &staged.path(""), target))?;
+    // The target may have changed while the run went on: check it again.
+    check_target(target)?;
+    let dir = staged.commit().map_err(|source| WriteError::Io {
+        path: target.to_path_buf(),
+        source,
+    })?;
+    Ok(Written {
+        dir,
+        files,
+        plots,
+        viewers,
+    })
 }
 
 /// Writes the run directory `dir` in one go: [`RunWriter::prepare`] then
@@ -206,12 +358,12 @@ pub fn write_run(
 }
 
 /// The staging directory, its errors naming the files where they were going.
-struct Staged<'a> {
+struct Put<'a> {
     dir: &'a OutputDir,
     target: &'a Path,
 }
 
-impl Staged<'_> {
+impl Put<'_> {
     fn file(&self, name: &str, bytes: &[u8]) -> Result<(), WriteError> {
         self.dir
             .write(name, bytes)
@@ -220,31 +372,6 @@ impl Staged<'_> {
                 source,
             })
     }
-}
-
-/// The data files: trace, detections (with an fls sonar), summary, scenario.
-fn write_data(run: &RunOutput, sc: &Scenario, put: &Staged) -> Result<Vec<String>, WriteError> {
-    let names = &run.summary.vehicles;
-    let mut files = Vec::new();
-    let trace = if run.vertical.is_empty() {
-        write_trace_csv(&run.trace.rows, names)
-    } else {
-        write_trace_csv_vertical(&run.trace.rows, &run.vertical, names)
-    };
-    put.file("trace.csv", trace.as_bytes())?;
-    files.push("trace.csv".to_string());
-    if has_fls(sc) {
-        let csv = write_detections_csv(&run.trace.detections, names);
-        put.file("detections.csv", csv.as_bytes())?;
-        files.push("detections.csv".to_string());
-    }
-    let json = serde_json::to_string_pretty(&run.summary).expect("a summary serialises");
-    put.file("summary.json", json.as_bytes())?;
-    files.push("summary.json".to_string());
-    let toml = toml::to_string(sc).expect("a scenario serialises");
-    put.file("scenario.toml", toml.as_bytes())?;
-    files.push("scenario.toml".to_string());
-    Ok(files)
 }
 
 /// Names a file of the staging directory by where it was going.

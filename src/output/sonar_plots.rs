@@ -8,8 +8,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::plots::Series;
 use crate::angle::{rad_to_deg, ssa};
-use crate::run::{DetectionRow, TraceRow};
+use crate::record::DetectionRow;
 
 use super::plots::{Frame, Ink, Legend, Mark, PANEL, PanelStyle, chart_with_legend, mesh};
 
@@ -57,7 +58,7 @@ pub fn suffix(k: usize, name: &str) -> String {
 /// as PNG and SVG, named with [`suffix`]; returns the names written.
 pub fn write_sonar(
     dir: &Path,
-    rows: &[TraceRow],
+    series: &[Series],
     detections: &[DetectionRow],
     inputs: &[SonarPlotInput<'_>],
 ) -> Result<Vec<String>, Box<dyn Error>> {
@@ -65,14 +66,14 @@ pub fn write_sonar(
     let mut written = Vec::new();
     for (k, p) in inputs.iter().enumerate() {
         let suffix = suffix(k, p.name);
-        let mine: Vec<&TraceRow> = rows.iter().filter(|r| r.vehicle == p.vehicle).collect();
+        let mine = &series[p.vehicle as usize];
         let name = format!("sonar_range_bearing{suffix}");
         super::plots::draw_png_svg(
             dir,
             &name,
             (1100, 800),
-            &|r| range_bearing(r, p, &mine),
-            &|r| range_bearing(r, p, &mine),
+            &|r| range_bearing(r, p, mine),
+            &|r| range_bearing(r, p, mine),
         )?;
         written.push(name);
         let name = format!("sonar_fan{suffix}");
@@ -80,8 +81,8 @@ pub fn write_sonar(
         let half = p.fov_rad / 2.0;
         let aspect = 2.0 * half.sin().max(0.3) * 1.08 / (1.05 + 0.05);
         let size = ((700.0 * aspect) as u32 + 80, 760);
-        super::plots::draw_png_svg(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
-            fan(r, p, rows, detections)
+        super::plots::draw_png_svg(dir, &name, size, &|r| fan(r, p, series, detections), &|r| {
+            fan(r, p, series, detections)
         })?;
         written.push(name);
     }
@@ -91,34 +92,30 @@ pub fn write_sonar(
 fn range_bearing<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &SonarPlotInput<'_>,
-    rows: &[&TraceRow],
+    s: &Series,
 ) -> PlotResult
 where
     DB::ErrorType: 'static,
 {
     let (top, bottom) = root.split_vertically(400);
-    let t1 = rows.last().map_or(1.0, |r| r.t_s.max(1.0));
-    let rmax = rows
+    let t1 = s.t.last().map_or(1.0, |t| t.max(1.0));
+    let rmax = s
+        .range
         .iter()
-        .flat_map(|r| [r.telemetry.range_m, r.telemetry.range_est_m])
+        .chain(&s.range_est)
+        .copied()
         .filter(|v| v.is_finite())
         .fold(1.0f64, f64::max)
         .min(p.max_range_m * 1.5);
-    type Pick = fn(&TraceRow) -> (f64, f64, f64);
+    type Pick = fn(&Series, usize) -> (f64, f64, f64);
     type Panel<'a, DB> = (DrawingArea<DB, Shift>, &'a str, (f64, f64), Pick);
     let panels: [Panel<'_, DB>; 2] = [
-        (top, "range (m)", (0.0, rmax * 1.05), |r| {
-            let t = &r.telemetry;
-            (t.range_m, t.range_est_m, t.range_meas_m)
+        (top, "range (m)", (0.0, rmax * 1.05), |s, i| {
+            (s.range[i], s.range_est[i], s.range_meas[i])
         }),
-        (bottom, "bearing (deg)", (-70.0, 70.0), |r| {
-            let t = &r.telemetry;
+        (bottom, "bearing (deg)", (-70.0, 70.0), |s, i| {
             let d = |b: f64| rad_to_deg(ssa(b));
-            (
-                d(t.bearing_rad),
-                d(t.bearing_est_rad),
-                d(t.bearing_meas_rad),
-            )
+            (d(s.bearing[i]), d(s.bearing_est[i]), d(s.bearing_meas[i]))
         }),
     ];
     let half = rad_to_deg(p.fov_rad / 2.0);
@@ -137,20 +134,20 @@ where
             String::new()
         };
         let pts = |k: usize| {
-            rows.iter()
-                .map(move |r| {
-                    let v = pick(r);
-                    (r.t_s, [v.0, v.1, v.2][k])
+            (0..s.t.len())
+                .map(move |i| {
+                    let v = pick(s, i);
+                    (s.t[i], [v.0, v.1, v.2][k])
                 })
                 .filter(|(_, v)| v.is_finite())
         };
         // Lines broken where the estimate is absent.
         let mut seg: Vec<(f64, f64)> = Vec::new();
         let mut segs = Vec::new();
-        for r in rows {
-            let v = pick(r).1;
+        for i in 0..s.t.len() {
+            let v = pick(s, i).1;
             if v.is_finite() {
-                seg.push((r.t_s, v));
+                seg.push((s.t[i], v));
             } else if !seg.is_empty() {
                 segs.push(std::mem::take(&mut seg));
             }
@@ -205,7 +202,7 @@ where
 fn fan<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &SonarPlotInput<'_>,
-    rows: &[TraceRow],
+    series: &[Series],
     detections: &[DetectionRow],
 ) -> PlotResult
 where
@@ -226,20 +223,22 @@ where
         })
         .unwrap_or(p.fan_time_s);
     let ping: Vec<&&DetectionRow> = mine.iter().filter(|d| d.t_s == t_ping).collect();
+    // A vehicle's series and its recorded frame nearest the ping.
     let at = |v: u32| {
-        rows.iter()
-            .filter(|r| r.vehicle == v)
-            .min_by(|a, b| (a.t_s - t_ping).abs().total_cmp(&(b.t_s - t_ping).abs()))
+        let s = &series[v as usize];
+        (0..s.t.len())
+            .min_by(|&a, &b| (s.t[a] - t_ping).abs().total_cmp(&(s.t[b] - t_ping).abs()))
+            .map(|i| (s, i))
     };
     let r = p.max_range_m;
     let half = p.fov_rad / 2.0;
     let xr = r * half.sin().max(0.3) * 1.08;
     // The target in the sonar frame (ahead, starboard), shown even outside the fan.
     let target = match (at(p.vehicle), at(p.target)) {
-        (Some(me), Some(tg)) => {
-            let (dx, dy) = (tg.state.x_m - me.state.x_m, tg.state.y_m - me.state.y_m);
-            let (s, c) = me.state.psi_rad.sin_cos();
-            Some((me, dx * c + dy * s, -dx * s + dy * c))
+        (Some((me, i)), Some((tg, j))) => {
+            let (dx, dy) = (tg.x[j] - me.x[i], tg.y[j] - me.y[i]);
+            let (s, c) = me.psi[i].sin_cos();
+            Some(((me, i), dx * c + dy * s, -dx * s + dy * c))
         }
         _ => None,
     };
@@ -275,11 +274,10 @@ where
         .filter(|d| d.associated)
         .map(|d| polar(d.detection.range_m, d.detection.bearing_rad))
         .collect();
-    let estimate = target.and_then(|(me, _, _)| {
-        let t = &me.telemetry;
-        t.range_est_m
+    let estimate = target.and_then(|((me, i), _, _)| {
+        me.range_est[i]
             .is_finite()
-            .then(|| (polar(t.range_est_m, t.bearing_est_rad), t.contact.as_str()))
+            .then(|| (polar(me.range_est[i], me.bearing_est[i]), me.contact[i]))
     });
     let mut legend = Legend::new(13);
     legend.add("detection, not used", Mark::Cross(GREY));
@@ -390,7 +388,8 @@ mod tests {
                 fan_time_s: 0.0,
             })
             .collect();
-        let written = write_sonar(dir.path(), &[], &[], &inputs).unwrap();
+        let series = vec![Series::default(); 4];
+        let written = write_sonar(dir.path(), &series, &[], &inputs).unwrap();
         assert_eq!(
             written,
             [

@@ -22,28 +22,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{DepthParams, SlidingModeDepth};
-use crate::guidance::{DepthPilot, DepthTarget};
-use crate::model::{DepthState, Remus3d, SteeringParams, VerticalModel, VerticalParams};
-use crate::ocean::{CurrentField, Seabed, SeabedGrid};
-use crate::sim::{Pilot, Settings, World};
+use crate::control::DepthParams;
+use crate::guidance::DepthTarget;
+use crate::model::{VerticalChoice, VerticalParams, VerticalSet};
+use crate::ocean::{Seabed, SeabedGrid};
 
-use super::build::build;
 use super::error::Invalid;
 use super::validate::Table;
 use super::{Scenario, VehicleSpec};
-
-/// Which vertical coefficients a vehicle has.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum VerticalSet {
-    /// Prestero 2001 ([`VerticalParams::PRESTERO`]).
-    #[default]
-    Prestero,
-    /// The vehicle's own steering coefficients mirrored by the hull's
-    /// symmetry ([`VerticalParams::mirrored`]), with Prestero's zG.
-    ThesisMirrored,
-}
 
 /// A vehicle's vertical plane, as a scenario gives it.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -76,20 +62,16 @@ pub struct DepthSpec {
 }
 
 impl DepthSpec {
-    /// The vertical coefficients of a vehicle whose steering coefficients
-    /// are `steering`.
-    pub fn params(&self, steering: &SteeringParams) -> VerticalParams {
-        match (self.model, self.coefficients) {
-            (Some(p), _) => p,
-            (None, VerticalSet::Prestero) => VerticalParams::PRESTERO,
-            (None, VerticalSet::ThesisMirrored) => {
-                VerticalParams::mirrored(steering, VerticalParams::PRESTERO.zg_m)
-            }
+    /// The vertical coefficients it chooses, for the vehicle's model.
+    pub fn choice(&self) -> VerticalChoice {
+        VerticalChoice {
+            set: self.coefficients,
+            params: self.model,
         }
     }
 
     /// What depth the vehicle is commanded to, over `seabed`.
-    fn target(&self, seabed: Option<&Seabed>) -> DepthTarget {
+    pub(super) fn target(&self, seabed: Option<&Seabed>) -> DepthTarget {
         if let (Some(h), Some(b)) = (self.altitude_m, seabed) {
             return DepthTarget::Altitude {
                 altitude_m: h,
@@ -229,7 +211,9 @@ fn check(t: Table, d: &DepthSpec, v: &VehicleSpec) -> Result<(), Invalid> {
             "give either coefficients or a model table, not both".into(),
         ));
     }
-    if let Err((field, m)) = d.params(&v.model).validate() {
+    if let Some(steering) = v.steering_params()
+        && let Err((field, m)) = d.choice().params(&steering).validate()
+    {
         return Err(bad(&format!("model.{field}"), m));
     }
     depth("start_m", d.start_m)?;
@@ -303,83 +287,4 @@ fn check(t: Table, d: &DepthSpec, v: &VehicleSpec) -> Result<(), Invalid> {
         }
     }
     Ok(())
-}
-
-/// A scenario with a vertical plane ready to run.
-#[derive(Debug)]
-pub struct BuiltDepth {
-    /// The world at t = 0.
-    pub world: World<Remus3d>,
-    /// Its statistics, empty.
-    pub metrics: crate::metrics::Metrics,
-}
-
-/// Builds the world in both planes: the horizontal world as [`build`] makes
-/// it, each vehicle given its vertical plane, its depth autopilot (designed
-/// from its vertical model) and its start depth.
-pub fn build_depth(sc: &Scenario) -> Result<BuiltDepth, Invalid> {
-    let flat = build(sc)?;
-    let seabed = sc.seabed();
-    let mut vehicles = Vec::with_capacity(sc.vehicles.len());
-    for ((mut vehicle, s), (name, v)) in flat.world.into_vehicles().into_iter().zip(&sc.vehicles) {
-        let at = format!("vehicles.{name}.depth");
-        let d = v.depth.clone().unwrap_or_default();
-        let vertical = VerticalModel::new(d.params(&v.model))
-            .map_err(|m| Invalid::new(format!("{at}.model"), m))?;
-        let autopilot = SlidingModeDepth::design(&vertical.a, &vertical.b, &d.autopilot)
-            .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))?;
-        let stern_limit_rad = autopilot.stern_limit_rad;
-        let pilot = DepthPilot {
-            target: d.target(seabed.as_ref()),
-            autopilot,
-        };
-        if let (Some(b), Some(crate::sensor::Sensors::Fls(fls))) = (&seabed, &mut vehicle.sensor) {
-            let per_m2 = v.sonar.unwrap_or_default().bottom_echoes_per_m2;
-            if per_m2 > 0.0 {
-                fls.bottom = Some(crate::sonar::bottom::Bottom {
-                    seabed: b.clone(),
-                    echoes_per_m2: per_m2,
-                });
-            }
-        }
-        // With fin servos, the stern planes get one too, with the rudder's lag
-        // and rate limit and the depth autopilot's plane limit.
-        if let Some(f) = &v.actuators {
-            vehicle.actuators.stern_fin = Some(crate::model::Fin::new(
-                f,
-                stern_limit_rad,
-                sc.simulation.dt_s,
-            ));
-        }
-        let steering = vehicle.dynamics.clone();
-        let mut vehicle = vehicle.with_dynamics(Remus3d { steering, vertical });
-        match &mut vehicle.pilot {
-            Pilot::Mission(m) => m.depth = Some(pilot),
-            Pilot::Follow(f) => f.depth = Some(pilot),
-            Pilot::Outside(_) => {}
-        }
-        let start = DepthState {
-            x_m: s.x_m,
-            y_m: s.y_m,
-            z_m: d.start_m,
-            psi_rad: s.psi_rad,
-            v_mps: s.v_mps,
-            r_radps: s.r_radps,
-            ..DepthState::default()
-        };
-        vehicles.push((vehicle, start));
-    }
-    let world = World::new(
-        vehicles,
-        Settings {
-            integrator: sc.simulation.integrator,
-            current: CurrentField::Uniform(sc.current),
-            dt_s: sc.simulation.dt_s,
-            max_steps: sc.simulation.max_steps(),
-        },
-    );
-    Ok(BuiltDepth {
-        world,
-        metrics: flat.metrics,
-    })
 }

@@ -70,6 +70,7 @@ pub fn load(
     scenario
         .validate()
         .map_err(|inv| loc.locate(to_formation_key(&scenario, written, inv)))?;
+    scenario.resolve_models().map_err(|inv| loc.locate(inv))?;
     let resolved_toml = toml::to_string(&scenario).map_err(|e| loc.unplaced(e.to_string()))?;
     Ok(Loaded {
         scenario,
@@ -113,6 +114,7 @@ impl Scenario {
             scenario.name = Some(default_name.to_string());
         }
         scenario.validate()?;
+        scenario.resolve_models()?;
         Ok(scenario)
     }
 }

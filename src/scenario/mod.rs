@@ -31,6 +31,7 @@ mod error;
 mod expand;
 mod load;
 mod locate;
+mod model;
 mod modem;
 mod names;
 mod obstacles;
@@ -41,12 +42,13 @@ mod types;
 mod validate;
 
 pub use build::{Built, build};
-pub use depth::{BuiltDepth, DepthSpec, SeabedSpec, VerticalSet, build_depth};
+pub use depth::{DepthSpec, SeabedSpec};
 pub use error::{
     Bounds, ErrorKind, Invalid, NameProblem, Origin, OverrideError, OverrideErrorKind,
     ScenarioError,
 };
 pub use load::{Loaded, from_table, load, locate};
+pub use model::ModelSpec;
 pub use modem::channel as modem_channel;
 pub use names::{
     MAX_NAME_LEN, MAX_VEHICLES, check_scenario_name, check_vehicle_name, scenario_name_from,

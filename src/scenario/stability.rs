@@ -5,7 +5,6 @@ use nalgebra::{Matrix3, RowVector3};
 
 use crate::control::SlidingModeHeading;
 use crate::formation::SlotFrame;
-use crate::model::SteeringModel;
 use crate::sim::Integrator;
 
 use super::{Scenario, VehicleSpec};
@@ -63,19 +62,19 @@ impl std::fmt::Display for StepTooLong {
 /// Vehicle `v`'s linearised closed-loop poles (re, im), rad/s (None when its
 /// model or autopilot does not build: validation reports that).
 pub fn closed_loop_poles(v: &VehicleSpec) -> Option<Vec<(f64, f64)>> {
-    let model = SteeringModel::new(v.model).ok()?;
+    let (a, b) = v.heading_plant()?;
     let k = match &v.follow {
         Some(f) if f.frame == SlotFrame::Follower => {
             RowVector3::new(0.0, f.yaw_rate_gain, f.bearing_gain)
         }
         _ => {
             let p = v.autopilot.unwrap_or_default();
-            let ap = SlidingModeHeading::design(&model.a, &model.b, &p).ok()?;
+            let ap = SlidingModeHeading::design(&a, &b, &p).ok()?;
             let g = ap.eta / ap.phi();
             RowVector3::new(0.0, g * ap.s[1] - ap.k[1], g * ap.s[2])
         }
     };
-    let closed: Matrix3<f64> = model.a + model.b * k;
+    let closed: Matrix3<f64> = a + b * k;
     Some(
         closed
             .complex_eigenvalues()

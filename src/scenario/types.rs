@@ -9,7 +9,7 @@ use crate::control::SlidingModeParams;
 use crate::formation::SearchParams;
 use crate::formation::{FollowParams, FormationSpec};
 use crate::guidance::MissionParams;
-use crate::model::{FinParams, PropulsionParams, SteeringParams};
+use crate::model::{FinParams, PropulsionParams};
 use crate::modem::ModemParams;
 use crate::navigation::NavigationParams;
 use crate::obstacle::{FieldParams, ObstacleSpec};
@@ -205,9 +205,10 @@ pub struct VehicleSpec {
     /// Initial state.
     #[serde(default)]
     pub start: StartSpec,
-    /// Steering model parameters (REMUS 100 by default).
+    /// Its model: the kind (the thesis's `linear` by default) and its
+    /// parameters (`scenario::ModelSpec`).
     #[serde(default)]
-    pub model: SteeringParams,
+    pub model: super::ModelSpec,
     /// Heading autopilot for a mission vehicle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub autopilot: Option<SlidingModeParams>,

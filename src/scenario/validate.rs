@@ -108,6 +108,7 @@ impl Scenario {
         if let Some(n) = &self.navigation {
             navigation::check(Table("navigation"), n)?;
         }
+        self.check_models()?;
         for (name, v) in &self.vehicles {
             let at = format!("vehicles.{name}");
             check_vehicle_name(name).map_err(root.at(&at))?;
@@ -235,7 +236,6 @@ impl VehicleSpec {
     /// Checks one vehicle, named `name`, whose table is `t`.
     fn validate(&self, t: Table, name: &str, sc: &Scenario) -> Result<(), Invalid> {
         self.check_start(t)?;
-        self.check_model(t)?;
         self.check_actuators(t)?;
         self.check_propulsion(t)?;
         match (&self.mission, &self.follow) {
@@ -332,7 +332,7 @@ impl VehicleSpec {
             return Ok(());
         };
         finite(p.x_udot_kg).map_err(t.at("propulsion.x_udot_kg"))?;
-        let mass_kg = self.model.mass_kg();
+        let mass_kg = self.model.mass_kg().unwrap_or(f64::NAN);
         let inertia_kg = mass_kg - p.x_udot_kg;
         if inertia_kg <= 0.0 {
             return Err(t.at("propulsion.x_udot_kg")(ErrorKind::SurgeInertia {
@@ -356,15 +356,6 @@ impl VehicleSpec {
             }));
         }
         non_negative(p.speed_gain_n_per_mps).map_err(t.at("propulsion.speed_gain_n_per_mps"))
-    }
-
-    fn check_model(&self, t: Table) -> Result<(), Invalid> {
-        self.model.validate().map_err(|(field, message)| {
-            Invalid::at(
-                t.path(&format!("model.{field}")),
-                ErrorKind::Model { message },
-            )
-        })
     }
 
     /// A mission vehicle: its speed, guidance, waypoints and autopilot.

@@ -5,14 +5,14 @@
 //! derivative `xdot = f(x, u, c)`, with `c` the current at the vehicle:
 //!
 //! ```text
-//! lagged Euler:  x(i+1) = x(i) + dt L(f(x(i)), f(x(i-1)))    L: kinematics of the first, the rest of the second
+//! lagged Euler:  x(i+1) = x(i) + dt L(f(x(i)), f(x(i-1)))    L: the lagged components of the second, the rest of the first
 //! Euler:         x(i+1) = x(i) + dt f(x(i))
 //! RK4:           x(i+1) = x(i) + dt (k1 + 2 k2 + 2 k3 + k4) / 6
 //! ```
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Dynamics, Input, Pose, State};
+use crate::model::{Model, Pose, State, Vector};
 use crate::ocean::CurrentField;
 
 /// How the state advances by one step.
@@ -20,9 +20,11 @@ use crate::ocean::CurrentField;
 #[serde(rename_all = "kebab-case")]
 pub enum Integrator {
     /// The appendix's scheme: the kinematics use the current state, but the
-    /// dynamic states (for REMUS `[v, r, psi]`) advance with the derivative
-    /// computed in the *previous* step (zero in the first): a one-step lag in
-    /// the dynamics that the published figures contain ([`State::lagged`]).
+    /// components a state marks as lagged (the steering dynamics `[v, r,
+    /// psi]`, [`Component::appendix_lag`](crate::model::Component)) advance
+    /// with the derivative computed in the *previous* step (zero in the
+    /// first): a one-step lag in the dynamics that the published figures
+    /// contain.
     #[default]
     LaggedEuler,
     /// Forward Euler on the whole state.
@@ -47,22 +49,29 @@ impl Integrator {
     /// The state `dt_s` after `motion`'s, from time `t_s`, under `input`, in
     /// the water of `current`.
     #[inline(always)]
-    pub fn advance<D: Dynamics>(
+    pub fn advance<M: Model>(
         self,
-        model: &D,
+        model: &M,
         current: &CurrentField,
         (t_s, dt_s): (f64, f64),
-        input: &Input,
-        motion: Motion<'_, D::State>,
-    ) -> D::State {
-        let rate = |s: &D::State, pose: &Pose, t: f64| {
+        input: &M::Input,
+        motion: Motion<'_, M::State>,
+    ) -> M::State {
+        let rate = |s: &M::State, pose: &Pose, t: f64| {
             model.derivative(s, pose, input, current.at(pose.x_m, pose.y_m, t))
         };
         let s0 = *motion.state;
         match self {
             Integrator::LaggedEuler => {
                 let now = rate(&s0, motion.pose, t_s);
-                let step = State::lagged(&now, motion.lag);
+                let step =
+                    M::State::zip(
+                        &now,
+                        motion.lag,
+                        |c, now, before| {
+                            if c.appendix_lag { before } else { now }
+                        },
+                    );
                 *motion.lag = now;
                 s0 + step * dt_s
             }
@@ -156,22 +165,26 @@ impl Integrator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{SteeringModel, SteeringParams, VehicleState};
+    use crate::model::{Command, Steering, SteeringModel, SteeringParams, Surface, VehicleState};
     use crate::ocean::Current;
 
     fn run(scheme: Integrator, dt: f64, t_end: f64) -> VehicleState {
-        let model = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        let plant = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        let mut model = Steering::new(plant, Surface::ideal(f64::INFINITY));
         let current = CurrentField::Uniform(Current {
             north: 0.1,
             east: -0.2,
         });
         let mut s = VehicleState::default();
         let mut lag = VehicleState::default();
-        let input = Input {
-            rudder_rad: 0.1,
-            speed_mps: 1.543,
-            stern_rad: 0.0,
-        };
+        let input = model.actuate(
+            &Command {
+                rudder_rad: 0.1,
+                speed_mps: 1.543,
+                stern_rad: 0.0,
+            },
+            &VehicleState::default(),
+        );
         let n = (t_end / dt).round() as usize;
         for i in 0..n {
             let pose = s.pose();

@@ -46,11 +46,12 @@
 //!
 //! The loop touches only preallocated buffers.
 
+mod arena;
+use arena::Arena;
 mod error;
 mod integrator;
 mod motion;
 mod observer;
-mod obstacles;
 mod pilot;
 mod schedule;
 mod stages;
@@ -59,9 +60,10 @@ mod work;
 mod world;
 
 pub use crate::spatial::VehicleId;
+pub use arena::Settings;
 pub use error::{SimError, StopReason};
 pub use integrator::{Integrator, Motion};
-pub use observer::{MeasurementView, NoObserver, Observer, StepView, Telemetry};
+pub use observer::{MeasurementView, NoObserver, Observer, StateRows, StepView, Telemetry};
 pub use pilot::{Follow, FollowLaw, Mission, Pilot};
-pub use vehicle::{Actuators, Propulsion, Role, Vehicle};
-pub use world::{Settings, VehicleMut, World};
+pub use vehicle::{Role, Vehicle};
+pub use world::{Features, VehicleMut, World};

@@ -1,7 +1,7 @@
 //! What a step shows the outside world: its events, and the [`Observer`]s
 //! that see them.
 
-use crate::model::{Pose, VehicleState};
+use crate::model::{Component, Pose, Vector};
 use crate::sensor::Measurements;
 use crate::spatial::VehicleId;
 use crate::tracking::ContactState;
@@ -60,6 +60,9 @@ pub struct Telemetry {
     pub y_est_m: f64,
     /// Position reports of its target that reached it this step (a modem).
     pub reports: u32,
+    /// Height over the seabed at the step's start, m (NaN in a world without
+    /// a seabed).
+    pub altitude_m: f64,
 }
 
 impl Telemetry {
@@ -97,24 +100,68 @@ impl Default for Telemetry {
             x_est_m: f64::NAN,
             y_est_m: f64::NAN,
             reports: 0,
+            altitude_m: f64::NAN,
         }
+    }
+}
+
+/// The vehicles' states, whatever their model: each one's components in the
+/// order its model declares them ([`Vector::declared`]).
+pub trait StateRows: Sync {
+    /// The components of a state (the same for every vehicle of a world).
+    fn components(&self) -> Vec<Component>;
+    /// How many of the leading components a record keeps (a model's
+    /// internal components, such as the distance run within a step, last).
+    fn recorded(&self) -> usize;
+    /// Writes vehicle `i`'s first `out.len()` components into `out`.
+    fn write(&self, i: usize, out: &mut [f64]);
+}
+
+impl<S: Vector> StateRows for Vec<S> {
+    fn components(&self) -> Vec<Component> {
+        S::declared()
+    }
+
+    fn recorded(&self) -> usize {
+        S::RECORDED
+    }
+
+    #[inline]
+    fn write(&self, i: usize, out: &mut [f64]) {
+        let mut k = 0;
+        self[i].visit(&mut |_, v| {
+            if let Some(o) = out.get_mut(k) {
+                *o = v;
+            }
+            k += 1;
+        });
     }
 }
 
 /// One step as observers see it: the state at the start of the step and what was
 /// computed in it, for every vehicle (indexed like the world's arena).
-#[derive(Debug, Clone, Copy)]
-pub struct StepView<'a, S = VehicleState> {
+#[derive(Clone, Copy)]
+pub struct StepView<'a> {
     /// Step number, 0-based.
     pub step: u64,
     /// Time at the start of the step, s.
     pub t_s: f64,
     /// States at the start of the step.
-    pub states: &'a [S],
+    pub states: &'a dyn StateRows,
     /// Their poses.
     pub poses: &'a [Pose],
     /// What each vehicle computed.
     pub telemetry: &'a [Telemetry],
+}
+
+impl std::fmt::Debug for StepView<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StepView")
+            .field("step", &self.step)
+            .field("t_s", &self.t_s)
+            .field("vehicles", &self.poses.len())
+            .finish()
+    }
 }
 
 /// One sensor's delivery as observers see it: the measurements, and what the
@@ -140,10 +187,10 @@ pub struct MeasurementView<'a> {
 /// Something that watches the run: a trace recorder, online statistics.
 ///
 /// Called from inside the loop, so implementations must not allocate per call
-/// in steady state. `S` is the vehicles' state type.
-pub trait Observer<S = VehicleState> {
+/// in steady state.
+pub trait Observer {
     /// Called once per step, after the step's deliveries and waypoints.
-    fn on_step(&mut self, view: &StepView<'_, S>);
+    fn on_step(&mut self, view: &StepView<'_>);
     /// Called when `vehicle` reached waypoint `waypoint` (1-based) in the step that
     /// started at `t_s`, before the step's [`Observer::on_step`].
     fn on_waypoint(&mut self, _vehicle: VehicleId, _waypoint: usize, _t_s: f64) {}
@@ -156,12 +203,12 @@ pub trait Observer<S = VehicleState> {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoObserver;
 
-impl<S> Observer<S> for NoObserver {
-    fn on_step(&mut self, _view: &StepView<'_, S>) {}
+impl Observer for NoObserver {
+    fn on_step(&mut self, _view: &StepView<'_>) {}
 }
 
-impl<S, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
-    fn on_step(&mut self, view: &StepView<'_, S>) {
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn on_step(&mut self, view: &StepView<'_>) {
         self.0.on_step(view);
         self.1.on_step(view);
     }
@@ -175,8 +222,8 @@ impl<S, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
     }
 }
 
-impl<S, T: Observer<S> + ?Sized> Observer<S> for &mut T {
-    fn on_step(&mut self, view: &StepView<'_, S>) {
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn on_step(&mut self, view: &StepView<'_>) {
         (**self).on_step(view)
     }
     fn on_waypoint(&mut self, vehicle: VehicleId, waypoint: usize, t_s: f64) {

@@ -179,7 +179,7 @@ mod tests {
         );
         assert_eq!(
             get("final_states.leader.x_m"),
-            Some(Cell::Float(s.final_states[0].state.x_m))
+            Some(Cell::Float(s.final_states[0].state["x_m"]))
         );
         assert_eq!(
             get("waypoints.leader.reached_s.6"),

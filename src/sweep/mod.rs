@@ -322,6 +322,9 @@ impl Sweep {
                 row.status = match e {
                     RunError::Build(_) => Status::Invalid,
                     RunError::Sim(_) => Status::Diverged,
+                    RunError::Record(_) | RunError::Interrupted => {
+                        unreachable!("a sweep's run records into memory and is never stopped")
+                    }
                 };
                 row.error = Some(e.to_string());
                 Outcome { row, trace: None }
@@ -481,7 +484,7 @@ mod tests {
         let s = run::run_metrics_only(&sc).unwrap();
         assert_eq!(
             metric(&row, "final_states.follower.x_m"),
-            Cell::Float(s.final_states[1].state.x_m)
+            Cell::Float(s.final_states[1].state["x_m"])
         );
         assert_eq!(metric(&row, "steps"), Cell::Int(8690));
         assert_eq!(

@@ -3,8 +3,9 @@
 
 use std::collections::HashMap;
 
-use shoal::run::{RunOutput, TraceRow};
+use shoal::run::RunOutput;
 use shoal::scenario::{self, Override, Scenario};
+use shoal::sim::Telemetry;
 
 /// Loads a preset with `--set`-style overrides.
 pub fn preset(name: &str, sets: &[&str]) -> Scenario {
@@ -20,13 +21,93 @@ pub fn run(sc: &Scenario) -> RunOutput {
     shoal::run::run(sc, Some(1)).expect("run succeeds")
 }
 
+/// A recorded state, by its components' names (0 for a component the
+/// model does not have).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StateView {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub psi_rad: f64,
+    pub v_mps: f64,
+    pub r_radps: f64,
+    pub z_m: f64,
+    pub theta_rad: f64,
+    pub w_mps: f64,
+    pub q_radps: f64,
+}
+
+impl StateView {
+    pub fn is_finite(&self) -> bool {
+        [
+            self.x_m,
+            self.y_m,
+            self.psi_rad,
+            self.v_mps,
+            self.r_radps,
+            self.z_m,
+            self.theta_rad,
+            self.w_mps,
+            self.q_radps,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+}
+
+/// One recorded row, owned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceRow {
+    pub step: u64,
+    pub t_s: f64,
+    pub vehicle: u32,
+    pub state: StateView,
+    pub telemetry: Telemetry,
+}
+
+/// Every recorded row, in order.
+pub fn rows(out: &RunOutput) -> Vec<TraceRow> {
+    let schema = out.trace.schema();
+    let names: Vec<&str> = schema
+        .columns()
+        .iter()
+        .filter(|c| c.is_state())
+        .map(|c| c.name)
+        .collect();
+    out.trace
+        .rows()
+        .map(|(v, r)| {
+            let mut s = StateView::default();
+            for (name, &x) in names.iter().zip(r.state) {
+                let slot = match *name {
+                    "x_m" => &mut s.x_m,
+                    "y_m" => &mut s.y_m,
+                    "psi_rad" => &mut s.psi_rad,
+                    "v_mps" => &mut s.v_mps,
+                    "r_radps" => &mut s.r_radps,
+                    "z_m" => &mut s.z_m,
+                    "theta_rad" => &mut s.theta_rad,
+                    "w_mps" => &mut s.w_mps,
+                    "q_radps" => &mut s.q_radps,
+                    other => panic!("a state component the tests do not know: {other}"),
+                };
+                *slot = x;
+            }
+            TraceRow {
+                step: r.step,
+                t_s: r.t_s,
+                vehicle: v as u32,
+                state: s,
+                telemetry: *r.telemetry,
+            }
+        })
+        .collect()
+}
+
 /// The rows of one vehicle (by arena index).
 pub fn rows_of(out: &RunOutput, vehicle: u32) -> Vec<TraceRow> {
-    out.trace
-        .rows
-        .iter()
+    rows(out)
+        .into_iter()
         .filter(|r| r.vehicle == vehicle)
-        .copied()
         .collect()
 }
 

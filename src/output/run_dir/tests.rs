@@ -1,6 +1,6 @@
 use super::*;
 use crate::angle::ssa;
-use crate::output::write_trace_csv;
+use crate::output::trace_csv;
 use crate::{run, scenario};
 
 /// Writes a run directory the way `shoal run` does.
@@ -13,16 +13,7 @@ pub(crate) fn thesis_run_dir(dir: &Path, every: u64) {
 pub(crate) fn scenario_run_dir(dir: &Path, toml: &str, every: u64) {
     let loaded = scenario::load(toml, "test scenario", "test", &[]).unwrap();
     let out = run::run(&loaded.scenario, Some(every)).unwrap();
-    let trace = if out.vertical.is_empty() {
-        write_trace_csv(&out.trace.rows, &out.summary.vehicles)
-    } else {
-        crate::output::csv::write_trace_csv_vertical(
-            &out.trace.rows,
-            &out.vertical,
-            &out.summary.vehicles,
-        )
-    };
-    std::fs::write(dir.join("trace.csv"), trace).unwrap();
+    std::fs::write(dir.join("trace.csv"), trace_csv(&out.trace)).unwrap();
     std::fs::write(
         dir.join("summary.json"),
         serde_json::to_string_pretty(&out.summary).unwrap(),

@@ -42,7 +42,7 @@ pub fn plot_input<'a>(sc: &'a Scenario, r: &'a RunOutput) -> PlotInput<'a> {
         .collect();
     PlotInput {
         title: sc.name(),
-        series: plots::series(&r.trace.rows, &r.summary.vehicles),
+        series: plots::series(&r.trace),
         waypoints,
         commands,
         current: (sc.current.north, sc.current.east),
@@ -98,14 +98,14 @@ pub fn write_plots(
     written.extend(super::super::depth_plots::write_depth_plots(
         dir,
         sc.name(),
-        r,
+        &input.series,
     )?);
     let sonar = sonar_plot_inputs(sc, r);
     if !sonar.is_empty() {
         written.extend(sonar_plots::write_sonar(
             dir,
-            &r.trace.rows,
-            &r.trace.detections,
+            &input.series,
+            r.trace.detections(),
             &sonar,
         )?);
     }

@@ -2,8 +2,8 @@
 //! limit at `output.record_every`, their size in memory (the recorder keeps
 //! every recorded row until the run ends) and as `trace.csv`.
 
-use crate::output::write_trace_csv;
-use crate::run::TraceRow;
+use crate::output::trace_csv;
+use crate::record::{Kind, Table};
 use crate::scenario::Scenario;
 
 /// Vehicle-steps of the short run that measures a row of `trace.csv`, and
@@ -14,8 +14,10 @@ const SAMPLE_STEPS: (u64, u64) = (16, 1024);
 /// Characters of a real number at full precision, typically.
 const FULL_FLOAT_BYTES: usize = 19;
 
-/// Bytes of a `trace.csv` row when the sample run cannot be made.
+/// Bytes of a `trace.csv` row, and the state components of a row in
+/// memory, when the sample run cannot be made.
 const FALLBACK_ROW_BYTES: f64 = 160.0;
+const FALLBACK_STATE_DIM: usize = 12;
 
 /// The trace of a run that goes to its time limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,7 +32,8 @@ pub struct TraceSize {
     pub vehicles: u64,
     /// Rows (recorded steps times vehicles).
     pub rows: u64,
-    /// The rows in memory, bytes.
+    /// The rows in memory (a table that keeps them all, as the Python
+    /// binding's `shoal.run` does), bytes.
     pub memory_bytes: f64,
     /// The rows as `trace.csv`, bytes (measured on the first steps of the run).
     pub csv_bytes: f64,
@@ -45,22 +48,24 @@ pub fn trace_size(sc: &Scenario) -> TraceSize {
     let recorded_steps = max_steps.div_ceil(every).max(1);
     let vehicles = sc.vehicles.len() as u64;
     let rows = recorded_steps.saturating_mul(vehicles);
+    let (csv_bytes, row_bytes) = row_bytes(sc);
     TraceSize {
         max_steps,
         record_every: every,
         recorded_steps,
         vehicles,
         rows,
-        memory_bytes: rows as f64 * std::mem::size_of::<TraceRow>() as f64,
-        csv_bytes: rows as f64 * csv_row_bytes(sc),
+        memory_bytes: rows as f64 * row_bytes,
+        csv_bytes: rows as f64 * csv_bytes,
     }
 }
 
-/// Mean bytes of a `trace.csv` row, from a run of the first steps. The first
-/// steps print shorter numbers than the rest of a run (a leader on its first
-/// leg has a heading of `0`), so every real number but the time counts as at
-/// least [`FULL_FLOAT_BYTES`], the typical width of a full-precision value.
-fn csv_row_bytes(sc: &Scenario) -> f64 {
+/// Mean bytes of a `trace.csv` row, from a run of the first steps, and of a
+/// row kept in memory. The first steps print shorter numbers than the rest
+/// of a run (a leader on its first leg has a heading of `0`), so every real
+/// number but the time counts as at least [`FULL_FLOAT_BYTES`], the typical
+/// width of a full-precision value.
+fn row_bytes(sc: &Scenario) -> (f64, f64) {
     let mut short = sc.clone();
     let n = (sc.vehicles.len() as u64).max(1);
     let steps = (SAMPLE_VEHICLE_STEPS / n)
@@ -70,18 +75,22 @@ fn csv_row_bytes(sc: &Scenario) -> f64 {
     short.simulation.duration_s = steps as f64 * sc.simulation.dt_s;
     short.output.record_every = 1;
     let Ok(r) = crate::run::run(&short, None) else {
-        return FALLBACK_ROW_BYTES;
+        return (
+            FALLBACK_ROW_BYTES,
+            Table::row_bytes(FALLBACK_STATE_DIM) as f64,
+        );
     };
-    if r.trace.rows.is_empty() {
-        return FALLBACK_ROW_BYTES;
+    let memory = Table::row_bytes(r.trace.schema().state_dim()) as f64;
+    if r.trace.is_empty() {
+        return (FALLBACK_ROW_BYTES, memory);
     }
-    let csv = write_trace_csv(&r.trace.rows, &r.summary.vehicles);
-    let header: Vec<&str> = crate::output::TRACE_COLUMNS.split(',').collect();
+    let csv = trace_csv(&r.trace);
+    // The time and the columns that are not reals print as they will later.
+    let columns = r.trace.schema().columns();
     let exact = |c: usize| {
-        matches!(
-            header.get(c),
-            Some(&("t_s" | "vehicle" | "contact" | "step" | "waypoint"))
-        )
+        columns
+            .get(c)
+            .is_none_or(|c| c.kind != Kind::Real || c.name == "t_s")
     };
     let bytes: usize = csv
         .lines()
@@ -97,7 +106,7 @@ fn csv_row_bytes(sc: &Scenario) -> f64 {
                 .sum::<usize>()
         })
         .sum();
-    bytes as f64 / r.trace.rows.len() as f64
+    (bytes as f64 / r.trace.len() as f64, memory)
 }
 
 /// Bytes for people: `1.5 kB`, `48.6 GB` (powers of 1000).
@@ -131,9 +140,9 @@ mod tests {
         assert_eq!(s.rows, 2 * 28800);
         // Against the trace of the whole mission: 8690 steps, 2 vehicles.
         let run = crate::run::run(&sc, None).unwrap();
-        let csv = write_trace_csv(&run.trace.rows, &run.summary.vehicles).len() as f64;
+        let csv = trace_csv(&run.trace).len() as f64;
         let per_row = s.csv_bytes / s.rows as f64;
-        let real = csv / run.trace.rows.len() as f64;
+        let real = csv / run.trace.len() as f64;
         assert!((per_row / real - 1.0).abs() < 0.15, "{per_row} vs {real}");
         sc.simulation.duration_s = 1e7;
         sc.output.record_every = 16;

@@ -32,7 +32,7 @@ fn the_written_directory_reads_back_as_the_same_run() {
     assert!(w.plots.is_empty() && w.viewers.is_empty());
     assert!(is_marked(&dir));
     let back = RunDir::load(&dir).unwrap();
-    assert_eq!(back.frames(), run.trace.rows.len() / 2);
+    assert_eq!(back.frames(), run.trace.len() / 2);
     assert_eq!(back.scenario, sc, "scenario.toml is the scenario as run");
     assert_eq!(back.scenario.output.record_every, 50);
     assert_eq!(back.summary, serde_json::to_value(&run.summary).unwrap());

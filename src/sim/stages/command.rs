@@ -3,7 +3,7 @@
 //! rudder; a vehicle with obstacle avoidance then feeds its map with its
 //! sonar's delivery and bends that command away from what the map holds.
 
-use crate::model::{Dynamics, Pose};
+use crate::model::Pose;
 use crate::spatial::{Scene, VehicleId};
 use crate::tracking::{Estimator, NO_ESTIMATE};
 
@@ -11,12 +11,7 @@ use super::super::{Pilot, Vehicle};
 
 /// Commands vehicle `me`, at `own`.
 #[inline]
-pub(in crate::sim) fn run<D: Dynamics>(
-    me: VehicleId,
-    own: &Pose,
-    v: &mut Vehicle<D>,
-    scene: &Scene<'_>,
-) {
+pub(in crate::sim) fn run(me: VehicleId, own: &Pose, v: &mut Vehicle, scene: &Scene<'_>) {
     let est = v
         .estimator
         .as_ref()

@@ -11,18 +11,16 @@ pub(super) mod navigate;
 pub(super) mod observe;
 pub(super) mod sense;
 
-use crate::model::Dynamics;
+use crate::model::Model;
 
-use super::World;
+use super::Arena;
 use super::schedule;
 
-impl<D: Dynamics> World<D> {
+impl<M: Model> Arena<M> {
     /// Stages 1 to 4 of every vehicle (sense and estimate unless a caller has
     /// run them, then command and actuate) and the record of what was
-    /// computed. `PHYSICAL`: some vehicle's actuators have dynamics, which
-    /// are advanced, and the commands are recorded; without, the step is the
-    /// appendix's, with nothing of the actuators' dynamics in it.
-    pub(in crate::sim) fn run_stages<const PHYSICAL: bool>(&mut self, t_s: f64) {
+    /// computed; a world with physical actuators records the commands too.
+    pub(in crate::sim) fn run_stages(&mut self, t_s: f64) {
         let sensed = self.sensed;
         if !sensed {
             self.neighbours.rebuild(&self.motion.poses);
@@ -33,34 +31,46 @@ impl<D: Dynamics> World<D> {
             .with_obstacles(self.obstacles.as_deref())
             .believing(self.motion.believed(self.derived.navigated));
         let velocities = &self.motion.velocities;
-        let believes = self.derived.believes;
-        schedule::each3(
-            &mut self.vehicles,
-            &mut self.inputs,
-            &mut self.telemetry,
-            |first, vehicles, inputs, telemetry| {
-                let poses = &scene.poses[first..first + vehicles.len()];
-                let each = vehicles.iter_mut().zip(poses).zip(inputs).zip(telemetry);
-                for (k, (((v, own), input), tel)) in each.enumerate() {
-                    let me = first + k;
-                    let belief = &scene.believed[me];
-                    if !sensed {
-                        sense::run(me, own, v, &scene);
-                        estimate::run(belief, v, &scene);
-                    }
-                    command::run(me, belief, v, &scene);
-                    if PHYSICAL {
-                        actuate::physical(v, input);
-                        observe::record_commands(v, tel);
-                    } else {
-                        actuate::run(v, input);
-                    }
-                    observe::record(own, v, input, &scene, velocities, tel);
-                    if believes {
-                        observe::record_belief(belief, v, tel);
-                    }
-                }
-            },
+        let states = &self.motion.states;
+        let derived = self.derived;
+        let seabed = self.seabed.as_deref();
+        let lanes = (
+            &mut self.vehicles[..],
+            (
+                &mut self.models[..],
+                (&mut self.inputs[..], &mut self.telemetry[..]),
+            ),
         );
+        schedule::each(lanes, |first, (vehicles, (models, (inputs, telemetry)))| {
+            let n = vehicles.len();
+            let poses = &scene.poses[first..first + n];
+            let states = &states[first..first + n];
+            let each = vehicles
+                .iter_mut()
+                .zip(models.iter_mut())
+                .zip(inputs.iter_mut())
+                .zip(telemetry.iter_mut())
+                .zip(poses.iter().zip(states));
+            for (k, ((((v, model), input), tel), (own, state))) in each.enumerate() {
+                let me = first + k;
+                let belief = &scene.believed[me];
+                if !sensed {
+                    sense::run(me, own, v, &scene);
+                    estimate::run(belief, v, &scene);
+                }
+                command::run(me, belief, v, &scene);
+                *input = actuate::run(model, v, state);
+                observe::record(own, v, &scene, velocities, tel);
+                if derived.physical {
+                    observe::record_commands(v, tel);
+                }
+                if derived.believes {
+                    observe::record_belief(belief, v, tel);
+                }
+                if let Some(b) = seabed {
+                    tel.altitude_m = b.altitude_m(own.x_m, own.y_m, own.z_m);
+                }
+            }
+        });
     }
 }

@@ -3,10 +3,10 @@
 //! [`Navigation`](crate::navigation::Navigation) measures it; the believed
 //! poses are what its estimator and pilot see in the next step.
 
-use crate::model::{Dynamics, Pose};
+use crate::model::{Model, Pose};
 use crate::sensor::Sensors;
 
-use super::super::World;
+use super::super::Arena;
 use super::super::motion::Motions;
 
 impl<S> Motions<S> {
@@ -22,7 +22,7 @@ impl<S> Motions<S> {
     }
 }
 
-impl<D: Dynamics> World<D> {
+impl<M: Model> Arena<M> {
     /// Whether some vehicle navigates (its believed pose set now), and
     /// whether the record keeps beliefs (some vehicle navigates or hears a
     /// modem).

@@ -5,29 +5,27 @@
 
 use crate::angle::ssa;
 use crate::guidance::Progress;
-use crate::model::{Dynamics, Input, Pose};
+use crate::model::{Model, Pose};
 use crate::spatial::Scene;
 
+use super::super::Arena;
 use super::super::observer::{MeasurementView, Observer, StepView, Telemetry};
 use super::super::pilot::Pilot;
-use super::super::{Vehicle, World};
+use super::super::vehicle::Vehicle;
 
-/// The record of vehicle `me`'s step: what it applied and decided, and the
-/// truth of its situation (its target's true range and bearing, whether the
-/// target was in its sensor's view, where its slot was).
+/// The record of vehicle `me`'s step: what it decided, and the truth of its
+/// situation (its target's true range and bearing, whether the target was in
+/// its sensor's view, where its slot was). What its actuators applied is
+/// recorded by the advance.
 #[inline]
-pub(in crate::sim) fn record<D: Dynamics>(
+pub(in crate::sim) fn record(
     own: &Pose,
-    v: &Vehicle<D>,
-    input: &Input,
+    v: &Vehicle,
     scene: &Scene<'_>,
     velocities: &[(f64, f64)],
     tel: &mut Telemetry,
 ) {
     let w = &v.work;
-    tel.rudder_rad = input.rudder_rad;
-    tel.speed_mps = input.speed_mps;
-    tel.stern_rad = input.stern_rad;
     tel.depth_cmd_m = w.depth_cmd_m;
     tel.waypoint = w.waypoint;
     tel.contact = w.contact;
@@ -48,24 +46,18 @@ pub(in crate::sim) fn record<D: Dynamics>(
 }
 
 /// The record of what vehicle `me` commanded, in a world with physical
-/// actuators: the pilot's rudder and speed before the actuators, and the
-/// step's thrust (NaN without propulsion).
+/// actuators: the pilot's rudder and speed before the actuators.
 #[inline]
-pub(in crate::sim) fn record_commands<D: Dynamics>(v: &Vehicle<D>, tel: &mut Telemetry) {
+pub(in crate::sim) fn record_commands(v: &Vehicle, tel: &mut Telemetry) {
     let c = &v.work.command;
     tel.rudder_cmd_rad = c.rudder_rad;
     tel.speed_cmd_mps = c.speed_mps;
-    tel.thrust_n = v.propulsion.as_ref().map_or(f64::NAN, |p| p.thrust_n);
 }
 
 /// The record of what vehicle `v` believes of itself at `belief`, and the
 /// reports it received (in a world that keeps beliefs).
 #[inline]
-pub(in crate::sim) fn record_belief<D: Dynamics>(
-    belief: &Pose,
-    v: &Vehicle<D>,
-    tel: &mut Telemetry,
-) {
+pub(in crate::sim) fn record_belief(belief: &Pose, v: &Vehicle, tel: &mut Telemetry) {
     tel.x_est_m = belief.x_m;
     tel.y_est_m = belief.y_m;
     tel.reports = v.work.measurements.reports.len() as u32;
@@ -82,14 +74,10 @@ pub(in crate::sim) enum Missions {
     Complete,
 }
 
-impl<D: Dynamics> World<D> {
+impl<M: Model> Arena<M> {
     /// The step's events, in order: each vehicle's delivery and waypoint
     /// reached (arena order), then the step. `t_s` is the step's start.
-    pub(in crate::sim) fn observe<O: Observer<D::State> + ?Sized>(
-        &self,
-        obs: &mut O,
-        t_s: f64,
-    ) -> Missions {
+    pub(in crate::sim) fn observe(&self, obs: &mut dyn Observer, t_s: f64) -> Missions {
         let step = self.clock.step;
         let mut missions = Missions::None;
         for (i, v) in self.vehicles.iter().enumerate() {

@@ -2,7 +2,7 @@
 //! geometric sensor reports and the record keeps), then its sensor's look at
 //! the scene.
 
-use crate::model::{Dynamics, Pose};
+use crate::model::Pose;
 use crate::sensor::{Contact, Look, Sensor, TargetTruth};
 use crate::spatial::{Scene, VehicleId};
 
@@ -10,12 +10,7 @@ use super::super::Vehicle;
 
 /// Senses for vehicle `me`, at `own`.
 #[inline]
-pub(in crate::sim) fn run<D: Dynamics>(
-    me: VehicleId,
-    own: &Pose,
-    v: &mut Vehicle<D>,
-    scene: &Scene<'_>,
-) {
+pub(in crate::sim) fn run(me: VehicleId, own: &Pose, v: &mut Vehicle, scene: &Scene<'_>) {
     let target = v.role.as_ref().map(|r| {
         let contact = Contact::between(own, &scene.poses[r.target]);
         let in_view = v.sensor.as_ref().is_some_and(|s| s.in_view(&contact, own));
