@@ -5,17 +5,14 @@
 //! The report and MCAP writers ([`viewers`]) read a finished run directory
 //! through [`run_dir`], never the simulation.
 
-mod actuator_plots;
 mod atomic;
 mod csv;
-pub mod depth_plots;
 pub mod html;
 pub mod mcap;
 pub mod parquet;
 pub mod plots;
 pub mod run_dir;
 pub mod run_writer;
-pub mod sonar_plots;
 pub mod sweep;
 pub mod sweep_plots;
 pub mod viewers;

@@ -7,8 +7,8 @@ use std::error::Error;
 use std::path::Path;
 
 use crate::angle::deg_to_rad;
+use crate::output::plots::sonar::{self, SonarPlotInput};
 use crate::output::plots::{self, PlotInput};
-use crate::output::sonar_plots::{self, SonarPlotInput};
 use crate::run::RunOutput;
 use crate::scenario::Scenario;
 
@@ -94,15 +94,11 @@ pub fn write_plots(
 ) -> Result<Vec<String>, Box<dyn Error>> {
     let input = plot_input(sc, r);
     let mut written = plots::write_all(dir, &input)?;
-    written.extend(super::super::actuator_plots::write_actuators(dir, &input)?);
-    written.extend(super::super::depth_plots::write_depth_plots(
-        dir,
-        sc.name(),
-        r,
-    )?);
+    written.extend(plots::actuators::write_actuators(dir, &input)?);
+    written.extend(plots::depth::write_depth_plots(dir, sc.name(), r)?);
     let sonar = sonar_plot_inputs(sc, r);
     if !sonar.is_empty() {
-        written.extend(sonar_plots::write_sonar(
+        written.extend(sonar::write_sonar(
             dir,
             &r.trace.rows,
             &r.trace.detections,

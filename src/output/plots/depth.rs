@@ -9,9 +9,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plots::{
-    Legend, Mark, PANEL, chart_with_legend, color, draw_png_svg, mesh, register_font,
-};
+use super::{Legend, Mark, PANEL, chart_with_legend, color, draw_png_svg, mesh, register_font};
 use crate::run::RunOutput;
 
 type PlotResult = Result<(), Box<dyn Error>>;
@@ -116,7 +114,7 @@ where
         legend.add(format!("{} depth", v.name), Mark::Line(color(i), 3));
     }
     legend.add("commanded depth", Mark::Dashed(BLACK));
-    let ink = |f: &super::plots::Frame, ink: &mut super::plots::Ink| {
+    let ink = |f: &super::Frame, ink: &mut super::Ink| {
         for v in d {
             f.line(ink, v.t.iter().zip(&v.z).map(|(&t, &z)| (t, z)), true);
             f.line(ink, v.t.iter().zip(&v.z_cmd).map(|(&t, &z)| (t, z)), false);
@@ -158,7 +156,7 @@ where
             Mark::Line(light(color(i)), 1),
         );
     }
-    let ink = |f: &super::plots::Frame, ink: &mut super::plots::Ink| {
+    let ink = |f: &super::Frame, ink: &mut super::Ink| {
         for v in d {
             f.line(
                 ink,
@@ -208,7 +206,7 @@ where
     for (i, v) in d.iter().enumerate() {
         legend.add(v.name.clone(), Mark::Line(color(i), 3));
     }
-    let ink = |f: &super::plots::Frame, ink: &mut super::plots::Ink| {
+    let ink = |f: &super::Frame, ink: &mut super::Ink| {
         for v in d {
             f.line(ink, v.run_m.iter().zip(&v.z).map(|(&x, &z)| (x, z)), true);
         }

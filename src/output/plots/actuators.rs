@@ -7,7 +7,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plots::{
+use super::{
     Colours, Frame, Ink, Legend, Mark, PANEL, PlotInput, chart_with_legend, mesh, time_axis,
 };
 use crate::angle::rad_to_deg;
@@ -27,10 +27,10 @@ pub(crate) fn write_actuators(
     if !recorded(p) {
         return Ok(None);
     }
-    super::plots::register_font();
+    super::register_font();
     let colours = Colours::of_run(p);
-    let turn = super::plots::turn_window(p);
-    super::plots::draw_png_svg(
+    let turn = super::turn_window(p);
+    super::draw_png_svg(
         dir,
         "actuators",
         (1000, 1000),

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use crate::angle::{rad_to_deg, ssa};
 use crate::run::{DetectionRow, TraceRow};
 
-use super::plots::{Frame, Ink, Legend, Mark, PANEL, PanelStyle, chart_with_legend, mesh};
+use super::{Frame, Ink, Legend, Mark, PANEL, PanelStyle, chart_with_legend, mesh};
 
 type PlotResult = Result<(), Box<dyn Error>>;
 
@@ -61,13 +61,13 @@ pub fn write_sonar(
     detections: &[DetectionRow],
     inputs: &[SonarPlotInput<'_>],
 ) -> Result<Vec<String>, Box<dyn Error>> {
-    super::plots::register_font();
+    super::register_font();
     let mut written = Vec::new();
     for (k, p) in inputs.iter().enumerate() {
         let suffix = suffix(k, p.name);
         let mine: Vec<&TraceRow> = rows.iter().filter(|r| r.vehicle == p.vehicle).collect();
         let name = format!("sonar_range_bearing{suffix}");
-        super::plots::draw_png_svg(
+        super::draw_png_svg(
             dir,
             &name,
             (1100, 800),
@@ -80,7 +80,7 @@ pub fn write_sonar(
         let half = p.fov_rad / 2.0;
         let aspect = 2.0 * half.sin().max(0.3) * 1.08 / (1.05 + 0.05);
         let size = ((700.0 * aspect) as u32 + 80, 760);
-        super::plots::draw_png_svg(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
+        super::draw_png_svg(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
             fan(r, p, rows, detections)
         })?;
         written.push(name);

@@ -4,6 +4,9 @@
 //! for runs with a current, close-ups of a straight leg and a turn that show the
 //! vehicles crabbing (Figs. 14-15).
 //!
+//! The actuators' figure is in `actuators`, the vertical plane's in [`depth`],
+//! an FLS follower's in [`sonar`].
+//!
 //! Also the house style the sonar and sweep plots share: the palette, the
 //! colouring of a fleet ([`Colours`]), and legends placed where the data is not
 //! ([`Ink`], [`place`], [`Legend`]).
@@ -21,9 +24,13 @@ use crate::angle::{rad_to_deg, ssa};
 use crate::metrics::FleetSample;
 use crate::run::{Summary, TraceRow};
 
+pub(crate) mod actuators;
+pub mod depth;
+pub mod sonar;
+
 type PlotResult = Result<(), Box<dyn Error>>;
 
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 pub(crate) fn register_font() {
     use std::sync::Once;
