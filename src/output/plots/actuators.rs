@@ -7,9 +7,13 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{
-    Colours, Frame, Ink, Legend, Mark, PANEL, PlotInput, chart_with_legend, mesh, time_axis,
-};
+use super::PlotInput;
+use super::colours::Colours;
+use super::ink::{Frame, Ink};
+use super::legend::{Legend, Mark, chart_with_legend};
+use super::panel::{PANEL, mesh};
+use super::style::{draw_png_svg, register_font};
+use super::window::{time_axis, turn_window};
 use crate::angle::rad_to_deg;
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;
@@ -27,10 +31,10 @@ pub(crate) fn write_actuators(
     if !recorded(p) {
         return Ok(None);
     }
-    super::register_font();
+    register_font();
     let colours = Colours::of_run(p);
-    let turn = super::turn_window(p);
-    super::draw_png_svg(
+    let turn = turn_window(p);
+    draw_png_svg(
         dir,
         "actuators",
         (1000, 1000),

@@ -9,7 +9,11 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Legend, Mark, PANEL, chart_with_legend, color, draw_png_svg, mesh, register_font};
+use super::colours::color;
+use super::ink::{Frame, Ink};
+use super::legend::{Legend, Mark, chart_with_legend};
+use super::panel::{PANEL, mesh};
+use super::style::{draw_png_svg, register_font};
 use crate::run::RunOutput;
 
 type PlotResult = Result<(), Box<dyn Error>>;
@@ -114,7 +118,7 @@ where
         legend.add(format!("{} depth", v.name), Mark::Line(color(i), 3));
     }
     legend.add("commanded depth", Mark::Dashed(BLACK));
-    let ink = |f: &super::Frame, ink: &mut super::Ink| {
+    let ink = |f: &Frame, ink: &mut Ink| {
         for v in d {
             f.line(ink, v.t.iter().zip(&v.z).map(|(&t, &z)| (t, z)), true);
             f.line(ink, v.t.iter().zip(&v.z_cmd).map(|(&t, &z)| (t, z)), false);
@@ -156,7 +160,7 @@ where
             Mark::Line(light(color(i)), 1),
         );
     }
-    let ink = |f: &super::Frame, ink: &mut super::Ink| {
+    let ink = |f: &Frame, ink: &mut Ink| {
         for v in d {
             f.line(
                 ink,
@@ -206,7 +210,7 @@ where
     for (i, v) in d.iter().enumerate() {
         legend.add(v.name.clone(), Mark::Line(color(i), 3));
     }
-    let ink = |f: &super::Frame, ink: &mut super::Ink| {
+    let ink = |f: &Frame, ink: &mut Ink| {
         for v in d {
             f.line(ink, v.run_m.iter().zip(&v.z).map(|(&x, &z)| (x, z)), true);
         }

@@ -11,7 +11,10 @@ use plotters::prelude::*;
 use crate::angle::{rad_to_deg, ssa};
 use crate::run::{DetectionRow, TraceRow};
 
-use super::{Frame, Ink, Legend, Mark, PANEL, PanelStyle, chart_with_legend, mesh};
+use super::ink::{Frame, Ink};
+use super::legend::{Legend, Mark, chart_with_legend};
+use super::panel::{PANEL, PanelStyle, mesh};
+use super::style::{draw_png_svg, register_font};
 
 type PlotResult = Result<(), Box<dyn Error>>;
 
@@ -61,13 +64,13 @@ pub fn write_sonar(
     detections: &[DetectionRow],
     inputs: &[SonarPlotInput<'_>],
 ) -> Result<Vec<String>, Box<dyn Error>> {
-    super::register_font();
+    register_font();
     let mut written = Vec::new();
     for (k, p) in inputs.iter().enumerate() {
         let suffix = suffix(k, p.name);
         let mine: Vec<&TraceRow> = rows.iter().filter(|r| r.vehicle == p.vehicle).collect();
         let name = format!("sonar_range_bearing{suffix}");
-        super::draw_png_svg(
+        draw_png_svg(
             dir,
             &name,
             (1100, 800),
@@ -80,7 +83,7 @@ pub fn write_sonar(
         let half = p.fov_rad / 2.0;
         let aspect = 2.0 * half.sin().max(0.3) * 1.08 / (1.05 + 0.05);
         let size = ((700.0 * aspect) as u32 + 80, 760);
-        super::draw_png_svg(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
+        draw_png_svg(dir, &name, size, &|r| fan(r, p, rows, detections), &|r| {
             fan(r, p, rows, detections)
         })?;
         written.push(name);
