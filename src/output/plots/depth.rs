@@ -9,10 +9,12 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plots::Series;
-use super::plots::{
-    Legend, Mark, PANEL, chart_with_legend, color, draw_png_svg, mesh, register_font,
-};
+use super::Series;
+use super::colours::color;
+use super::ink::{Frame, Ink};
+use super::legend::{Legend, Mark, chart_with_legend};
+use super::panel::{PANEL, mesh};
+use super::style::{draw_png_svg, register_font};
 
 type PlotResult = Result<(), Box<dyn Error>>;
 
@@ -111,7 +113,7 @@ where
         legend.add(format!("{} depth", v.name), Mark::Line(color(i), 3));
     }
     legend.add("commanded depth", Mark::Dashed(BLACK));
-    let ink = |f: &super::plots::Frame, ink: &mut super::plots::Ink| {
+    let ink = |f: &Frame, ink: &mut Ink| {
         for v in d {
             f.line(ink, v.t.iter().zip(&v.z).map(|(&t, &z)| (t, z)), true);
             f.line(ink, v.t.iter().zip(&v.z_cmd).map(|(&t, &z)| (t, z)), false);
@@ -153,7 +155,7 @@ where
             Mark::Line(light(color(i)), 1),
         );
     }
-    let ink = |f: &super::plots::Frame, ink: &mut super::plots::Ink| {
+    let ink = |f: &Frame, ink: &mut Ink| {
         for v in d {
             f.line(
                 ink,
@@ -203,7 +205,7 @@ where
     for (i, v) in d.iter().enumerate() {
         legend.add(v.name.clone(), Mark::Line(color(i), 3));
     }
-    let ink = |f: &super::plots::Frame, ink: &mut super::plots::Ink| {
+    let ink = |f: &Frame, ink: &mut Ink| {
         for v in d {
             f.line(ink, v.run_m.iter().zip(&v.z).map(|(&x, &z)| (x, z)), true);
         }
