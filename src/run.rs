@@ -261,22 +261,34 @@ fn steps(
 /// (the scenario's `output.record_every` unless given) into a table in memory.
 pub fn run(sc: &Scenario, record_every: Option<u64>) -> Result<RunOutput, RunError> {
     let built = scenario::build(sc).map_err(RunError::Build)?;
-    let every = record_every.unwrap_or(sc.output.record_every);
+    run_built(
+        sc,
+        built,
+        Some(record_every.unwrap_or(sc.output.record_every)),
+    )
+}
+
+/// Runs a built scenario (whose world a caller may have changed: some of
+/// its vehicles flown by controllers of its own), recording every
+/// `record_every`-th step into a table in memory (None: no trace, the table
+/// empty).
+pub fn run_built(
+    sc: &Scenario,
+    built: Built,
+    record_every: Option<u64>,
+) -> Result<RunOutput, RunError> {
+    let every = record_every.unwrap_or(1);
     let mut table = Table::new(
         Schema::of(&built.world),
         names(&built.world),
         every,
         usize::MAX,
     );
-    let done = execute(
-        sc,
-        built,
-        Some(Recording {
-            every,
-            sink: &mut table,
-        }),
-        None,
-    )?;
+    let recording = record_every.map(|every| Recording {
+        every,
+        sink: &mut table,
+    });
+    let done = execute(sc, built, recording, None)?;
     Ok(RunOutput {
         trace: table,
         fleet: done.fleet,

@@ -11,7 +11,7 @@ use shoal::model::{
 };
 use shoal::ocean::CurrentField;
 use shoal::record::{Recorder, Schema, Table};
-use shoal::sim::{Integrator, Mission, Pilot, Settings, Vehicle, World};
+use shoal::sim::{Integrator, Mission, Settings, Vehicle, World};
 
 mod common;
 
@@ -53,7 +53,7 @@ fn depth_step(vertical: VerticalParams, dz: f64, dt: f64, t_end: f64) -> (Vec<f6
             .unwrap();
     let mission: shoal::guidance::MissionParams =
         toml::from_str("waypoints = [[10000.0, 0.0]]").unwrap();
-    let pilot = Pilot::Mission(Mission {
+    let pilot = Box::new(Mission {
         guidance: shoal::guidance::LosGuidance::new(&mission, [0.0, 0.0], Default::default()),
         autopilot: heading,
         speed_mps: 1.543,

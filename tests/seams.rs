@@ -15,8 +15,7 @@ use shoal::output::trace_csv;
 use shoal::record::{Recorder, Schema, Table};
 use shoal::sensor::{Contact, Fix, Look, Measurements, Sensor, Sensors};
 use shoal::sim::{
-    Follow, FollowLaw, MeasurementView, Mission, Observer, Pilot, Role, Settings, StepView,
-    Vehicle, World,
+    Follow, FollowLaw, MeasurementView, Mission, Observer, Role, Settings, StepView, Vehicle, World,
 };
 use shoal::sonar::Gate;
 use shoal::tracking::{Estimators, PassThrough};
@@ -51,10 +50,10 @@ fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
     let spec = sc.vehicles["follower"].follow.clone().unwrap();
     let mut law = RangeBearingFollower::new(&spec, sc.simulation.angle_wrap);
     world.set_command(follower, Command::default());
-    assert!(matches!(
-        world.vehicles()[follower].pilot,
-        Pilot::Outside(_)
-    ));
+    assert_eq!(
+        world.vehicles()[follower].pilot.held(),
+        Some(Command::default())
+    );
     let mut rec = recorder(&world);
     loop {
         world.sense();
@@ -191,7 +190,7 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World {
     };
     let leader = Vehicle::new(
         "leader",
-        Pilot::Mission(Mission {
+        Box::new(Mission {
             guidance: LosGuidance::new(&mission, [0.0, 0.0], Default::default()),
             autopilot,
             speed_mps: 1.5,
@@ -202,7 +201,7 @@ fn nomoto_world(integrator: shoal::sim::Integrator) -> World {
         toml::from_str("target = \"leader\"\nrudder_limit_deg = 30.0").unwrap();
     let follower = Vehicle::new(
         "follower",
-        Pilot::Follow(Follow {
+        Box::new(Follow {
             target: 0,
             law: FollowLaw::RangeBearing(RangeBearingFollower::new(&follow, Default::default())),
             search: None,

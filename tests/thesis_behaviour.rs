@@ -5,7 +5,7 @@ mod common;
 
 use common::{preset, rows_of, run};
 use shoal::scenario;
-use shoal::sim::{NoObserver, Pilot, StopReason};
+use shoal::sim::{Mission, NoObserver, StopReason};
 
 #[test]
 fn initial_geometry_is_35_4_m_at_minus_45_degrees() {
@@ -130,7 +130,7 @@ fn follower_speed_is_bang_bang_between_its_limits() {
 /// Turns the leader's sliding surface S the wrong way (S . B > 0).
 fn flip_sliding_surface(world: &mut shoal::sim::World, b: &nalgebra::Vector3<f64>) {
     let mut leader = world.vehicle_mut(0);
-    let Pilot::Mission(mission) = &mut leader.pilot else {
+    let Some(mission) = leader.pilot.as_any_mut().downcast_mut::<Mission>() else {
         panic!("leader")
     };
     assert!(mission.autopilot.s.dot(b) < 0.0);

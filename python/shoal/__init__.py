@@ -16,6 +16,9 @@ forward-looking sonar, simulated in Rust and driven from Python.
   across seeds; ``Plan`` and ``Point`` to spread a sweep over a cluster.
 - ``Sim(scenario)``: step a run, read each vehicle's own measurements and
   estimate, fly any vehicle with ``set_command``; ``finish()`` -> ``Run``.
+- ``run(scenario, controllers={"follower": MyLaw()})``, ``sweep(...,
+  controllers=...)``, ``Sim.set_controller``: fly a vehicle with a controller
+  written in Python (a ``command(situation)`` method, called each step).
 - ``shoal.envs``: Gymnasium (``shoal/Follow-v0``, vectorised) and PettingZoo
   environments.
 """
@@ -31,10 +34,12 @@ from ._shoal import (
     Measurements,
     Plan,
     Point,
+    Pose,
     Row,
     Run,
     Scenario,
     Sim,
+    Situation,
     Table,
     __version__,
     run,
@@ -57,12 +62,14 @@ __all__ = [
     "OutputError",
     "Plan",
     "Point",
+    "Pose",
     "Row",
     "Run",
     "Scenario",
     "ScenarioError",
     "ShoalError",
     "Sim",
+    "Situation",
     "SweepError",
     "Table",
     "__version__",
@@ -91,6 +98,7 @@ def sweep(
     draw_seed: Optional[int] = None,
     allow_large: bool = False,
     progress: Progress = None,
+    controllers: Optional[Mapping[str, Any]] = None,
 ) -> Table:
     """Runs a scenario many times, as ``shoal sweep`` does, and returns the
     runs table: one row per run, the columns of ``runs.csv`` (``run``,
@@ -105,10 +113,13 @@ def sweep(
     ``progress``: None shows a bar on a terminal or in a notebook (tqdm's if
     installed), False none, or a callable ``progress(done, total)``. Ctrl-C
     stops the sweep. ``seed_stats(table)`` gives the mean and spread across
-    seeds per point.
+    seeds per point. ``controllers`` flies vehicles with controllers written in
+    Python, as ``run`` takes them, one of each per run: a factory (a class) is
+    called for each run, an object is deep-copied; a run whose controller
+    raised has the status ``failed`` and the exception in ``error``.
     """
     plan = Plan(scenario, dict(vary or {}), seeds, draw_seed, allow_large)
-    return plan.run(jobs=jobs, progress=progress)
+    return plan.run(jobs=jobs, progress=progress, controllers=dict(controllers) if controllers else None)
 
 
 def seed_stats(table: Table, metrics: Optional[Iterable[str]] = None) -> Table:

@@ -2,7 +2,7 @@
 
 from os import PathLike
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Literal, Mapping, Optional, Protocol, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -166,14 +166,78 @@ class Run:
         absent or a run directory shoal wrote (else ``shoal.OutputError``).
         Returns the directory (a ``pathlib.Path``)."""
 
-def run(scenario: ScenarioLike, every: Optional[int] = None, trace: bool = True) -> Run:
+class Pose:
+    """A vehicle's pose: position, heading with its cosine and sine as the
+    core computes them, yaw rate, pitch."""
+
+    @property
+    def x_m(self) -> float:
+        """North, m."""
+    @property
+    def y_m(self) -> float:
+        """East, m."""
+    @property
+    def z_m(self) -> float:
+        """Depth, m, positive down (0 without a vertical plane)."""
+    @property
+    def psi_rad(self) -> float:
+        """Heading, rad, clockwise from north (not wrapped)."""
+    @property
+    def cos_psi(self) -> float:
+        """cos(psi), as the core computes it."""
+    @property
+    def sin_psi(self) -> float:
+        """sin(psi), as the core computes it."""
+    @property
+    def r_radps(self) -> float:
+        """Yaw rate, rad/s."""
+    @property
+    def theta_rad(self) -> float:
+        """Pitch, rad, positive nose up."""
+
+class Situation:
+    """What a vehicle knows when its controller decides a step's command."""
+
+    @property
+    def t_s(self) -> float:
+        """The time at the step's start, s."""
+    @property
+    def dt_s(self) -> float:
+        """The step, s."""
+    @property
+    def own(self) -> Pose:
+        """Where the vehicle believes it is."""
+    @property
+    def estimate(self) -> Estimate:
+        """Its estimator's estimate of its target."""
+    @property
+    def target(self) -> Optional[Pose]:
+        """Its target's true pose (what the appendix's speed law reads; None
+        without a target)."""
+
+class Controller(Protocol):
+    """A controller written in Python: ``command(situation)`` returns
+    ``(speed_mps, rudder_rad)`` or ``(speed_mps, rudder_rad, stern_rad)``."""
+
+    def command(self, situation: Situation) -> Tuple[float, ...]: ...
+
+ControllerLike = Union[Controller, Callable[[], Controller]]
+
+def run(
+    scenario: ScenarioLike,
+    every: Optional[int] = None,
+    trace: bool = True,
+    controllers: Optional[Mapping[str, ControllerLike]] = None,
+) -> Run:
     """Runs a scenario to its end, as ``shoal run`` does, and returns the
     ``Run``. ``scenario`` is a ``Scenario``, a preset name or a scenario file.
     ``every`` records every Nth step in the trace (the scenario's
     ``output.record_every`` unless given); ``trace=False`` keeps only the
-    summary. The GIL is released while it runs; Ctrl-C stops it. Raises
-    ``shoal.ScenarioError`` for a scenario that does not build,
-    ``shoal.Diverged`` for a simulation that blows up."""
+    summary. ``controllers`` flies vehicles (by name) with controllers
+    written in Python instead of their own pilots. The GIL is released while
+    it runs; Ctrl-C stops it. Raises ``shoal.ScenarioError`` for a scenario
+    that does not build, ``shoal.Diverged`` for a simulation that blows up,
+    and what a controller raised."""
 
 class Fix:
     """An exact relative fix of a vehicle (the gate and ideal sensors)."""
@@ -294,6 +358,9 @@ class Sim:
     ) -> None:
         """Flies ``vehicle`` from now on with this command (positive rudder
         turns to port); either left out keeps its last value."""
+    def set_controller(self, vehicle: VehicleRef, controller: Controller) -> None:
+        """Flies ``vehicle`` from now on with ``controller``, called once a
+        step with its ``Situation``."""
     def finish(self, early: bool = False) -> Run:
         """The run as ``shoal.run`` gives it. Before the run has stopped,
         raises unless ``early=True``."""
@@ -327,7 +394,7 @@ class Row:
     @property
     def seed(self) -> int: ...
     @property
-    def status(self) -> Literal["ok", "not-converged", "diverged", "invalid"]: ...
+    def status(self) -> Literal["ok", "not-converged", "diverged", "invalid", "failed"]: ...
     @property
     def error(self) -> Optional[str]: ...
     @property
@@ -365,9 +432,16 @@ class Plan:
     def __getitem__(self, i: int) -> Point: ...
     def table(self, rows: Sequence[Row]) -> Table:
         """The table of finished runs (any order, each run once)."""
-    def run(self, jobs: Optional[int] = None, progress: Progress = None) -> Table:
+    def run(
+        self,
+        jobs: Optional[int] = None,
+        progress: Progress = None,
+        controllers: Optional[Mapping[str, ControllerLike]] = None,
+    ) -> Table:
         """Runs every point on ``jobs`` Rust threads (default: all cores), the
-        GIL released, and returns the table. Ctrl-C stops it."""
+        GIL released, and returns the table. ``controllers`` as ``run``'s, one
+        of each per run (a factory called, an object deep-copied). Ctrl-C
+        stops it."""
 
 class EnvCore:
     """The core of ``shoal.envs``: worlds whose followers ``agents`` are flown

@@ -157,7 +157,12 @@ pub fn diverged(source: &str, e: &SimError) -> PyErr {
         breach,
         state,
         ..
-    } = e;
+    } = e
+    else {
+        // A controller of the caller's failed (its own exception is raised
+        // where it is kept).
+        return pyo3::exceptions::PyRuntimeError::new_err(format!("{source}: {e}"));
+    };
     Python::attach(|py| {
         let st = PyDict::new(py);
         for (k, v) in state {

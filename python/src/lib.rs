@@ -14,6 +14,8 @@
 //!   interface;
 //! - [`sim`]: `Sim`, a run stepped from Python;
 //! - [`sweep`]: `Plan`, `Point`, `Row`: sweeps in Rust threads or anywhere;
+//! - [`controller`]: a vehicle flown by a controller written in Python, in
+//!   `run`, a sweep or a `Sim`;
 //! - [`env`]: the reinforcement-learning environments' core, many worlds
 //!   stepped per call;
 //! - [`errors`], [`interrupt`], [`values`]: exceptions, Ctrl-C, conversions.
@@ -22,6 +24,7 @@
 //! ([`errors::guard`]) and raises `shoal.InternalError`.
 
 mod arrow;
+mod controller;
 mod env;
 mod errors;
 mod interrupt;
@@ -51,6 +54,8 @@ fn _shoal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::PyMeasurements>()?;
     m.add_class::<sim::PyFix>()?;
     m.add_class::<sim::PyEstimate>()?;
+    m.add_class::<controller::PySituation>()?;
+    m.add_class::<controller::PyPose>()?;
     m.add_class::<sweep::PyPlan>()?;
     m.add_class::<sweep::PyPoint>()?;
     m.add_class::<sweep::PyRow>()?;

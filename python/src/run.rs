@@ -6,6 +6,7 @@ use std::time::Instant;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
+use pyo3::types::PyDict;
 use shoal::output::run_writer::{RunWriter, WriteOptions};
 use shoal::record::{Schema, Table};
 use shoal::run::{Recording, RunError, RunOutput, Summary, Timing};
@@ -13,6 +14,7 @@ use shoal::scenario::{self, Invalid, Override, Scenario};
 use shoal::sim::{SimError, StopReason};
 
 use crate::arrow::{self, PyTable};
+use crate::controller::Controllers;
 use crate::errors::{self, guard};
 use crate::interrupt;
 use crate::scenario::PyScenario;
@@ -30,6 +32,8 @@ pub enum Failure {
     Interrupted,
     /// The record could not be kept.
     Record(String),
+    /// The controllers given could not fly the vehicles named.
+    Controllers(String),
 }
 
 impl Failure {
@@ -40,6 +44,7 @@ impl Failure {
             Failure::Sim(e) => errors::diverged(&sc.source, &e),
             Failure::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
             Failure::Record(m) => errors::internal(&m),
+            Failure::Controllers(m) => PyValueError::new_err(m),
         }
     }
 }
@@ -59,9 +64,17 @@ impl From<RunError> for Failure {
 /// `output.record_every` steps into a table in memory (none unless
 /// `record`), the metrics every step, and the summary with the wall time of
 /// the whole; `poll` is asked every few steps whether to stop.
-pub fn execute(sc: &Scenario, record: bool, poll: &dyn Fn() -> bool) -> Result<RunOutput, Failure> {
+pub fn execute(
+    sc: &Scenario,
+    record: bool,
+    controllers: Option<&Controllers>,
+    poll: &dyn Fn() -> bool,
+) -> Result<RunOutput, Failure> {
     let started = Instant::now();
-    let built = scenario::build(sc).map_err(Failure::Build)?;
+    let mut built = scenario::build(sc).map_err(Failure::Build)?;
+    if let Some(c) = controllers {
+        c.install(&mut built.world).map_err(Failure::Controllers)?;
+    }
     let every = sc.output.record_every;
     let mut table = Table::new(
         Schema::of(&built.world),
@@ -134,15 +147,20 @@ impl PyRun {
 /// scenario's `output.record_every` unless given; the summary always uses
 /// every step); `trace=False` keeps only the summary (a sweep's runs). The
 /// GIL is released while it runs, and Ctrl-C stops it
-/// (`KeyboardInterrupt`). Raises `shoal.ScenarioError` for a scenario that
-/// does not build, `shoal.Diverged` for a simulation that blows up.
+/// (`KeyboardInterrupt`). `controllers` flies vehicles with controllers
+/// written in Python: a dict of vehicle names to objects with a method
+/// `command(situation)` (or factories that make one), which replace the
+/// vehicles' own pilots; an exception one raises stops the run and is
+/// raised here. Raises `shoal.ScenarioError` for a scenario that does not
+/// build, `shoal.Diverged` for a simulation that blows up.
 #[pyfunction]
-#[pyo3(signature = (scenario, every = None, trace = true))]
+#[pyo3(signature = (scenario, every = None, trace = true, controllers = None))]
 pub fn run(
     py: Python<'_>,
     scenario: &Bound<'_, PyAny>,
     every: Option<u64>,
     trace: bool,
+    controllers: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyRun> {
     guard(|| {
         let mut sc = PyScenario::resolve(scenario)?;
@@ -152,8 +170,16 @@ pub fn run(
             }
             sc = with_record_every(&sc, n)?;
         }
+        let controllers = controllers
+            .map(|c| Controllers::from_dict(c, false))
+            .transpose()?;
         let on_pool = sc.scenario.vehicles.len() >= POOL_FROM;
-        let result = interrupt::detached(py, on_pool, |poll| execute(&sc.scenario, trace, poll))?;
+        let result = interrupt::detached(py, on_pool, |poll| {
+            execute(&sc.scenario, trace, controllers.as_ref(), poll)
+        })?;
+        if let Some(e) = controllers.as_ref().and_then(Controllers::take_raised) {
+            return Err(e);
+        }
         let output = result.map_err(|f| f.into_py(&sc))?;
         Ok(PyRun::new(output, sc, trace))
     })

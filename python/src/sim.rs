@@ -1,6 +1,7 @@
 //! `shoal.Sim`: a run stepped from Python, any vehicle flown by the caller.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
 
 use numpy::PyArray1;
 use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
@@ -12,8 +13,10 @@ use shoal::record::{Column, Kind, Recorder, Row, Schema, Table};
 use shoal::run::RunOutput;
 use shoal::scenario;
 use shoal::sensor::Contact;
-use shoal::sim::{Pilot, SimError, StopReason, World};
+use shoal::sim::{SimError, StopReason, World};
+use shoal::tracking::TargetEstimate;
 
+use crate::controller::{PyController, Raised};
 use crate::errors::{self, guard};
 use crate::interrupt;
 use crate::run::{self as pyrun, Failure, PyRun, stop_name};
@@ -154,6 +157,22 @@ pub struct PyEstimate {
     lost: bool,
 }
 
+impl PyEstimate {
+    /// The estimate `e`, for Python.
+    pub fn of(e: &TargetEstimate) -> PyEstimate {
+        let rel = e.relative;
+        PyEstimate {
+            contact: e.contact.as_str(),
+            range_m: rel.map(|c| c.range_m),
+            bearing_rad: rel.map(|c| c.bearing_rad),
+            dx_m: rel.map(|c| c.dx_m),
+            dy_m: rel.map(|c| c.dy_m),
+            state: e.state.map(|s| (s.x_m, s.y_m, s.vx_mps, s.vy_mps)),
+            lost: e.lost,
+        }
+    }
+}
+
 #[pymethods]
 impl PyEstimate {
     fn __repr__(&self) -> String {
@@ -190,6 +209,8 @@ pub struct PySim {
     names: Vec<String>,
     stop: Option<StopReason>,
     diverged: Option<SimError>,
+    /// The exception a controller of the caller's raised.
+    raised: Raised,
     broken: Option<String>,
     finished: bool,
 }
@@ -250,7 +271,8 @@ impl PySim {
             }
             Ok(None) => Ok(None),
             Err(Failure::Sim(e)) => {
-                let err = errors::diverged(&self.scenario.source, &e);
+                let raised = self.raised.lock().unwrap_or_else(|p| p.into_inner()).take();
+                let err = raised.unwrap_or_else(|| errors::diverged(&self.scenario.source, &e));
                 self.diverged = Some(e);
                 Err(err)
             }
@@ -291,6 +313,7 @@ impl PySim {
                 scenario: sc,
                 stop: None,
                 diverged: None,
+                raised: Raised::default(),
                 broken: None,
                 finished: false,
             })
@@ -503,17 +526,25 @@ impl PySim {
         guard(|| {
             let id = self.id(&vehicle)?;
             self.sense()?;
-            let e = self.world.vehicles()[id].estimate();
-            let rel = e.relative;
-            Ok(PyEstimate {
-                contact: e.contact.as_str(),
-                range_m: rel.map(|c| c.range_m),
-                bearing_rad: rel.map(|c| c.bearing_rad),
-                dx_m: rel.map(|c| c.dx_m),
-                dy_m: rel.map(|c| c.dy_m),
-                state: e.state.map(|s| (s.x_m, s.y_m, s.vx_mps, s.vy_mps)),
-                lost: e.lost,
-            })
+            Ok(PyEstimate::of(self.world.vehicles()[id].estimate()))
+        })
+    }
+
+    /// Flies `vehicle` from now on with `controller`, an object with a method
+    /// `command(situation)` returning `(speed_mps, rudder_rad)` (or with
+    /// `stern_rad` third), called once a step with what the vehicle knows (a
+    /// `shoal.Situation`): as `shoal.run(..., controllers=...)` flies it. An
+    /// exception it raises is raised by the `step()` it happens in.
+    fn set_controller(&mut self, vehicle: VehicleRef, controller: Py<PyAny>) -> PyResult<()> {
+        guard(|| {
+            let id = self.id(&vehicle)?;
+            self.usable()?;
+            let target = self.world.vehicles()[id].role.map(|r| r.target);
+            let c = Python::attach(|py| {
+                PyController::new(py, controller, target, Arc::clone(&self.raised))
+            })?;
+            self.world.set_controller(id, Box::new(c));
+            Ok(())
         })
     }
 
@@ -541,9 +572,9 @@ impl PySim {
                     )));
                 }
             }
-            let last = match &self.world.vehicles()[id].pilot {
-                Pilot::Outside(c) => *c,
-                _ => {
+            let last = match self.world.vehicles()[id].pilot.held() {
+                Some(c) => c,
+                None => {
                     let t = &self.world.telemetry()[id];
                     Command {
                         rudder_rad: t.rudder_rad,

@@ -16,6 +16,7 @@ use shoal::sweep::{
 };
 
 use crate::arrow::PyTable;
+use crate::controller::Controllers;
 use crate::errors::{self, guard};
 use crate::interrupt;
 use crate::run::PyRun;
@@ -246,12 +247,17 @@ impl PyPlan {
     /// columns of `runs.csv`). `progress`: None shows a bar on a terminal or
     /// in a notebook, False none, True always; or a callable
     /// `progress(done, total)`. Ctrl-C stops it (`KeyboardInterrupt`).
-    #[pyo3(signature = (jobs = None, progress = None))]
+    /// `controllers` flies vehicles with controllers written in Python, as
+    /// `shoal.run` takes them: each run gets its own (a factory is called for
+    /// each, an object deep-copied); a run whose controller raised is a row
+    /// with the status `failed` and the exception in `error`.
+    #[pyo3(signature = (jobs = None, progress = None, controllers = None))]
     fn run(
         &self,
         py: Python<'_>,
         jobs: Option<usize>,
         progress: Option<&Bound<'_, PyAny>>,
+        controllers: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyTable> {
         guard(|| {
             let jobs = match jobs {
@@ -261,7 +267,10 @@ impl PyPlan {
             };
             let total = self.sweep.plan.points.len();
             let bar = progress_callable(py, progress, total)?;
-            let rows = run_points(py, &self.sweep, jobs, bar.as_ref())?;
+            let controllers = controllers
+                .map(|c| Controllers::from_dict(c, true))
+                .transpose()?;
+            let rows = run_points(py, &self.sweep, jobs, bar.as_ref(), controllers.as_ref())?;
             Ok(PyTable::of_sweep(Table::new(&self.sweep.plan.keys, rows)))
         })
     }
@@ -321,7 +330,9 @@ fn run_points(
     sw: &Sweep,
     jobs: usize,
     progress: Option<&Py<PyAny>>,
+    controllers: Option<&Controllers>,
 ) -> PyResult<Vec<Row>> {
+    let fly = |w: &mut shoal::sim::World| controllers.map_or(Ok(()), |c| c.install(w));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -356,7 +367,8 @@ fn run_points(
                             if stop.load(Ordering::Relaxed) {
                                 return;
                             }
-                            let _ = tx.send(Msg::Row(Box::new(sw.run(p).row)));
+                            let row = sw.run_with(p, Some(&fly)).row;
+                            let _ = tx.send(Msg::Row(Box::new(row)));
                         })
                     })
                 }))

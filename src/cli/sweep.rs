@@ -434,6 +434,7 @@ fn finish(
         Status::NotConverged,
         Status::Diverged,
         Status::Invalid,
+        Status::Failed,
     ]
     .into_iter()
     .map(|s| (s, count(s)))

@@ -25,7 +25,7 @@ use crate::modem::{Channel, FusedSensor, Modem};
 use crate::navigation::Navigation;
 use crate::ocean::CurrentField;
 use crate::sensor::Sensors;
-use crate::sim::{Follow, FollowLaw, Mission, Pilot, Role, Settings, Vehicle, World};
+use crate::sim::{Follow, FollowLaw, Mission, Role, Settings, Vehicle, World};
 use crate::sonar::{Fls, Gate, SonarKind};
 use crate::tracking::{AlphaBeta, Estimators, Fused, PassThrough, ReportFilter, Tracker};
 
@@ -83,42 +83,9 @@ fn build_kind<K: ModelKind>(sc: &Scenario) -> Result<Built, Invalid> {
         let params = v.model.params::<K>(&format!("{at}.model"))?;
         let plant =
             K::heading_plant(&params).map_err(|m| Invalid::new(format!("{at}.model"), m))?;
-        let (mut vehicle, rudder, law_limit) = if let Some(m) = &v.mission {
-            missions.push((i, name.clone(), m.waypoints.len()));
-            let autopilot = autopilot(&plant, v, &at)?;
-            let limit = autopilot.rudder_limit_rad;
-            let pilot = Pilot::Mission(Mission {
-                guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
-                autopilot,
-                speed_mps: m.speed_mps,
-                depth: None,
-            });
-            let mut vehicle = Vehicle::new(name.clone(), pilot);
-            if let Some(sp) = &v.sonar {
-                // Only to avoid obstacles (validated): the sonar feeds the map.
-                let sonar = Fls::new(sp, dt_s, sc.simulation.seed, i);
-                vehicle = with_avoidance(vehicle, v, &sonar, autopilot)
-                    .with_sensor(Sensors::Fls(Box::new(sonar)));
-            }
-            (vehicle, rudder(v, limit, limit, dt_s), limit)
-        } else {
-            let (vehicle, spec, rudder, limit) =
-                follower(sc, channel.as_ref(), i, name, v, &plant, &at)?;
-            followers.push(spec);
-            (vehicle, rudder, limit)
-        };
-        let mut start = Start {
-            x_m: v.start.x_m,
-            y_m: v.start.y_m,
-            psi_rad: deg_to_rad(v.start.heading_deg),
-            v_mps: v.start.v_mps,
-            r_radps: deg_to_rad(v.start.r_degps),
-            ..Start::default()
-        };
-        if v.propulsion.is_some() {
-            start.u_mps = v.start.u_mps.unwrap_or_else(|| cruise_speed(v));
-        }
+        // The vertical plane's pilot, designed on the model's vertical plant.
         let mut stern = None;
+        let mut depth = None;
         if let Some(d) = &v.depth {
             let (a, b) = K::depth_plant(&params, &d.choice())
                 .map_err(|m| Invalid::new(format!("{at}.depth.model"), m))?;
@@ -131,16 +98,46 @@ fn build_kind<K: ModelKind>(sc: &Scenario) -> Result<Built, Invalid> {
                 Some(f) => Surface::servo(limit, Fin::new(f, limit, dt_s)),
                 None => Surface::ideal(f64::INFINITY),
             });
-            let pilot = DepthPilot {
+            depth = Some(DepthPilot {
                 target: d.target(seabed.as_ref()),
                 autopilot,
-            };
-            match &mut vehicle.pilot {
-                Pilot::Mission(m) => m.depth = Some(pilot),
-                Pilot::Follow(f) => f.depth = Some(pilot),
-                Pilot::Outside(_) => {}
+            });
+        }
+        let (mut vehicle, rudder, law_limit) = if let Some(m) = &v.mission {
+            missions.push((i, name.clone(), m.waypoints.len()));
+            let autopilot = autopilot(&plant, v, &at)?;
+            let limit = autopilot.rudder_limit_rad;
+            let pilot = Box::new(Mission {
+                guidance: LosGuidance::new(m, [v.start.x_m, v.start.y_m], sc.simulation.angle_wrap),
+                autopilot,
+                speed_mps: m.speed_mps,
+                depth,
+            });
+            let mut vehicle = Vehicle::new(name.clone(), pilot);
+            if let Some(sp) = &v.sonar {
+                // Only to avoid obstacles (validated): the sonar feeds the map.
+                let sonar = Fls::new(sp, dt_s, sc.simulation.seed, i);
+                vehicle = with_avoidance(vehicle, v, &sonar, autopilot)
+                    .with_sensor(Sensors::Fls(Box::new(sonar)));
             }
-            start.z_m = d.start_m;
+            (vehicle, rudder(v, limit, limit, dt_s), limit)
+        } else {
+            let (vehicle, spec, rudder, limit) =
+                follower(sc, channel.as_ref(), (i, name), v, &plant, depth)?;
+            followers.push(spec);
+            (vehicle, rudder, limit)
+        };
+        let mut start = Start {
+            x_m: v.start.x_m,
+            y_m: v.start.y_m,
+            z_m: v.depth.as_ref().map_or(0.0, |d| d.start_m),
+            psi_rad: deg_to_rad(v.start.heading_deg),
+            v_mps: v.start.v_mps,
+            r_radps: deg_to_rad(v.start.r_degps),
+            ..Start::default()
+        };
+        if v.propulsion.is_some() {
+            start.u_mps = v.start.u_mps.unwrap_or_else(|| cruise_speed(v));
         }
         if let Some(b) = &seabed {
             let per_m2 = v.sonar.unwrap_or_default().bottom_echoes_per_m2;
@@ -300,18 +297,18 @@ fn autopilot(
         .map_err(|e| Invalid::new(format!("{at}.autopilot.poles"), e.to_string()))
 }
 
-/// Follower `i` (named `name`): its law, sensor, estimator and search, what
-/// the statistics need to know of it, its rudder, and the rudder limit of
-/// its law, rad.
+/// Follower `i` (named `name`): its law, sensor, estimator and search, and
+/// its `depth` pilot; what the statistics need to know of it, its rudder,
+/// and the rudder limit of its law, rad.
 fn follower(
     sc: &Scenario,
     channel: Option<&Arc<Channel>>,
-    i: usize,
-    name: &str,
+    (i, name): (usize, &str),
     v: &VehicleSpec,
     plant: &(Matrix3<f64>, Vector3<f64>),
-    at: &str,
+    depth: Option<DepthPilot>,
 ) -> Result<(Vehicle, FollowerSpec, Surface, f64), Invalid> {
+    let at = &format!("vehicles.{name}");
     let f = v.follow.as_ref().expect("validated: mission or follow");
     let target = sc
         .vehicles
@@ -399,11 +396,11 @@ fn follower(
         };
         (Sensors::Gate(Gate::new(&sp)), estimator, None)
     };
-    let pilot = Pilot::Follow(Follow {
+    let pilot = Box::new(Follow {
         target,
         law,
         search,
-        depth: None,
+        depth,
         target_depth_m: None,
     });
     let ideal_limit = f.rudder_limit_deg.map_or(f64::INFINITY, deg_to_rad);

@@ -208,7 +208,14 @@ impl<M: Model> Arena<M> {
             return Ok(Some(StopReason::TimeLimit));
         }
         let t_s = self.clock.t_s;
-        self.run_stages(t_s);
+        if let Some((i, f)) = self.run_stages(t_s) {
+            self.sensed = false;
+            return Err(SimError::Controller {
+                t_s,
+                vehicle: self.vehicles[i].name.clone(),
+                message: f.0,
+            });
+        }
         // The states now become the step's start (what observers see); the
         // advance writes the new ones.
         let m = &mut self.motion;

@@ -32,6 +32,16 @@ pub enum SimError {
         /// Its state, component by component (name with unit, value).
         state: Vec<(&'static str, f64)>,
     },
+    /// A vehicle's controller (a caller's) could not decide its command.
+    #[error("the controller of vehicle '{vehicle}' failed at t = {} s: {message}", seconds(*t_s))]
+    Controller {
+        /// Time at the start of the step, s.
+        t_s: f64,
+        /// Vehicle name.
+        vehicle: String,
+        /// Why, in the controller's words.
+        message: String,
+    },
 }
 
 /// A time to the microsecond, without trailing zeros (3.8 s, not

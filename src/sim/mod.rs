@@ -64,6 +64,8 @@ pub use arena::Settings;
 pub use error::{SimError, StopReason};
 pub use integrator::{Integrator, Motion};
 pub use observer::{MeasurementView, NoObserver, Observer, StateRows, StepView, Telemetry};
-pub use pilot::{Follow, FollowLaw, Mission, Pilot};
+pub use pilot::{
+    Controller, Decision, Fault, Follow, FollowLaw, Mission, Outside, Pilot, Situation,
+};
 pub use vehicle::{Role, Vehicle};
 pub use world::{Features, VehicleMut, World};

@@ -1,9 +1,8 @@
 //! What a vehicle's stages hand each other within a step.
 
-use crate::control::Command;
-use crate::guidance::Progress;
 use crate::sensor::{Measurements, TargetTruth};
-use crate::tracking::ContactState;
+
+use super::pilot::Decision;
 
 /// What a vehicle's stages hand each other within a step.
 #[derive(Debug, Default)]
@@ -13,16 +12,6 @@ pub(super) struct Work {
     pub truth: Option<TargetTruth>,
     /// The sensor's delivery.
     pub measurements: Measurements,
-    /// The pilot's command.
-    pub command: Command,
-    /// The heading the pilot steered for, rad (NaN when it steered for none).
-    pub heading_cmd_rad: f64,
-    /// The contact state the pilot reports.
-    pub contact: ContactState,
-    /// A mission's active waypoint this step (1-based), else 0.
-    pub waypoint: u32,
-    /// A mission's waypoint test this step.
-    pub progress: Option<Progress>,
-    /// The depth commanded this step, m (0 without a vertical plane).
-    pub depth_cmd_m: f64,
+    /// What its controller decided.
+    pub decision: Decision,
 }

@@ -13,7 +13,7 @@ use crate::spatial::{Scene, VehicleId};
 use super::arena::{Arena, Clock, Settings};
 use super::error::{SimError, StopReason};
 use super::observer::{Observer, StateRows, Telemetry};
-use super::pilot::Pilot;
+use super::pilot::{Outside, Pilot};
 use super::vehicle::Vehicle;
 
 /// What a world has beyond its vehicles' motion, which decides what its
@@ -177,16 +177,22 @@ impl World {
         VehicleMut { world: self, id }
     }
 
-    /// Flies vehicle `id` from outside from now on: its pilot becomes
-    /// [`Pilot::Outside`] with this command, held until the next call. Its
-    /// sensor and estimator go on, for the caller to read. A vehicle already
-    /// flown from outside only takes the new command (nothing is re-derived).
+    /// Flies vehicle `id` from outside from now on: its controller becomes
+    /// [`Outside`] with this command, held until the next call. Its sensor
+    /// and estimator go on, for the caller to read. A vehicle already flown
+    /// from outside only takes the new command (nothing is re-derived).
     pub fn set_command(&mut self, id: VehicleId, command: Command) {
-        if let Pilot::Outside(c) = &mut self.arena.vehicles_mut()[id].pilot {
+        if let Some(c) = self.arena.vehicles_mut()[id].pilot.held_mut() {
             *c = command;
             return;
         }
-        self.vehicle_mut(id).pilot = Pilot::Outside(command);
+        self.set_controller(id, Box::new(Outside(command)));
+    }
+
+    /// Flies vehicle `id` with `controller` from now on (its sensor and
+    /// estimator go on, feeding it).
+    pub fn set_controller(&mut self, id: VehicleId, controller: Pilot) {
+        self.vehicle_mut(id).pilot = controller;
     }
 
     /// The vehicles' states, as their model declares them.

@@ -38,7 +38,12 @@ use std::collections::HashSet;
 
 use crate::run::{self, RunError, RunOutput, Summary};
 use crate::scenario::{self, Override, Scenario, ScenarioError};
+use crate::sim::World;
 use crate::sonar::SonarKind;
+
+/// What changes each run's world before it runs (flies some of its vehicles
+/// with controllers of the caller's); an error says why it could not.
+pub type Fly<'a> = dyn Fn(&mut World) -> Result<(), String> + Sync + 'a;
 use point::Base;
 
 /// How a sweep repeats and records its points.
@@ -271,6 +276,13 @@ impl Sweep {
     /// Runs one point (single-threaded, deterministic), keeping the whole run
     /// when the sweep keeps traces. A failed run is a row with a status.
     pub fn run(&self, p: &Point) -> Outcome {
+        self.run_with(p, None)
+    }
+
+    /// [`Sweep::run`] with `fly` changing each point's world before it runs
+    /// (flying some vehicles with the caller's controllers); its error makes
+    /// the row invalid.
+    pub fn run_with(&self, p: &Point, fly: Option<&Fly<'_>>) -> Outcome {
         let mut row = Row {
             run: p.index,
             id: p.id.clone(),
@@ -292,11 +304,20 @@ impl Sweep {
                 return Outcome { row, trace: None };
             }
         };
-        let result = match self.record.traces {
-            None => run::run_metrics_only(&sc).map(|s| (s, None)),
-            Some(every) => {
+        let built = scenario::build(&sc)
+            .map_err(RunError::Build)
+            .and_then(|mut b| match fly {
+                Some(fly) => fly(&mut b.world)
+                    .map(|()| b)
+                    .map_err(|e| RunError::Build(crate::scenario::Invalid::new("vehicles", e))),
+                None => Ok(b),
+            });
+        let result = match (built, self.record.traces) {
+            (Err(e), _) => Err(e),
+            (Ok(b), None) => run::execute(&sc, b, None, None).map(|d| (d.summary, None)),
+            (Ok(b), Some(every)) => {
                 sc.output.record_every = every;
-                run::run(&sc, None).map(|r| {
+                run::run_built(&sc, b, Some(every)).map(|r| {
                     let summary = r.summary.clone();
                     let traced = Traced {
                         scenario: sc,
@@ -321,6 +342,7 @@ impl Sweep {
             Err(e) => {
                 row.status = match e {
                     RunError::Build(_) => Status::Invalid,
+                    RunError::Sim(crate::sim::SimError::Controller { .. }) => Status::Failed,
                     RunError::Sim(_) => Status::Diverged,
                     RunError::Record(_) | RunError::Interrupted => {
                         unreachable!("a sweep's run records into memory and is never stopped")

@@ -92,6 +92,9 @@ pub enum Status {
     Diverged,
     /// This point's scenario is invalid; metrics empty.
     Invalid,
+    /// A controller of the caller's failed (Python's, which raised); metrics
+    /// empty.
+    Failed,
 }
 
 impl Status {
@@ -102,6 +105,7 @@ impl Status {
             Status::NotConverged => "not-converged",
             Status::Diverged => "diverged",
             Status::Invalid => "invalid",
+            Status::Failed => "failed",
         }
     }
 }

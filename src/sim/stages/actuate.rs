@@ -16,5 +16,5 @@ use super::super::Vehicle;
 /// The input vehicle `v` of model `model`, at `state`, gets for its command.
 #[inline]
 pub(in crate::sim) fn run<M: Model>(model: &mut M, v: &Vehicle, state: &M::State) -> M::Input {
-    model.actuate(&v.work.command, state)
+    model.actuate(&v.work.decision.command, state)
 }

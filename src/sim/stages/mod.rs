@@ -11,7 +11,12 @@ pub(super) mod navigate;
 pub(super) mod observe;
 pub(super) mod sense;
 
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::model::Model;
+
+use super::pilot::Fault;
 
 use super::Arena;
 use super::schedule;
@@ -20,7 +25,8 @@ impl<M: Model> Arena<M> {
     /// Stages 1 to 4 of every vehicle (sense and estimate unless a caller has
     /// run them, then command and actuate) and the record of what was
     /// computed; a world with physical actuators records the commands too.
-    pub(in crate::sim) fn run_stages(&mut self, t_s: f64) {
+    /// Returns the first vehicle (by id) whose controller failed, with why.
+    pub(in crate::sim) fn run_stages(&mut self, t_s: f64) -> Option<(usize, Fault)> {
         let sensed = self.sensed;
         if !sensed {
             self.neighbours.rebuild(&self.motion.poses);
@@ -41,6 +47,7 @@ impl<M: Model> Arena<M> {
                 (&mut self.inputs[..], &mut self.telemetry[..]),
             ),
         );
+        let faults = Faults::default();
         schedule::each(lanes, |first, (vehicles, (models, (inputs, telemetry)))| {
             let n = vehicles.len();
             let poses = &scene.poses[first..first + n];
@@ -58,7 +65,9 @@ impl<M: Model> Arena<M> {
                     sense::run(me, own, v, &scene);
                     estimate::run(belief, v, &scene);
                 }
-                command::run(me, belief, v, &scene);
+                if let Err(f) = command::run(me, belief, v, &scene) {
+                    faults.note(me, f);
+                }
                 *input = actuate::run(model, v, state);
                 observe::record(own, v, &scene, velocities, tel);
                 if derived.physical {
@@ -72,5 +81,32 @@ impl<M: Model> Arena<M> {
                 }
             }
         });
+        faults.first()
+    }
+}
+
+/// The controllers' faults of a step, from every core: the first by vehicle
+/// id is kept (so that the one reported does not depend on the threads).
+#[derive(Default)]
+struct Faults {
+    any: AtomicBool,
+    first: Mutex<Option<(usize, Fault)>>,
+}
+
+impl Faults {
+    fn note(&self, vehicle: usize, f: Fault) {
+        self.any.store(true, Ordering::Relaxed);
+        let mut first = self.first.lock().unwrap_or_else(|e| e.into_inner());
+        if first.as_ref().is_none_or(|(v, _)| vehicle < *v) {
+            *first = Some((vehicle, f));
+        }
+    }
+
+    #[inline]
+    fn first(self) -> Option<(usize, Fault)> {
+        if !self.any.load(Ordering::Relaxed) {
+            return None;
+        }
+        self.first.into_inner().unwrap_or_else(|e| e.into_inner())
     }
 }

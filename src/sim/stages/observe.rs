@@ -10,7 +10,6 @@ use crate::spatial::Scene;
 
 use super::super::Arena;
 use super::super::observer::{MeasurementView, Observer, StepView, Telemetry};
-use super::super::pilot::Pilot;
 use super::super::vehicle::Vehicle;
 
 /// The record of vehicle `me`'s step: what it decided, and the truth of its
@@ -26,9 +25,10 @@ pub(in crate::sim) fn record(
     tel: &mut Telemetry,
 ) {
     let w = &v.work;
-    tel.depth_cmd_m = w.depth_cmd_m;
-    tel.waypoint = w.waypoint;
-    tel.contact = w.contact;
+    let d = &w.decision;
+    tel.depth_cmd_m = d.depth_cmd_m;
+    tel.waypoint = d.waypoint;
+    tel.contact = d.contact;
     if let (Some(role), Some(truth)) = (&v.role, &w.truth) {
         tel.range_m = truth.contact.range_m;
         tel.bearing_rad = truth.contact.bearing_rad;
@@ -49,7 +49,7 @@ pub(in crate::sim) fn record(
 /// actuators: the pilot's rudder and speed before the actuators.
 #[inline]
 pub(in crate::sim) fn record_commands(v: &Vehicle, tel: &mut Telemetry) {
-    let c = &v.work.command;
+    let c = &v.work.decision.command;
     tel.rudder_cmd_rad = c.rudder_rad;
     tel.speed_cmd_mps = c.speed_mps;
 }
@@ -93,11 +93,12 @@ impl<M: Model> Arena<M> {
                     target_in_fov: self.telemetry[i].target_in_fov,
                 });
             }
-            if let Pilot::Mission(m) = &v.pilot {
-                if let Some(Progress::Reached(w) | Progress::Finished(w)) = v.work.progress {
+            if let Some(finished) = v.pilot.mission_finished() {
+                if let Some(Progress::Reached(w) | Progress::Finished(w)) = v.work.decision.progress
+                {
                     obs.on_waypoint(i, w, t_s);
                 }
-                missions = match (missions, m.guidance.is_finished()) {
+                missions = match (missions, finished) {
                     (Missions::Flying, _) | (_, false) => Missions::Flying,
                     _ => Missions::Complete,
                 };
