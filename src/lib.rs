@@ -22,7 +22,8 @@
 //!   horizontal-plane steering model from its coefficients (Ch. II) is the first;
 //! - [`sensor`]: what a vehicle measures, behind [`sensor::Sensor`]; the
 //!   sensors themselves are in [`sonar`] (Ch. III, V.C): the thesis's geometric
-//!   gate, and a real FLS with pings, noise, clutter and occlusion;
+//!   gate, and a real FLS with pings, noise, clutter and occlusion, and in
+//!   [`modem`]; [`sim::Sensors`] holds the built-in kinds;
 //! - [`tracking`]: a follower's estimate of its target, behind
 //!   [`tracking::Estimator`]: the gate's fix passed on, an alpha-beta filter,
 //!   and Kalman tracks of the contacts in an FLS's fan, one named the target;

@@ -9,8 +9,10 @@ use crate::metrics::{
 };
 use crate::model::{DepthState, Dynamics, VehicleState};
 use crate::scenario::{self, Invalid, Scenario};
-use crate::sensor::{Detection, Sensors};
-use crate::sim::{MeasurementView, Observer, SimError, StepView, StopReason, Telemetry, World};
+use crate::sensor::Detection;
+use crate::sim::{
+    MeasurementView, Observer, Sensors, SimError, StepView, StopReason, Telemetry, World,
+};
 
 /// One recorded row: a vehicle's state at the start of a step and what it computed.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use shoal::modem::{Channel, Modem};
 use shoal::run::TraceRecorder;
 use shoal::scenario::{self, ErrorKind, Override, ScenarioError};
-use shoal::sensor::Sensors;
+use shoal::sim::Sensors;
 use shoal::sim::{MeasurementView, Observer, StepView};
 use shoal::tracking::{Estimators, ReportFilter, ReportModel};
 

@@ -11,7 +11,8 @@ use shoal::guidance::{LosGuidance, MissionParams};
 use shoal::model::{Dynamics, Input, Pose, State, SteeringModel, SteeringParams};
 use shoal::output::write_trace_csv;
 use shoal::run::TraceRecorder;
-use shoal::sensor::{Contact, Fix, Look, Measurements, Sensor, Sensors};
+use shoal::sensor::{Contact, Fix, Look, Measurements, Sensor};
+use shoal::sim::Sensors;
 use shoal::sim::{
     Follow, FollowLaw, MeasurementView, Mission, Observer, Pilot, Role, Settings, StepView,
     Vehicle, World,

@@ -10,7 +10,7 @@ use crate::model::{Fin, FinParams, SteeringModel, Surge, THESIS_SPEED_MPS, Vehic
 use crate::modem::{Channel, FusedSensor, Modem};
 use crate::navigation::Navigation;
 use crate::ocean::CurrentField;
-use crate::sensor::Sensors;
+use crate::sim::Sensors;
 use crate::sim::{
     Actuators, Follow, FollowLaw, Mission, Pilot, Propulsion, Role, Settings, Vehicle, World,
 };

@@ -333,7 +333,7 @@ pub fn build_depth(sc: &Scenario) -> Result<BuiltDepth, Invalid> {
             target: d.target(seabed.as_ref()),
             autopilot,
         };
-        if let (Some(b), Some(crate::sensor::Sensors::Fls(fls))) = (&seabed, &mut vehicle.sensor) {
+        if let (Some(b), Some(crate::sim::Sensors::Fls(fls))) = (&seabed, &mut vehicle.sensor) {
             let per_m2 = v.sonar.unwrap_or_default().bottom_echoes_per_m2;
             if per_m2 > 0.0 {
                 fls.bottom = Some(crate::sonar::bottom::Bottom {

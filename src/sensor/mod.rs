@@ -2,11 +2,12 @@
 //! [`Scene`] from its vehicle and delivers [`Measurements`].
 //!
 //! Measurements come in the kinds a follower's estimator understands: exact
-//! relative [`Fix`]es of a named target (the thesis's geometric sonar) and
-//! unlabelled [`Detection`]s of a sonar image (a real FLS), each list with the
-//! time it was taken. The sensors themselves live in their domains
-//! (`sonar::Gate`, `sonar::Fls`); [`Sensors`] holds the built-in ones and any
-//! other [`Sensor`].
+//! relative [`Fix`]es of a named target (the thesis's geometric sonar),
+//! unlabelled [`Detection`]s of a sonar image (a real FLS) and modem
+//! [`Report`]s, each list with the time it was taken. This module is the low
+//! vocabulary the sensors and estimators share: the sensors themselves live in
+//! their domains (`sonar::Gate`, `sonar::Fls`, `modem::Modem`), and
+//! `sim::Sensors` holds the built-in ones and any other [`Sensor`].
 
 use crate::model::Pose;
 use crate::spatial::{Scene, VehicleId};
@@ -205,72 +206,4 @@ pub trait Sensor: std::fmt::Debug + Send + Sync {
     /// Sizes its own buffers and the lists of `out` for a world of `others`
     /// other vehicles, so that no step allocates.
     fn prepare(&mut self, others: usize, out: &mut Measurements);
-}
-
-/// A vehicle's sensor: the built-in kinds, or any other [`Sensor`].
-#[derive(Debug)]
-pub enum Sensors {
-    /// The thesis's geometric sonar, or an ideal one ([`crate::sonar::Gate`]).
-    Gate(crate::sonar::Gate),
-    /// A forward-looking sonar ([`crate::sonar::Fls`]).
-    Fls(Box<crate::sonar::Fls>),
-    /// An acoustic modem hearing position reports ([`crate::modem::Modem`]).
-    Modem(Box<crate::modem::Modem>),
-    /// A forward-looking sonar and a modem ([`crate::modem::FusedSensor`]).
-    Fused(Box<crate::modem::FusedSensor>),
-    /// Any other sensor.
-    Custom(Box<dyn Sensor>),
-}
-
-impl Sensors {
-    /// The sensor as a [`Sensor`].
-    #[inline]
-    fn get(&self) -> &dyn Sensor {
-        match self {
-            Sensors::Gate(s) => s,
-            Sensors::Fls(s) => s.as_ref(),
-            Sensors::Modem(s) => s.as_ref(),
-            Sensors::Fused(s) => s.as_ref(),
-            Sensors::Custom(s) => s.as_ref(),
-        }
-    }
-}
-
-impl Sensor for Sensors {
-    #[inline]
-    fn sense(&mut self, look: &Look<'_>, out: &mut Measurements) {
-        // The built-in kinds directly, so that the compiler sees their code.
-        match self {
-            Sensors::Gate(s) => s.sense(look, out),
-            Sensors::Fls(s) => s.sense(look, out),
-            Sensors::Modem(s) => s.sense(look, out),
-            Sensors::Fused(s) => s.sense(look, out),
-            Sensors::Custom(s) => s.sense(look, out),
-        }
-    }
-
-    fn reach_m(&self) -> f64 {
-        self.get().reach_m()
-    }
-
-    #[inline]
-    fn in_view(&self, truth: &Contact, own: &Pose) -> bool {
-        match self {
-            Sensors::Gate(s) => s.in_view(truth, own),
-            Sensors::Fls(s) => s.in_view(truth, own),
-            Sensors::Modem(s) => s.in_view(truth, own),
-            Sensors::Fused(s) => s.in_view(truth, own),
-            Sensors::Custom(s) => s.in_view(truth, own),
-        }
-    }
-
-    fn prepare(&mut self, others: usize, out: &mut Measurements) {
-        match self {
-            Sensors::Gate(s) => s.prepare(others, out),
-            Sensors::Fls(s) => s.prepare(others, out),
-            Sensors::Modem(s) => s.prepare(others, out),
-            Sensors::Fused(s) => s.prepare(others, out),
-            Sensors::Custom(s) => s.prepare(others, out),
-        }
-    }
 }

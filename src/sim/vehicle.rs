@@ -8,10 +8,11 @@ use crate::control::Command;
 use crate::formation::SlotGeometry;
 use crate::model::{Dynamics, Fin, Input, Surge, SurgeState};
 use crate::navigation::Navigation;
-use crate::sensor::{Measurements, Sensors};
+use crate::sensor::Measurements;
 use crate::spatial::VehicleId;
 use crate::tracking::{Estimator, Estimators, NO_ESTIMATE, TargetEstimate};
 
+use super::Sensors;
 use super::pilot::Pilot;
 use super::work::Work;
 

@@ -4,10 +4,9 @@
 //! poses are what its estimator and pilot see in the next step.
 
 use crate::model::{Dynamics, Pose};
-use crate::sensor::Sensors;
 
-use super::super::World;
 use super::super::motion::Motions;
+use super::super::{Sensors, World};
 
 impl<S> Motions<S> {
     /// The poses the vehicles believe they are at: `believed` when some
