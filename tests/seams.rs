@@ -9,9 +9,13 @@ use shoal::control::{Command, SlidingModeHeading, SlidingModeParams};
 use shoal::formation::{RangeBearingFollower, SlotGeometry};
 use shoal::guidance::{LosGuidance, MissionParams};
 use shoal::model::{Dynamics, Input, Pose, State, SteeringModel, SteeringParams};
+use shoal::output::html::{Budgets, report_html};
+use shoal::output::mcap::write_mcap;
+use shoal::output::run_dir::RunDir;
 use shoal::output::write_trace_csv;
 use shoal::run::TraceRecorder;
-use shoal::sensor::{Contact, Fix, Look, Measurements, Sensor};
+use shoal::scenario::Override;
+use shoal::sensor::{Contact, ContactState, Fix, Look, Measurements, Sensor};
 use shoal::sim::Sensors;
 use shoal::sim::{
     Follow, FollowLaw, MeasurementView, Mission, Observer, Pilot, Role, Settings, StepView,
@@ -73,6 +77,46 @@ fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
         got == want,
         "the outside-flown trace differs from the built-in follower's"
     );
+}
+
+/// An FLS follower flown from outside keeps its tracker but not its search:
+/// its contact is `no-track` while it has no track, and the run directory of
+/// its trace reads back, with its replay and recording.
+#[test]
+fn an_fls_follower_flown_from_outside_writes_a_trace_its_viewers_read() {
+    let p = shoal::scenario::preset("thesis-sonar").unwrap();
+    let sets = [Override::parse("simulation.duration_s=20").unwrap()];
+    let loaded =
+        shoal::scenario::load(p.toml, "preset thesis-sonar", "thesis-sonar", &sets).unwrap();
+    let mut world = shoal::scenario::build(&loaded.scenario).unwrap().world;
+    let follower = world.id("follower").unwrap();
+    // Away from the leader: the sonar never sees it.
+    world.set_command(
+        follower,
+        Command {
+            rudder_rad: 0.1,
+            speed_mps: 1.0,
+            stern_rad: 0.0,
+        },
+    );
+    let trace = write_trace_csv(&record(&mut world).rows, &names(&world));
+    assert!(trace.contains(",no-track,"), "no no-track row");
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("trace.csv"), trace).unwrap();
+    std::fs::write(
+        tmp.path().join("summary.json"),
+        r#"{"scenario": "thesis-sonar", "vehicles": ["leader", "follower"]}"#,
+    )
+    .unwrap();
+    std::fs::write(tmp.path().join("scenario.toml"), &loaded.resolved_toml).unwrap();
+    let run = RunDir::load(tmp.path()).unwrap();
+    assert!(
+        run.tracks[follower]
+            .contact
+            .contains(&ContactState::NoTrack)
+    );
+    assert!(report_html(&run, Budgets::default()).contains("\"no-track\""));
+    write_mcap(&run, 1000).unwrap();
 }
 
 /// A second dynamics model: a kinematic unicycle steered through a

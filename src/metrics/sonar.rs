@@ -10,9 +10,8 @@
 use serde::Serialize;
 
 use crate::angle::{rad_to_deg, ssa};
-use crate::sensor::Origin;
+use crate::sensor::{ContactState, Origin};
 use crate::sim::{MeasurementView, Telemetry};
-use crate::tracking::ContactState;
 
 /// A track loss and when the target was tracked again.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -35,7 +35,7 @@ fn cell(out: &mut String, v: f64) {
 /// (`waypoint` for followers; `range_m`, `bearing_rad`, `slot_x_m`, `slot_y_m`
 /// for vehicles with no target; the measured and estimated range and bearing
 /// when there is none). `contact` is a
-/// [`ContactState`](crate::tracking::ContactState) word.
+/// [`ContactState`](crate::sensor::ContactState) word.
 ///
 /// A run with physical actuators (whose rows record the commands) has the
 /// [`COMMAND_COLUMNS`] after those, empty where they do not apply (a thrust

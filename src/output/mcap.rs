@@ -42,6 +42,7 @@ use super::html::stride_for;
 
 use super::run_dir::RunDir;
 use crate::angle::{rad_to_deg, ssa};
+use crate::sensor::ContactState;
 
 mod layout;
 mod messages;
@@ -228,7 +229,7 @@ fn schemas(depth: bool) -> Vec<(&'static str, Value)> {
             obj(json!({
                 "t_s": num, "range_m": num, "bearing_deg": num, "range_cmd_m": num, "bearing_cmd_deg": num,
                 "slot_error_m": num,
-                "contact": {"type": "integer", "description": "0 none, 1 direct, 2 unseen, 3 tentative, 4 tracking, 5 coasting, 6 lost, 7 searching, 8 reported, 9 reckoned"},
+                "contact": {"type": "integer", "description": "0 none, 1 direct, 2 unseen, 3 tentative, 4 tracking, 5 coasting, 6 lost, 7 searching, 8 reported, 9 reckoned, 10 no-track"},
                 "contact_state": {"type": "string"},
                 "range_meas_m": num, "bearing_meas_deg": num,
                 "reports": {"type": "number", "description": "modem reports of the target received in the step (runs with a modem)"},
@@ -638,7 +639,7 @@ fn sonar_scene<'a>(run: &'a RunDir, followers: &[usize], f: usize, dt: f64) -> m
         // (A geometric sensor has the measured columns but leaves them empty.)
         let contact = match (&tr.range_meas_m, &tr.bearing_meas_rad) {
             (Some(r), Some(b)) if r[f].is_finite() && b[f].is_finite() => Some(at(r[f], b[f])),
-            _ if tr.contact[f] == crate::output::run_dir::Contact::Direct => info
+            _ if tr.contact[f] == ContactState::Direct => info
                 .target
                 .map(|g| (run.tracks[g].x_m[f], run.tracks[g].y_m[f])),
             (Some(_), Some(_)) => None,

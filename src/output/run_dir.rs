@@ -12,99 +12,8 @@ use std::path::{Path, PathBuf};
 
 use crate::angle::deg_to_rad;
 use crate::scenario::Scenario;
+use crate::sensor::ContactState;
 use crate::sonar::SonarParams;
-
-/// A follower's contact with its target at one recorded step: the track-state
-/// vocabulary of `trace.csv`'s `contact` column. Older traces write `1`
-/// (read as [`Direct`](Contact::Direct)), `0` ([`Unseen`](Contact::Unseen)) or
-/// nothing ([`None`](Contact::None)).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[repr(u8)]
-pub enum Contact {
-    /// No target (a mission vehicle), or no entry.
-    #[default]
-    None = 0,
-    /// The sensor reports the target directly this step.
-    Direct = 1,
-    /// The target is outside what the sensor sees.
-    Unseen = 2,
-    /// A track is being confirmed.
-    Tentative = 3,
-    /// A confirmed track is updated by detections.
-    Tracking = 4,
-    /// A confirmed track runs on prediction alone.
-    Coasting = 5,
-    /// The track was dropped.
-    Lost = 6,
-    /// The follower is searching for the target.
-    Searching = 7,
-    /// A modem report of the target arrived this step.
-    Reported = 8,
-    /// The follower flies on its report filter's estimate, predicted to now.
-    Reckoned = 9,
-}
-
-impl Contact {
-    /// Every state, in code order.
-    pub const ALL: [Contact; 10] = [
-        Contact::None,
-        Contact::Direct,
-        Contact::Unseen,
-        Contact::Tentative,
-        Contact::Tracking,
-        Contact::Coasting,
-        Contact::Lost,
-        Contact::Searching,
-        Contact::Reported,
-        Contact::Reckoned,
-    ];
-
-    /// Parses a `contact` cell.
-    pub fn parse(cell: &str) -> Option<Contact> {
-        Some(match cell.trim() {
-            "" | "none" => Contact::None,
-            "1" | "direct" => Contact::Direct,
-            "0" | "unseen" => Contact::Unseen,
-            "tentative" => Contact::Tentative,
-            "tracking" => Contact::Tracking,
-            "coasting" => Contact::Coasting,
-            "lost" => Contact::Lost,
-            "searching" => Contact::Searching,
-            "reported" => Contact::Reported,
-            "reckoned" => Contact::Reckoned,
-            _ => return None,
-        })
-    }
-
-    /// The vocabulary word.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Contact::None => "none",
-            Contact::Direct => "direct",
-            Contact::Unseen => "unseen",
-            Contact::Tentative => "tentative",
-            Contact::Tracking => "tracking",
-            Contact::Coasting => "coasting",
-            Contact::Lost => "lost",
-            Contact::Searching => "searching",
-            Contact::Reported => "reported",
-            Contact::Reckoned => "reckoned",
-        }
-    }
-
-    /// True when the follower has the target in view or in a live track.
-    pub fn held(self) -> bool {
-        matches!(
-            self,
-            Contact::Direct
-                | Contact::Tentative
-                | Contact::Tracking
-                | Contact::Coasting
-                | Contact::Reported
-                | Contact::Reckoned
-        )
-    }
-}
 
 /// What a run directory says about one vehicle besides its trace.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,7 +53,7 @@ pub struct Track {
     /// True bearing to the target relative to own heading, rad.
     pub bearing_rad: Vec<f64>,
     /// Contact state.
-    pub contact: Vec<Contact>,
+    pub contact: Vec<ContactState>,
     /// Measured range, m (column `range_meas_m`, when the trace has it).
     pub range_meas_m: Option<Vec<f64>>,
     /// Measured bearing, rad (column `bearing_meas_rad`).
@@ -471,7 +380,7 @@ impl TraceColumns {
 }
 
 /// One parsed row: its frame, vehicle, values and contact.
-type ParsedRow = (usize, usize, [f64; 19], Contact);
+type ParsedRow = (usize, usize, [f64; 19], ContactState);
 
 /// The frames seen so far: step numbers and times, by step (or time).
 #[derive(Default)]
@@ -565,14 +474,14 @@ fn parse_row(
         }
     }
     let contact = match cols.contact {
-        Some(c) => Contact::parse(cell(c)).ok_or_else(|| {
+        Some(c) => ContactState::parse(cell(c)).ok_or_else(|| {
             err(
                 path,
                 Some(line),
                 format!("column 'contact': unknown state '{}'", cell(c)),
             )
         })?,
-        None => Contact::None,
+        None => ContactState::None,
     };
     Ok((frame, v, vals, contact))
 }
@@ -596,7 +505,7 @@ fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRo
             speed_mps: nan(),
             range_m: nan(),
             bearing_rad: nan(),
-            contact: vec![Contact::None; n],
+            contact: vec![ContactState::None; n],
             range_meas_m: has_meas.then(nan),
             bearing_meas_rad: has_meas.then(nan),
             slot_m: has_slot.then(|| vec![[f64::NAN; 2]; n]),

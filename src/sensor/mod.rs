@@ -4,10 +4,15 @@
 //! Measurements come in the kinds a follower's estimator understands: exact
 //! relative [`Fix`]es of a named target (the thesis's geometric sonar),
 //! unlabelled [`Detection`]s of a sonar image (a real FLS) and modem
-//! [`Report`]s, each list with the time it was taken. This module is the low
-//! vocabulary the sensors and estimators share: the sensors themselves live in
+//! [`Report`]s, each list with the time it was taken; [`ContactState`] is what a follower's estimator makes
+//! of its target. This module is the low vocabulary the sensors, the
+//! estimators and the trace share: the sensors themselves live in
 //! their domains (`sonar::Gate`, `sonar::Fls`, `modem::Modem`), and
 //! `sim::Sensors` holds the built-in ones and any other [`Sensor`].
+
+mod contact;
+
+pub use contact::ContactState;
 
 use crate::model::Pose;
 use crate::spatial::{Scene, VehicleId};

@@ -2,9 +2,8 @@
 //! that see them.
 
 use crate::model::{Pose, VehicleState};
-use crate::sensor::Measurements;
+use crate::sensor::{ContactState, Measurements};
 use crate::spatial::VehicleId;
-use crate::tracking::ContactState;
 
 /// What a vehicle computed in one step, beside its state.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,8 +2,7 @@
 
 use crate::control::Command;
 use crate::guidance::Progress;
-use crate::sensor::{Measurements, TargetTruth};
-use crate::tracking::ContactState;
+use crate::sensor::{ContactState, Measurements, TargetTruth};
 
 /// What a vehicle's stages hand each other within a step.
 #[derive(Debug, Default)]

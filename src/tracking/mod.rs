@@ -14,7 +14,8 @@
 //! - [`Fused`]: a tracker's target near, the modem's report filter far and
 //!   while the tracker has none.
 //!
-//! [`ContactState`] is the vocabulary of the trace's `contact` column.
+//! [`ContactState`] (the trace's `contact` vocabulary) is [`crate::sensor`]'s,
+//! re-exported here.
 
 mod alpha_beta;
 mod fused;
@@ -29,71 +30,12 @@ pub use pass_through::PassThrough;
 pub use report_filter::{HISTORY, ReportFilter, ReportModel};
 pub use tracker::{Estimate, Tracker, TrackerParams};
 
+pub use crate::sensor::ContactState;
+
 use nalgebra::Matrix4;
-use serde::Serialize;
 
 use crate::model::Pose;
 use crate::sensor::{Contact, Measurements};
-
-/// A follower's contact with its target, as the trace's `contact` column spells it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ContactState {
-    /// No sensor or no target (mission vehicles).
-    #[default]
-    None,
-    /// Gate or ideal sensor: the target is seen this step.
-    Direct,
-    /// Gate sensor: the target is outside the fan this step.
-    Unseen,
-    /// FLS: a new track awaits confirmation (the follower keeps searching).
-    Tentative,
-    /// FLS: a confirmed track updated at the last ping.
-    Tracking,
-    /// FLS: a confirmed track that missed its last ping(s), flown on its prediction.
-    Coasting,
-    /// FLS: no track; heading for the target's last known position.
-    Lost,
-    /// FLS: no track; turning circles to sweep the horizon.
-    Searching,
-    /// FLS: no track, and the vehicle is not searching (it is flown from outside).
-    NoTrack,
-    /// Modem: a report of the target arrived this step.
-    Reported,
-    /// Modem: no report this step; flown on the filter's prediction.
-    Reckoned,
-}
-
-impl ContactState {
-    /// The trace spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ContactState::None => "none",
-            ContactState::Direct => "direct",
-            ContactState::Unseen => "unseen",
-            ContactState::Tentative => "tentative",
-            ContactState::Tracking => "tracking",
-            ContactState::Coasting => "coasting",
-            ContactState::Lost => "lost",
-            ContactState::Searching => "searching",
-            ContactState::NoTrack => "no-track",
-            ContactState::Reported => "reported",
-            ContactState::Reckoned => "reckoned",
-        }
-    }
-
-    /// Whether the follower steers from an estimate of its target (or sees it).
-    pub fn has_target(self) -> bool {
-        matches!(
-            self,
-            ContactState::Direct
-                | ContactState::Tracking
-                | ContactState::Coasting
-                | ContactState::Reported
-                | ContactState::Reckoned
-        )
-    }
-}
 
 /// What a follower's estimator makes of its target at one step.
 #[derive(Debug, Clone, Copy, PartialEq)]

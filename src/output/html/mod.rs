@@ -12,8 +12,9 @@ pub use decimate::{min_max_decimate, stride_for};
 
 use serde_json::{Value, json};
 
-use super::run_dir::{Contact, RunDir, Track};
+use super::run_dir::{RunDir, Track};
 use crate::angle::{rad_to_deg, ssa};
+use crate::sensor::ContactState;
 
 const PAGE_JS: &str = include_str!("report.js");
 const PAGE_CSS: &str = include_str!("report.css");
@@ -158,7 +159,8 @@ fn payload(run: &RunDir, budgets: Budgets) -> Value {
         "contact": encode::u8_base64(
             frames.iter().flat_map(|&f| tr.iter().map(move |t| t.contact[f] as u8))
         ),
-        "contact_states": Contact::ALL.map(Contact::as_str),
+        "contact_states": ContactState::ALL.map(ContactState::as_str),
+        "contact_held": ContactState::ALL.map(ContactState::held),
         "meas": has_meas.then(|| json!({
             "r": frame_major(&|v, f| tr[v].range_meas_m.as_ref().map_or(f64::NAN, |c| c[f])),
             "b": frame_major(&|v, f| tr[v].bearing_meas_rad.as_ref().map_or(f64::NAN, |c| c[f])),

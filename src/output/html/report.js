@@ -22,7 +22,7 @@
   var SLOT = D.slot ? { x: f32(D.slot.x), y: f32(D.slot.y) } : null;
   var DET = D.detections ? { t: f32(D.detections.t), v: u32(D.detections.v), r: f32(D.detections.r), b: f32(D.detections.b), a: u8(D.detections.a) } : null;
   var OBST = D.obstacles || [];
-  var STATES = D.contact_states;
+  var STATES = D.contact_states, HELD = D.contact_held;
   var REPORTS = D.reports ? f32(D.reports) : null;
   // Depth, m, positive down, and the seabed's depth under each vehicle.
   var Z = D.z ? f32(D.z) : null, BOTTOM = D.bottom ? f32(D.bottom) : null;
@@ -314,7 +314,7 @@
     // else the true target position whenever the sensor held it.
     if (BIG) g.beginPath();
     followers.forEach(function (v) {
-      var c = CON[fr.i * NV + v], held = c === 1 || (c >= 3 && c <= 5) || c >= 8;
+      var c = CON[fr.i * NV + v], held = HELD[c];
       var p = pose(v, fr), q = null;
       // A modem report of the target arrived since the last frame: a pulse.
       if (REPORTS && REPORTS[fr.i * NV + v] > 0 && !BIG) {

@@ -60,8 +60,13 @@ fn loads_the_thesis_run_as_written() {
     assert_eq!((r.tracks[0].x_m[0], r.tracks[0].y_m[0]), (0.0, 100.0));
     assert_eq!((r.tracks[1].x_m[0], r.tracks[1].y_m[0]), (-25.0, 125.0));
     assert!(r.tracks[0].range_m.iter().all(|v| v.is_nan()));
-    assert_eq!(r.tracks[0].contact[0], Contact::None);
-    assert!(r.tracks[1].contact.iter().all(|c| *c == Contact::Direct));
+    assert_eq!(r.tracks[0].contact[0], ContactState::None);
+    assert!(
+        r.tracks[1]
+            .contact
+            .iter()
+            .all(|c| *c == ContactState::Direct)
+    );
     // The CSV round trip is exact (shortest round-trip floats).
     let last = r.summary["final_states"][1]["x_m"].as_f64().unwrap();
     assert!(last.is_finite());
@@ -120,18 +125,15 @@ fn reads_columns_by_name_and_the_track_state_vocabulary() {
     assert_eq!(f.x_m, vec![-25.0, -24.6]);
     assert_eq!(f.psi_rad[0], 0.5);
     assert!(f.r_radps[0].is_nan(), "missing column reads as NaN");
-    assert_eq!(f.contact, vec![Contact::Tracking, Contact::Coasting]);
+    assert_eq!(
+        f.contact,
+        vec![ContactState::Tracking, ContactState::Coasting]
+    );
     assert_eq!(f.range_meas_m.as_ref().unwrap()[0], 34.5);
     assert!(f.range_meas_m.as_ref().unwrap()[1].is_nan());
     // Slot columns take precedence over the computed slot.
     assert_eq!(r.slot(1, 1), Some([-4.6, 100.0]));
     assert!((r.slot_error_m(1, 0) - (20.0f64.powi(2) + 25.0f64.powi(2)).sqrt()).abs() < 1e-12);
-    for c in Contact::ALL {
-        assert_eq!(Contact::parse(c.as_str()), Some(c));
-    }
-    assert_eq!(Contact::parse("1"), Some(Contact::Direct));
-    assert_eq!(Contact::parse("0"), Some(Contact::Unseen));
-    assert_eq!(Contact::parse(""), Some(Contact::None));
     assert_eq!(ssa(f.bearing_rad[0]), 0.3);
 }
 
