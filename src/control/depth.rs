@@ -20,66 +20,9 @@
 use nalgebra::{Matrix4, RowVector4, Vector4};
 use serde::{Deserialize, Serialize};
 
-use super::pole_placement::ControlDesignError;
+use super::pole_placement::{ControlDesignError, ackermann};
+use super::sliding::{SurfaceSign, sliding_surface};
 use crate::angle::deg_to_rad;
-
-/// Ackermann's formula for four states (Ogata, Sec. 10-2):
-/// `k = [0 0 0 1] inv([B, AB, A^2 B, A^3 B]) phi(A)`.
-pub fn ackermann4(
-    a: &Matrix4<f64>,
-    b: &Vector4<f64>,
-    poles: [f64; 4],
-) -> Result<RowVector4<f64>, ControlDesignError> {
-    let ab = a * b;
-    let a2b = a * ab;
-    let a3b = a * a2b;
-    let wc = Matrix4::from_columns(&[*b, ab, a2b, a3b]);
-    let scale = wc.abs().max().max(f64::MIN_POSITIVE);
-    if wc.determinant().abs() < 1e-12 * scale.powi(4) {
-        return Err(ControlDesignError::Uncontrollable);
-    }
-    let wc_inv = wc.try_inverse().ok_or(ControlDesignError::Uncontrollable)?;
-    let i = Matrix4::identity();
-    let phi = poles.iter().fold(i, |acc, &p| acc * (a - i * p));
-    Ok(RowVector4::new(0.0, 0.0, 0.0, 1.0) * wc_inv * phi)
-}
-
-/// The unit left null vector S of `A - B k`, signed so that `S . B > 0`.
-pub fn sliding_surface4(
-    a: &Matrix4<f64>,
-    b: &Vector4<f64>,
-    k: &RowVector4<f64>,
-) -> Result<Vector4<f64>, ControlDesignError> {
-    let ac = a - b * k;
-    let svd = ac.transpose().svd(false, true);
-    let v_t = svd
-        .v_t
-        .ok_or_else(|| ControlDesignError::NoSlidingSurface("SVD failed".into()))?;
-    let (imin, smin) = svd
-        .singular_values
-        .iter()
-        .copied()
-        .enumerate()
-        .min_by(|x, y| x.1.total_cmp(&y.1))
-        .expect("four singular values");
-    if smin > 1e-9 * svd.singular_values.max().max(1.0) {
-        return Err(ControlDesignError::NoSlidingSurface(format!(
-            "the closed loop has no pole at 0 (smallest singular value {smin:.3e}); one of the poles must be 0"
-        )));
-    }
-    let mut s: Vector4<f64> = v_t.row(imin).transpose();
-    s /= s.norm();
-    let sb = s.dot(b);
-    if sb == 0.0 {
-        return Err(ControlDesignError::NoSlidingSurface(
-            "S is orthogonal to B: the stern planes cannot act on the sliding surface".into(),
-        ));
-    }
-    if sb < 0.0 {
-        s = -s;
-    }
-    Ok(s)
-}
 
 /// The depth autopilot's design parameters, as a scenario gives them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -133,8 +76,8 @@ impl SlidingModeDepth {
         b: &Vector4<f64>,
         p: &DepthParams,
     ) -> Result<Self, ControlDesignError> {
-        let k = ackermann4(a, b, p.poles)?;
-        let s = sliding_surface4(a, b, &k)?;
+        let k = ackermann(a, b, p.poles)?;
+        let s = sliding_surface(a, b, &k, SurfaceSign::Positive)?;
         let e_max = if s[3] == 0.0 {
             f64::INFINITY
         } else {

@@ -10,10 +10,10 @@ mod reference;
 mod sliding;
 pub mod tanh;
 
-pub use depth::{DepthParams, SlidingModeDepth, ackermann4, sliding_surface4};
+pub use depth::{DepthParams, SlidingModeDepth};
 pub use pole_placement::{ControlDesignError, ackermann};
 pub use reference::AngleReference;
-pub use sliding::{SlidingModeHeading, SlidingModeParams, sliding_surface};
+pub use sliding::{SlidingModeHeading, SlidingModeParams, SurfaceSign, sliding_surface};
 
 /// What a pilot asks of its vehicle's actuators in one step (the actuate stage
 /// limits it to what they can deliver).

@@ -12,23 +12,46 @@
 //!
 //! (the v terms are multiplied by zero in the appendix and dropped; the text's
 //! Eq. 36 is a typo). Sliding is stable only when `S . B < 0`, so the sign of S is
-//! chosen by that rule, not by whatever an eigen solver returns.
+//! chosen by that rule, not by whatever an eigen solver returns. The surface is
+//! found for any number of states ([`sliding_surface`]; the depth autopilot's
+//! has 4).
 
-use nalgebra::{Matrix3, RowVector3, Vector3};
+use nalgebra::allocator::Allocator;
+use nalgebra::{
+    Const, DefaultAllocator, DimDiff, DimMin, DimSub, Matrix3, RowVector3, SMatrix, SVector, U1,
+    Vector3,
+};
 use serde::{Deserialize, Serialize};
 
 use super::pole_placement::{ControlDesignError, ackermann};
 use crate::angle::deg_to_rad;
 
-/// The unit left null vector S of `Ac = A - B k`, signed so that `S . B < 0`.
+/// The sign a sliding surface's `S . B` is given: the one with which its law's
+/// switching term drives `sigma` to 0 (the heading law's is negative, the
+/// depth law's positive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SurfaceSign {
+    /// `S . B < 0`.
+    Negative,
+    /// `S . B > 0`.
+    Positive,
+}
+
+/// The unit left null vector S of `Ac = A - B k` (`S' Ac = 0`), for any
+/// number of states, with the sign of `S . B` given by `sign`.
 ///
 /// Found from the SVD of `Ac'`: the right singular vector of its smallest
 /// singular value, which must be (numerically) zero.
-pub fn sliding_surface(
-    a: &Matrix3<f64>,
-    b: &Vector3<f64>,
-    k: &RowVector3<f64>,
-) -> Result<Vector3<f64>, ControlDesignError> {
+pub fn sliding_surface<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SVector<f64, N>,
+    k: &SMatrix<f64, 1, N>,
+    sign: SurfaceSign,
+) -> Result<SVector<f64, N>, ControlDesignError>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>> + DimSub<U1>,
+    DefaultAllocator: Allocator<DimDiff<Const<N>, U1>>,
+{
     let ac = a - b * k;
     let svd = ac.transpose().svd(false, true);
     let v_t = svd
@@ -40,7 +63,7 @@ pub fn sliding_surface(
         .copied()
         .enumerate()
         .min_by(|x, y| x.1.total_cmp(&y.1))
-        .expect("three singular values");
+        .expect("a model has at least one state");
     let smax = svd.singular_values.max();
     if smin > 1e-9 * smax.max(1.0) {
         return Err(ControlDesignError::NoSlidingSurface(format!(
@@ -48,15 +71,19 @@ pub fn sliding_surface(
              one of the poles must be 0"
         )));
     }
-    let mut s: Vector3<f64> = v_t.row(imin).transpose();
+    let mut s: SVector<f64, N> = v_t.row(imin).transpose();
     s /= s.norm();
     let sb = s.dot(b);
     if sb == 0.0 {
         return Err(ControlDesignError::NoSlidingSurface(
-            "S is orthogonal to B: the rudder cannot act on the sliding surface".into(),
+            "S is orthogonal to B: the input cannot act on the sliding surface".into(),
         ));
     }
-    if sb > 0.0 {
+    let flip = match sign {
+        SurfaceSign::Negative => sb > 0.0,
+        SurfaceSign::Positive => sb < 0.0,
+    };
+    if flip {
         s = -s;
     }
     Ok(s)
@@ -118,7 +145,7 @@ impl SlidingModeHeading {
         p: &SlidingModeParams,
     ) -> Result<Self, ControlDesignError> {
         let k = ackermann(a, b, p.poles)?;
-        let s = sliding_surface(a, b, &k)?;
+        let s = sliding_surface(a, b, &k, SurfaceSign::Negative)?;
         Ok(SlidingModeHeading {
             k,
             s,
@@ -181,7 +208,8 @@ fn tanh_exact(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{SteeringModel, SteeringParams};
+    use crate::control::{DepthParams, SlidingModeDepth};
+    use crate::model::{SteeringModel, SteeringParams, VerticalModel, VerticalParams};
 
     #[test]
     fn tanh_shortcut_is_exact() {
@@ -205,6 +233,44 @@ mod tests {
         // S' Ac = 0.
         let ac = m.a - m.b * c.k;
         assert!((c.s.transpose() * ac).norm() < 1e-12);
+    }
+
+    /// The surfaces, bit for bit, that the 3- and 4-state versions written
+    /// separately gave (before they were one): the heading autopilot's and
+    /// the depth autopilot's on both vertical-plane sets.
+    #[test]
+    fn the_heading_and_depth_surfaces_are_those_of_the_separate_versions() {
+        let bits = |s: &[f64]| s.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let m = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        let c = SlidingModeHeading::design(&m.a, &m.b, &SlidingModeParams::default()).unwrap();
+        assert_eq!(
+            bits(c.s.as_slice()),
+            [0x3fa6a0a2cb62c484, 0x3fe00373280d5c2e, 0x3febab3daeb65f1a]
+        );
+        for (params, want) in [
+            (
+                VerticalParams::PRESTERO,
+                [
+                    0x3fe59f71c0a75ee9,
+                    0xbfe43ff3094be28b,
+                    0xbfd8058603dce983,
+                    0x3fa7678c65e8fc38,
+                ],
+            ),
+            (
+                VerticalParams::thesis_mirrored(),
+                [
+                    0x3fcddf3bbefefa7c,
+                    0xbfe7af82835e8b16,
+                    0xbfe3f9ee4ea23d46,
+                    0x3fb6ddc02317f1de,
+                ],
+            ),
+        ] {
+            let m = VerticalModel::new(params).unwrap();
+            let c = SlidingModeDepth::design(&m.a, &m.b, &DepthParams::default()).unwrap();
+            assert_eq!(bits(c.s.as_slice()), want);
+        }
     }
 
     #[test]
