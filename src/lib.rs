@@ -32,8 +32,10 @@
 //! - [`formation`]: where a follower should be, its laws (the thesis's
 //!   range/bearing law, Ch. IV.E; a slot in the target's frame) and its search;
 //! - [`ocean`]: currents, uniform now;
-//! - [`spatial`]: the start-of-step scene every stage reads, and neighbour
-//!   queries over the fleet (a uniform grid, dense or hashed);
+//! - [`scene`]: the start-of-step scene every stage reads, and the neighbour
+//!   queries over the fleet;
+//! - [`spatial`]: the uniform grids those queries, the separation metric and
+//!   the obstacle index use (points dense or hashed; boxes);
 //! - [`sim`]: the [`World`](sim::World) arena, its pilots (a mission, a follow
 //!   law, or commands set from outside), the integration schemes, the stages;
 //! - [`metrics`]: statistics computed as the run goes; [`run`]: a run with its
@@ -75,6 +77,7 @@ pub mod ocean;
 pub mod output;
 pub mod run;
 pub mod scenario;
+pub mod scene;
 pub mod sensor;
 pub mod sim;
 pub mod sonar;

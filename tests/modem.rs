@@ -241,8 +241,8 @@ fn modem_keys_are_checked_with_their_key_and_line() {
 /// steps: (packets heard, packets lost).
 fn listen_at(channel: &Arc<Channel>, range_m: f64, steps: u64, seed: u64) -> (u64, u64) {
     use shoal::model::{State, VehicleState};
+    use shoal::scene::Scene;
     use shoal::sensor::{Contact, Look, Measurements, Sensor, TargetTruth};
-    use shoal::spatial::Scene;
     let poses = [
         VehicleState {
             x_m: range_m,

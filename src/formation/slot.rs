@@ -79,7 +79,8 @@ use super::SlotGeometry;
 use crate::angle::{deg_to_rad, ssa};
 use crate::control::{AngleReference, Command, SlidingModeHeading};
 use crate::model::Pose;
-use crate::spatial::{Scene, VehicleId};
+use crate::scene::Scene;
+use crate::spatial::VehicleId;
 use crate::tracking::Estimate;
 
 /// How a follower's slot is stated.

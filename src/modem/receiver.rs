@@ -25,7 +25,7 @@ const IN_FLIGHT: usize = 64;
 /// when it was sent; its target's decoded reports wait until their arrival
 /// time ([`Channel::arrival_s`]) and are delivered at the first step that
 /// starts at or after it. A report gives the pose the sender believes it is
-/// at when it sends ([`Scene::believed`](crate::spatial::Scene), its own
+/// at when it sends ([`Scene::believed`](crate::scene::Scene), its own
 /// navigation's estimate) and its believed velocity over ground over the
 /// step before (the difference of its believed positions over `dt`; zero at
 /// the first step). Range, travel time and loss are the true geometry's.
@@ -168,8 +168,8 @@ mod tests {
     use super::*;
     use crate::model::{State, VehicleState};
     use crate::modem::{FrameErrorCurve, ModemParams};
+    use crate::scene::Scene;
     use crate::sensor::TargetTruth;
-    use crate::spatial::Scene;
 
     const DT: f64 = 0.0625;
 

@@ -1,11 +1,12 @@
-//! The world's obstacles in a uniform grid: each obstacle is cut into pieces
-//! (a circle is one piece, a polygon's edges are cut into segments no longer
-//! than a cell), and each piece is listed in every cell its bounding box
-//! touches (a compressed row of piece indices per cell, built once). A query
-//! over a box (a ping's fan, a clearance search) reads only the cells the box
-//! touches, so its cost follows the obstacles near it, not their number.
+//! The world's obstacles in a uniform grid ([`BoxGrid`]): each obstacle is
+//! cut into pieces (a circle is one piece, a polygon's edges are cut into
+//! segments no longer than a cell), and each piece is listed in every cell its
+//! bounding box touches. A query over a box (a ping's fan, a clearance search)
+//! reads only the cells the box touches, so its cost follows the obstacles near
+//! it, not their number.
 
 use super::{Obstacle, Shape};
+use crate::spatial::BoxGrid;
 
 /// A piece of an obstacle's boundary.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +27,25 @@ pub enum Prim {
     },
 }
 
+impl Prim {
+    /// Its bounding box: low corner and high corner (north, east), m.
+    pub fn bounds(&self) -> ((f64, f64), (f64, f64)) {
+        match *self {
+            Prim::Circle { c, r } => ((c.0 - r, c.1 - r), (c.0 + r, c.1 + r)),
+            Prim::Segment { a, b } => ((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1))),
+        }
+    }
+
+    /// The distance from `p` to it, m (to a circle's rim, negative inside).
+    #[inline]
+    pub fn distance(&self, p: (f64, f64)) -> f64 {
+        match *self {
+            Prim::Circle { c, r } => (p.0 - c.0).hypot(p.1 - c.1) - r,
+            Prim::Segment { a, b } => segment_distance(p, a, b),
+        }
+    }
+}
+
 /// A piece with what its echo needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Piece {
@@ -37,8 +57,6 @@ pub struct Piece {
     pub backscatter_db: f64,
     /// The obstacle's face height, m.
     pub height_m: f64,
-    /// Cells of its bounding box, low corner and high corner.
-    cells: ((i64, i64), (i64, i64)),
 }
 
 /// The world's obstacles and their index.
@@ -46,31 +64,14 @@ pub struct Piece {
 pub struct Obstacles {
     obstacles: Vec<Obstacle>,
     pieces: Vec<Piece>,
-    cell_m: f64,
-    inv_cell: f64,
-    /// Cell coordinates of the grid's first cell.
-    origin: (i64, i64),
-    rows: usize,
-    cols: usize,
-    /// Per cell (row-major), the start of its pieces in `ids`.
-    start: Vec<u32>,
-    ids: Vec<u32>,
+    /// The pieces by their bounding boxes.
+    grid: BoxGrid,
 }
 
 /// The grid's cell, m, unless the obstacles spread so wide that it would need
 /// more than [`MAX_CELLS_PER_PIECE`] cells a piece.
 const CELL_M: f64 = 20.0;
 const MAX_CELLS_PER_PIECE: f64 = 8.0;
-
-#[inline]
-fn floor_i64(v: f64) -> i64 {
-    let i = v as i64;
-    if (i as f64) > v {
-        i.saturating_sub(1)
-    } else {
-        i
-    }
-}
 
 /// Distance from `p` to the segment `a`-`b`.
 #[inline]
@@ -114,23 +115,14 @@ impl Obstacles {
         let area = (hi.0 - lo.0 + CELL_M) * (hi.1 - lo.1 + CELL_M);
         let n_est = obstacles.len() as f64 + perimeter / CELL_M + 64.0;
         let cell_m = CELL_M.max((area / (MAX_CELLS_PER_PIECE * n_est)).sqrt());
-        let inv_cell = 1.0 / cell_m;
-        let cell = |x: f64, y: f64| (floor_i64(x * inv_cell), floor_i64(y * inv_cell));
         let mut pieces = Vec::new();
         for (k, o) in obstacles.iter().enumerate() {
             let mut push = |prim: Prim| {
-                let (a, b) = match prim {
-                    Prim::Circle { c, r } => ((c.0 - r, c.1 - r), (c.0 + r, c.1 + r)),
-                    Prim::Segment { a, b } => {
-                        ((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1)))
-                    }
-                };
                 pieces.push(Piece {
                     prim,
                     obstacle: k as u32,
                     backscatter_db: o.backscatter_db,
                     height_m: o.height_m,
-                    cells: (cell(a.0, a.1), cell(b.0, b.1)),
                 });
             };
             match &o.shape {
@@ -155,45 +147,11 @@ impl Obstacles {
                 }
             }
         }
-        let origin = cell(lo.0, lo.1);
-        let far = cell(hi.0, hi.1);
-        let rows = (far.0 - origin.0 + 1).max(1) as usize;
-        let cols = (far.1 - origin.1 + 1).max(1) as usize;
-        let mut start = vec![0u32; rows * cols + 1];
-        let slot = |c: (i64, i64)| (c.0 - origin.0) as usize * cols + (c.1 - origin.1) as usize;
-        for p in &pieces {
-            let ((r0, c0), (r1, c1)) = p.cells;
-            for r in r0..=r1 {
-                for c in c0..=c1 {
-                    start[slot((r, c)) + 1] += 1;
-                }
-            }
-        }
-        for i in 0..rows * cols {
-            start[i + 1] += start[i];
-        }
-        let mut next = start.clone();
-        let mut ids = vec![0u32; start[rows * cols] as usize];
-        for (k, p) in pieces.iter().enumerate() {
-            let ((r0, c0), (r1, c1)) = p.cells;
-            for r in r0..=r1 {
-                for c in c0..=c1 {
-                    let s = slot((r, c));
-                    ids[next[s] as usize] = k as u32;
-                    next[s] += 1;
-                }
-            }
-        }
+        let grid = BoxGrid::new(cell_m, lo, hi, pieces.iter().map(|p| p.prim.bounds()));
         Obstacles {
             obstacles,
             pieces,
-            cell_m,
-            inv_cell,
-            origin,
-            rows,
-            cols,
-            start,
-            ids,
+            grid,
         }
     }
 
@@ -214,7 +172,7 @@ impl Obstacles {
 
     /// The grid's cell, m.
     pub fn cell_m(&self) -> f64 {
-        self.cell_m
+        self.grid.cell_m()
     }
 
     /// Pieces in the index.
@@ -223,114 +181,26 @@ impl Obstacles {
     }
 
     /// Every piece whose bounding box may meet the box `lo`..`hi` (north,
-    /// east, m), each once: a piece is taken in the first cell (row, then
-    /// column) where its cells and the box's overlap.
+    /// east, m), each once ([`BoxGrid::for_each_in_box`]).
     #[inline]
     pub fn for_each_in_box(&self, lo: (f64, f64), hi: (f64, f64), mut f: impl FnMut(&Piece)) {
-        if self.pieces.is_empty() {
-            return;
-        }
-        let c = |x: f64, y: f64| {
-            (
-                floor_i64(x * self.inv_cell).saturating_sub(self.origin.0),
-                floor_i64(y * self.inv_cell).saturating_sub(self.origin.1),
-            )
-        };
-        let (a, b) = (c(lo.0, lo.1), c(hi.0, hi.1));
-        let r0 = a.0.max(0);
-        let c0 = a.1.max(0);
-        let r1 = b.0.min(self.rows as i64 - 1);
-        let c1 = b.1.min(self.cols as i64 - 1);
-        for r in r0..=r1 {
-            for col in c0..=c1 {
-                let s = r as usize * self.cols + col as usize;
-                let ids = &self.ids[self.start[s] as usize..self.start[s + 1] as usize];
-                for &k in ids {
-                    let p = &self.pieces[k as usize];
-                    let ((pr0, pc0), _) = p.cells;
-                    let first = ((pr0 - self.origin.0).max(r0), (pc0 - self.origin.1).max(c0));
-                    if first == (r, col) {
-                        f(p);
-                    }
-                }
-            }
-        }
+        self.grid.for_each_in_box(lo, hi, |k| f(&self.pieces[k]));
     }
 
     /// The distance from (x north, y east) to the nearest obstacle surface,
-    /// m: negative inside an obstacle; infinite with no obstacles. Searches
-    /// rings of cells outward from the point's cell until no farther ring
-    /// can hold anything nearer.
+    /// m: negative inside an obstacle; infinite with no obstacles.
     pub fn clearance(&self, x: f64, y: f64) -> f64 {
         self.nearest(x, y).map_or(f64::INFINITY, |n| n.0)
     }
 
     /// [`clearance`](Self::clearance) with the index of the obstacle it is to
-    /// (None with no obstacles).
+    /// (None with no obstacles): the nearest piece ([`BoxGrid::nearest`]),
+    /// negative inside a polygon.
     pub fn nearest(&self, x: f64, y: f64) -> Option<(f64, usize)> {
-        if self.pieces.is_empty() {
-            return None;
-        }
-        let pc = (
-            floor_i64(x * self.inv_cell).saturating_sub(self.origin.0),
-            floor_i64(y * self.inv_cell).saturating_sub(self.origin.1),
-        );
-        let (rows, cols) = (self.rows as i64, self.cols as i64);
-        // Chebyshev distance in cells from the point's cell to the grid.
-        let out_r =
-            pc.0.saturating_neg()
-                .max(pc.0.saturating_sub(rows - 1))
-                .max(0);
-        let out_c =
-            pc.1.saturating_neg()
-                .max(pc.1.saturating_sub(cols - 1))
-                .max(0);
-        let k0 = out_r.max(out_c);
-        let k_max = k0.saturating_add(rows.max(cols));
-        let mut best = f64::INFINITY;
-        let mut best_piece = usize::MAX;
-        for k in k0..=k_max {
-            let mut visit = |r: i64, c: i64| {
-                if r < 0 || c < 0 || r >= rows || c >= cols {
-                    return;
-                }
-                let s = r as usize * self.cols + c as usize;
-                for &id in &self.ids[self.start[s] as usize..self.start[s + 1] as usize] {
-                    let d = match self.pieces[id as usize].prim {
-                        Prim::Circle { c, r } => (x - c.0).hypot(y - c.1) - r,
-                        Prim::Segment { a, b } => segment_distance((x, y), a, b),
-                    };
-                    if d < best {
-                        best = d;
-                        best_piece = id as usize;
-                    }
-                }
-            };
-            if k == 0 {
-                visit(pc.0, pc.1);
-            } else {
-                // The ring's cells inside the grid only: a point far outside
-                // it costs a ring's width, not its length.
-                let (r_lo, r_hi) = (pc.0.saturating_sub(k), pc.0.saturating_add(k));
-                let (c_lo, c_hi) = (pc.1.saturating_sub(k), pc.1.saturating_add(k));
-                for c in c_lo.max(0)..=c_hi.min(cols - 1) {
-                    visit(r_lo, c);
-                    visit(r_hi, c);
-                }
-                for r in (r_lo + 1).max(0)..=(r_hi - 1).min(rows - 1) {
-                    visit(r, c_lo);
-                    visit(r, c_hi);
-                }
-            }
-            // Anything in a farther ring is at least k cells away.
-            if best <= k as f64 * self.cell_m {
-                break;
-            }
-        }
-        if best_piece == usize::MAX {
-            return None;
-        }
-        let p = &self.pieces[best_piece];
+        let (best, piece) = self
+            .grid
+            .nearest(x, y, |k| self.pieces[k].prim.distance((x, y)))?;
+        let p = &self.pieces[piece];
         let k = p.obstacle as usize;
         if matches!(p.prim, Prim::Segment { .. }) && self.obstacles[k].contains(x, y) {
             Some((-best, k))

@@ -15,7 +15,8 @@ mod contact;
 pub use contact::ContactState;
 
 use crate::model::Pose;
-use crate::spatial::{Scene, VehicleId};
+use crate::scene::Scene;
+use crate::spatial::VehicleId;
 
 /// Range and bearing from an observer to a target (thesis Eqs. 30-31).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -5,8 +5,9 @@ use crate::control::{Command, SlidingModeHeading};
 use crate::formation::{Phase, RangeBearingFollower, Search, SlotFollower, SpeedHeading};
 use crate::guidance::{DepthPilot, LosGuidance};
 use crate::model::Pose;
+use crate::scene::Scene;
 use crate::sensor::ContactState;
-use crate::spatial::{Scene, VehicleId};
+use crate::spatial::VehicleId;
 use crate::tracking::TargetEstimate;
 
 use super::work::Work;

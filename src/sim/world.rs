@@ -4,8 +4,9 @@
 use crate::control::Command;
 use crate::model::{Breach, Dynamics, Input, Pose, State, SteeringModel};
 use crate::ocean::CurrentField;
+use crate::scene::{Neighbours, Scene};
 use crate::sensor::Sensor;
-use crate::spatial::{Neighbours, Scene, VehicleId};
+use crate::spatial::VehicleId;
 
 use super::error::{SimError, StopReason};
 use super::integrator::Integrator;

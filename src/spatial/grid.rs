@@ -20,13 +20,7 @@
 //! row, so fine cells cut the points it reads, while a hashed query costs a
 //! lookup per cell.
 
-/// floor() as an integer without a libm call (baseline x86-64 has no rounding
-/// instruction); exact for |v| < 2^53.
-#[inline]
-fn floor_i64(v: f64) -> i64 {
-    let i = v as i64;
-    if (i as f64) > v { i - 1 } else { i }
-}
+use super::cells::{Bins, CellRect, floor_i64};
 
 /// The dense layout is used while the points' bounding rectangle has at most
 /// this many cells per point (plus [`DENSE_CELLS_MIN`]): its offsets array is
@@ -43,16 +37,24 @@ fn hashed_buckets(n: usize) -> usize {
 /// How the cells are laid out (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Layout {
-    /// Cells of the rectangle `x0..x0 + rows` by `y0..y0 + cols` (cell
-    /// coordinates), row-major.
-    Dense {
-        x0: i64,
-        y0: i64,
-        rows: usize,
-        cols: usize,
-    },
+    /// The cells of a rectangle, row-major.
+    Dense(CellRect),
     /// Cells hashed into `mask + 1` buckets.
     Hashed { mask: usize },
+}
+
+/// The slot of cell `c` in a layout's `start`: its row-major index (dense)
+/// or its bucket (hashed).
+#[inline]
+fn slot(layout: Layout, c: (i64, i64)) -> usize {
+    match layout {
+        Layout::Dense(rect) => rect.slot(c),
+        Layout::Hashed { mask } => {
+            // Teschner's primes; wrapping keeps negative cells well spread.
+            let h = (c.0.wrapping_mul(73_856_093)) ^ (c.1.wrapping_mul(19_349_663));
+            (h as usize) & mask
+        }
+    }
 }
 
 /// A grid over a set of points, rebuilt with [`Grid::rebuild`].
@@ -67,13 +69,8 @@ pub struct Grid {
     layout: Layout,
     /// Whether the dense layout may be chosen (tests compare the two).
     dense_allowed: bool,
-    /// Cell (dense) or bucket (hashed) start offsets into `order`
-    /// (len = cells or buckets + 1).
-    start: Vec<u32>,
-    /// Scratch copy of `start` used while filling.
-    next: Vec<u32>,
     /// Point indices sorted by cell (dense) or bucket (hashed).
-    order: Vec<u32>,
+    bins: Bins,
     /// Cell coordinates of each point, in arena order.
     cell_of: Vec<(i64, i64)>,
     /// Positions, in arena order (kept only to know whether the grid is empty
@@ -106,9 +103,7 @@ impl Grid {
             inv_cell: 1.0 / dense_cell_m,
             layout: Layout::Hashed { mask: 0 },
             dense_allowed: true,
-            start: Vec::new(),
-            next: Vec::new(),
-            order: Vec::new(),
+            bins: Bins::default(),
             cell_of: Vec::new(),
             pos: Vec::new(),
             sorted_pos: Vec::new(),
@@ -123,7 +118,7 @@ impl Grid {
 
     /// Whether the last rebuild chose the dense layout.
     pub fn is_dense(&self) -> bool {
-        matches!(self.layout, Layout::Dense { .. })
+        matches!(self.layout, Layout::Dense(_))
     }
 
     #[inline]
@@ -135,14 +130,7 @@ impl Grid {
     /// bucket (hashed).
     #[inline]
     fn slot(&self, c: (i64, i64)) -> usize {
-        match self.layout {
-            Layout::Dense { x0, y0, cols, .. } => (c.0 - x0) as usize * cols + (c.1 - y0) as usize,
-            Layout::Hashed { mask } => {
-                // Teschner's primes; wrapping keeps negative cells well spread.
-                let h = (c.0.wrapping_mul(73_856_093)) ^ (c.1.wrapping_mul(19_349_663));
-                (h as usize) & mask
-            }
-        }
+        slot(self.layout, c)
     }
 
     /// The layout for points whose cells span `lo..=hi`: dense if its
@@ -157,12 +145,12 @@ impl Grid {
         let fits =
             rows > 0 && cols > 0 && rows.checked_mul(cols).is_some_and(|cells| cells <= limit);
         if self.dense_allowed && n > 0 && fits {
-            Layout::Dense {
+            Layout::Dense(CellRect {
                 x0: lo.0,
                 y0: lo.1,
                 rows: rows as usize,
                 cols: cols as usize,
-            }
+            })
         } else {
             Layout::Hashed {
                 mask: hashed_buckets(n) - 1,
@@ -184,29 +172,13 @@ impl Grid {
             self.bin_cells();
         }
         let slots = match self.layout {
-            Layout::Dense { rows, cols, .. } => rows * cols,
+            Layout::Dense(rect) => rect.rows * rect.cols,
             Layout::Hashed { mask } => mask + 1,
         };
         // Room for the most slots either layout may take for n points, so
         // that a fleet whose rectangle grows step by step allocates nothing.
         let most = DENSE_CELLS_PER_POINT * n + DENSE_CELLS_MIN + 1;
         let most = most.max(hashed_buckets(n) + 1);
-        for v in [&mut self.start, &mut self.next] {
-            v.clear();
-            v.reserve(most);
-        }
-        self.start.resize(slots + 1, 0);
-        for &c in &self.cell_of {
-            let b = self.slot(c);
-            self.start[b + 1] += 1;
-        }
-        for b in 0..slots {
-            self.start[b + 1] += self.start[b];
-        }
-        self.order.clear();
-        self.order.resize(n, 0);
-        // Fill from the back of each slot so the order within one is by index.
-        self.next.extend_from_slice(&self.start);
         self.sorted_pos.clear();
         self.sorted_pos.resize(n, (0.0, 0.0));
         let hashed = !self.is_dense();
@@ -214,17 +186,20 @@ impl Grid {
         if hashed {
             self.sorted_cell.resize(n, (0, 0));
         }
-        for i in (0..n).rev() {
-            let c = self.cell_of[i];
-            let b = self.slot(c);
-            self.next[b + 1] -= 1;
-            let k = self.next[b + 1] as usize;
-            self.order[k] = i as u32;
-            self.sorted_pos[k] = self.pos[i];
-            if hashed {
-                self.sorted_cell[k] = c;
-            }
-        }
+        let (layout, cell_of, pos) = (self.layout, &self.cell_of, &self.pos);
+        let (sorted_pos, sorted_cell) = (&mut self.sorted_pos, &mut self.sorted_cell);
+        self.bins.sort(
+            slots,
+            most,
+            n,
+            |i| std::iter::once(slot(layout, cell_of[i])),
+            |k, i| {
+                sorted_pos[k] = pos[i];
+                if hashed {
+                    sorted_cell[k] = cell_of[i];
+                }
+            },
+        );
     }
 
     fn set_cell(&mut self, cell_m: f64) {
@@ -280,24 +255,17 @@ impl Grid {
         let lo = self.cell(lo.0, lo.1);
         let hi = self.cell(hi.0, hi.1);
         match self.layout {
-            Layout::Dense { x0, y0, rows, cols } => {
+            Layout::Dense(rect) => {
                 // The box's cells clipped to the rectangle: in each row, the
                 // points of cells c0..=c1 are the range of slots c0..=c1.
-                let r0 = lo.0.max(x0);
-                let r1 = hi.0.min(x0 + (rows - 1) as i64);
-                let c0 = lo.1.max(y0);
-                let c1 = hi.1.min(y0 + (cols - 1) as i64);
-                if r0 > r1 || c0 > c1 {
+                let Some((r0, r1, c0, c1)) = rect.clip(lo, hi) else {
                     return;
-                }
-                let (c0, c1) = ((c0 - y0) as usize, (c1 - y0) as usize);
-                for r in (r0 - x0) as usize..=(r1 - x0) as usize {
-                    let row = r * cols;
-                    let (s, e) = (
-                        self.start[row + c0] as usize,
-                        self.start[row + c1 + 1] as usize,
-                    );
-                    for (&(x, y), &i) in self.sorted_pos[s..e].iter().zip(&self.order[s..e]) {
+                };
+                let (start, order) = (&self.bins.start, &self.bins.ids);
+                for r in r0..=r1 {
+                    let row = r * rect.cols;
+                    let (s, e) = (start[row + c0] as usize, start[row + c1 + 1] as usize);
+                    for (&(x, y), &i) in self.sorted_pos[s..e].iter().zip(&order[s..e]) {
                         f(i as usize, x, y);
                     }
                 }
@@ -305,12 +273,11 @@ impl Grid {
             Layout::Hashed { .. } => {
                 for cx in lo.0..=hi.0 {
                     for cy in lo.1..=hi.1 {
-                        let b = self.slot((cx, cy));
-                        let (s, e) = (self.start[b] as usize, self.start[b + 1] as usize);
+                        let (s, e) = self.bins.span(self.slot((cx, cy)));
                         let points = self.sorted_pos[s..e]
                             .iter()
                             .zip(&self.sorted_cell[s..e])
-                            .zip(&self.order[s..e]);
+                            .zip(&self.bins.ids[s..e]);
                         for ((&(x, y), &c), &i) in points {
                             if c == (cx, cy) {
                                 f(i as usize, x, y);
@@ -451,11 +418,19 @@ mod tests {
         let mut g = Grid::new(10.0);
         let pts: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, -(i as f64))).collect();
         g.rebuild(pts.iter().copied());
-        let cap = (g.order.capacity(), g.start.capacity(), g.pos.capacity());
+        let cap = (
+            g.bins.ids.capacity(),
+            g.bins.start.capacity(),
+            g.pos.capacity(),
+        );
         g.rebuild(pts.iter().map(|p| (p.0 + 3.0, p.1)));
         assert_eq!(
             cap,
-            (g.order.capacity(), g.start.capacity(), g.pos.capacity())
+            (
+                g.bins.ids.capacity(),
+                g.bins.start.capacity(),
+                g.pos.capacity()
+            )
         );
     }
 }

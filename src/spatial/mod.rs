@@ -1,17 +1,23 @@
-//! The fleet in space: the start-of-step [`Scene`] every stage of a step reads
-//! (each vehicle's pose, addressed by [`VehicleId`]), and the neighbour queries
-//! over it.
+//! Uniform grids, so that a query near a place costs about the items near it,
+//! not their number; and [`VehicleId`], a vehicle's index in the arena.
 //!
-//! A uniform grid rebuilt every step by counting sort (O(N), no allocation after
-//! the first build), dense over the fleet's rectangle or hashed when the fleet
-//! is spread thinly, so neighbour queries cost about the number of vehicles
-//! actually near instead of the whole fleet.
+//! - [`Grid`]: points (the fleet's positions) rebuilt every step by counting
+//!   sort (O(N), no allocation after the first build), dense over the points'
+//!   rectangle or hashed when they are spread thinly: the start-of-step
+//!   scene's neighbour queries (`crate::scene`) and the separation metric;
+//! - [`BoxGrid`]: items by their bounding boxes, built once, each listed in
+//!   every cell its box touches: the obstacles' pieces (`crate::obstacle`),
+//!   with box queries and a nearest-item search.
+//!
+//! Both keep their cells row by row with the same cell arithmetic and the same
+//! counting sort (`cells`). The module depends on nothing else of the crate.
 
+mod boxes;
+mod cells;
 mod grid;
-mod scene;
 
+pub use boxes::BoxGrid;
 pub use grid::Grid;
-pub use scene::{Neighbours, Scene};
 
 /// Index of a vehicle in the world's arena (the order of the scenario's vehicles).
 pub type VehicleId = usize;

@@ -4,7 +4,8 @@
 //! sonar's delivery and bends that command away from what the map holds.
 
 use crate::model::{Dynamics, Pose};
-use crate::spatial::{Scene, VehicleId};
+use crate::scene::Scene;
+use crate::spatial::VehicleId;
 use crate::tracking::{Estimator, NO_ESTIMATE};
 
 use super::super::{Pilot, Vehicle};

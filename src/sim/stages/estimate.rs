@@ -2,7 +2,7 @@
 //! (delivered or not) into its estimate of its target.
 
 use crate::model::{Dynamics, Pose};
-use crate::spatial::Scene;
+use crate::scene::Scene;
 use crate::tracking::Estimator;
 
 use super::super::Vehicle;

@@ -6,7 +6,7 @@
 use crate::angle::ssa;
 use crate::guidance::Progress;
 use crate::model::{Dynamics, Input, Pose};
-use crate::spatial::Scene;
+use crate::scene::Scene;
 
 use super::super::observer::{MeasurementView, Observer, StepView, Telemetry};
 use super::super::pilot::Pilot;

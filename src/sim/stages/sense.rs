@@ -3,8 +3,9 @@
 //! the scene.
 
 use crate::model::{Dynamics, Pose};
+use crate::scene::Scene;
 use crate::sensor::{Contact, Look, Sensor, TargetTruth};
-use crate::spatial::{Scene, VehicleId};
+use crate::spatial::VehicleId;
 
 use super::super::Vehicle;
 

@@ -1,10 +1,11 @@
 //! The start-of-step snapshot: what every vehicle's sensor, estimator and pilot
-//! may read of the others.
+//! may read of the others (each vehicle's pose, addressed by [`VehicleId`],
+//! and the world's obstacles), with the neighbour queries over it through the
+//! fleet's [`Grid`], rebuilt every step.
 
 use crate::model::Pose;
 use crate::obstacle::Obstacles;
-
-use super::{Grid, VehicleId};
+use crate::spatial::{Grid, VehicleId};
 
 /// Up to this many vehicles, neighbour queries look at them all instead of
 /// through a grid.
