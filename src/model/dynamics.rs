@@ -12,10 +12,10 @@ use std::fmt::Debug;
 
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
+use super::command::Command;
 use super::pose::{Pose, Start};
 use super::propulsion::Surge;
 use super::state::{State, Vector};
-use crate::control::Command;
 
 /// What a vehicle's actuators delivered over a step, in the vocabulary
 /// every model shares: what the record's common columns and the effort

@@ -24,8 +24,7 @@ use crate::model::{
 use crate::modem::{Channel, FusedSensor, Modem};
 use crate::navigation::Navigation;
 use crate::ocean::CurrentField;
-use crate::sensor::Sensors;
-use crate::sim::{Follow, FollowLaw, Mission, Role, Settings, Vehicle, World};
+use crate::sim::{Follow, FollowLaw, Mission, Role, Sensors, Settings, Vehicle, World};
 use crate::sonar::{Fls, Gate, SonarKind};
 use crate::tracking::{AlphaBeta, Estimators, Fused, PassThrough, ReportFilter, Tracker};
 

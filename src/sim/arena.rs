@@ -9,8 +9,8 @@ use std::sync::Arc;
 use crate::model::{Breach, Model, Pose, State, Vector};
 use crate::obstacle::Obstacles;
 use crate::ocean::{CurrentField, Seabed};
+use crate::scene::{Neighbours, Scene};
 use crate::sensor::Sensor;
-use crate::spatial::{Neighbours, Scene};
 
 use super::error::{SimError, StopReason};
 use super::integrator::Integrator;

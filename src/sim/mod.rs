@@ -54,6 +54,7 @@ mod motion;
 mod observer;
 mod pilot;
 mod schedule;
+mod sensors;
 mod stages;
 mod vehicle;
 mod work;
@@ -67,5 +68,6 @@ pub use observer::{MeasurementView, NoObserver, Observer, StateRows, StepView, T
 pub use pilot::{
     Controller, Decision, Fault, Follow, FollowLaw, Mission, Outside, Pilot, Situation,
 };
+pub use sensors::Sensors;
 pub use vehicle::{Role, Vehicle};
 pub use world::{Features, VehicleMut, World};

@@ -14,8 +14,10 @@ use crate::control::{Command, SlidingModeHeading};
 use crate::formation::{Phase, RangeBearingFollower, Search, SlotFollower, SpeedHeading};
 use crate::guidance::{DepthPilot, LosGuidance, Progress};
 use crate::model::Pose;
-use crate::spatial::{Scene, VehicleId};
-use crate::tracking::{ContactState, TargetEstimate};
+use crate::scene::Scene;
+use crate::sensor::ContactState;
+use crate::spatial::VehicleId;
+use crate::tracking::TargetEstimate;
 
 /// What a vehicle knows when its controller decides the step's command.
 #[derive(Clone, Copy)]

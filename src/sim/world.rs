@@ -8,7 +8,8 @@ use crate::control::Command;
 use crate::model::{ActuatorInfo, Model, Pose};
 use crate::obstacle::Obstacles;
 use crate::ocean::Seabed;
-use crate::spatial::{Scene, VehicleId};
+use crate::scene::Scene;
+use crate::spatial::VehicleId;
 
 use super::arena::{Arena, Clock, Settings};
 use super::error::{SimError, StopReason};

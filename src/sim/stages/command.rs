@@ -5,7 +5,8 @@
 //! from what the map holds.
 
 use crate::model::Pose;
-use crate::spatial::{Scene, VehicleId};
+use crate::scene::Scene;
+use crate::spatial::VehicleId;
 use crate::tracking::{Estimator, NO_ESTIMATE};
 
 use super::super::Vehicle;

@@ -4,9 +4,9 @@
 //! poses are what its estimator and pilot see in the next step.
 
 use crate::model::{Model, Pose};
-use crate::sensor::Sensors;
 
 use super::super::Arena;
+use super::super::Sensors;
 use super::super::motion::Motions;
 
 impl<S> Motions<S> {
