@@ -613,11 +613,7 @@ fn check_states_the_expected_trace_size() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert!(
-        text.contains("trace: at most 320000000 rows (160000000 of 160000000 steps recorded, every step, x 2 vehicles): about 74.2 GB in memory"),
-        "{text}"
-    );
-    assert!(
-        text.contains("GB as trace.csv; record fewer steps"),
+        text.contains("trace: at most 320000000 rows (160000000 of 160000000 steps recorded, every step, x 2 vehicles): about 68.3 GB as trace.csv; 74.2 GB in memory for Python's shoal.run; record fewer steps"),
         "{text}"
     );
     let o = shoal(

@@ -51,6 +51,7 @@ from .errors import (
     ScenarioError,
     ShoalError,
     SweepError,
+    TooLarge,
 )
 
 __all__ = [
@@ -72,6 +73,7 @@ __all__ = [
     "Situation",
     "SweepError",
     "Table",
+    "TooLarge",
     "__version__",
     "errors",
     "presets",

@@ -15,6 +15,7 @@ __all__ = [
     "SweepError",
     "Diverged",
     "OutputError",
+    "TooLarge",
     "InternalError",
 ]
 
@@ -90,6 +91,20 @@ class OutputError(ShoalError, OSError):
     file or directory. Nothing of the target was changed."""
 
     path: Optional[str] = None
+
+
+class TooLarge(ShoalError, MemoryError):
+    """A run refused before it started: the trace it would keep could pass
+    the memory this process may take (the smallest of the memory available,
+    the cgroup's ``memory.max`` and the address-space limit). ``need_bytes``
+    is the estimate (the trace's table and its Arrow copy, if the run goes on
+    to its time limit), ``room_bytes`` the memory left, ``limit`` what limits
+    it. Record fewer steps (``every=N``), shorten the run, or keep no trace
+    (``trace=False``)."""
+
+    need_bytes: int = 0
+    room_bytes: int = 0
+    limit: str = ""
 
 
 class InternalError(ShoalError, RuntimeError):

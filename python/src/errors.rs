@@ -13,6 +13,7 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyString};
+use shoal::output::limits::TooLarge;
 use shoal::output::run_writer::{MARKER, Refusal, WriteError};
 use shoal::scenario::{OverrideError, PRESETS, ScenarioError};
 use shoal::sim::SimError;
@@ -125,6 +126,45 @@ pub fn scenario_error(e: &ScenarioError, detail: Option<String>) -> PyErr {
 /// problem (an unknown preset, a file that cannot be read, a bad value).
 pub fn bad_input(message: &str) -> PyErr {
     make("ScenarioError", message, &[])
+}
+
+/// `shoal.TooLarge`: a run refused before it starts, its trace too large for
+/// the memory left.
+pub fn too_large(source: &str, e: &TooLarge) -> PyErr {
+    let message = format!(
+        "{source}: {e}: record fewer steps (every=N), shorten simulation.duration_s, or keep no trace (trace=False)"
+    );
+    Python::attach(|py| match e {
+        TooLarge::Memory {
+            need, room, from, ..
+        } => make(
+            "TooLarge",
+            &message,
+            &[
+                ("need_bytes", obj(py, *need)),
+                ("room_bytes", obj(py, *room)),
+                ("limit", obj(py, *from)),
+            ],
+        ),
+        TooLarge::Cap { need, cap, .. } => make(
+            "TooLarge",
+            &message,
+            &[
+                ("need_bytes", obj(py, *need)),
+                ("room_bytes", obj(py, *cap)),
+                ("limit", obj(py, "the cap")),
+            ],
+        ),
+        TooLarge::Disk { need, free, .. } => make(
+            "TooLarge",
+            &message,
+            &[
+                ("need_bytes", obj(py, *need)),
+                ("room_bytes", obj(py, *free)),
+                ("limit", obj(py, "the free disk space")),
+            ],
+        ),
+    })
 }
 
 /// A `KEY=VALUE` text that does not parse: `--set 'TEXT': what is wrong`.

@@ -7,7 +7,8 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
-use shoal::output::run_writer::{RunWriter, WriteOptions};
+use shoal::output::limits::{self, Room};
+use shoal::output::run_writer::{RunWriter, WriteOptions, trace_size};
 use shoal::record::{Schema, Table};
 use shoal::run::{Recording, RunError, RunOutput, Summary, Timing};
 use shoal::scenario::{self, Invalid, Override, Scenario};
@@ -173,6 +174,9 @@ pub fn run(
         let controllers = controllers
             .map(|c| Controllers::from_dict(c, false))
             .transpose()?;
+        if trace {
+            check_memory(&sc)?;
+        }
         let on_pool = sc.scenario.vehicles.len() >= POOL_FROM;
         let result = interrupt::detached(py, on_pool, |poll| {
             execute(&sc.scenario, trace, controllers.as_ref(), poll)
@@ -183,6 +187,18 @@ pub fn run(
         let output = result.map_err(|f| f.into_py(&sc))?;
         Ok(PyRun::new(output, sc, trace))
     })
+}
+
+/// Refuses a run whose trace, kept in memory whole with the Arrow table made
+/// of it, could pass the memory this process may take.
+fn check_memory(sc: &PyScenario) -> PyResult<()> {
+    let mut size = trace_size(&sc.scenario);
+    size.memory_bytes *= 2.0;
+    let room = Room {
+        disk_bytes: None,
+        memory: limits::memory_bytes(),
+    };
+    limits::check_memory(&size, &room, None).map_err(|e| errors::too_large(&sc.source, &e))
 }
 
 /// The scenario with `output.record_every` set (the scenario as run).

@@ -259,3 +259,25 @@ def test_every_preset_trace_is_the_command_lines_column_for_column(preset, cli, 
     sim = shoal.Sim(sc)
     sim.step(10**9)
     numbers_equal_bitwise(pa.table(sim.finish().trace), want)
+
+
+def test_a_run_whose_trace_cannot_fit_in_memory_is_refused_up_front():
+    # 1.6e10 steps to a waypoint 1e9 m away: tens of terabytes of trace.
+    sc = (
+        shoal.Scenario.preset("thesis")
+        .set("simulation.duration_s", 1e9)
+        .set("vehicles.leader.mission.waypoints", [[1e9, 100.0]])
+    )
+    with pytest.raises(shoal.TooLarge) as e:
+        shoal.run(sc)
+    assert isinstance(e.value, MemoryError)
+    assert e.value.need_bytes > e.value.room_bytes > 0
+    assert e.value.limit
+    msg = str(e.value)
+    assert msg.startswith("preset thesis: the run would keep up to ")
+    assert " TB in memory (32000000000 trace rows" in msg
+    assert "trace=False" in msg
+    # Without a trace nothing is kept, so nothing is refused: the summary
+    # alone, of a short run of the same scenario.
+    short = sc.set("simulation.duration_s", 10.0)
+    assert shoal.run(short, trace=False).steps == 160

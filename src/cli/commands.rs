@@ -1,18 +1,20 @@
 //! The subcommands.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use shoal::angle::{deg_to_rad, rad_to_deg};
 use shoal::control::SlidingModeHeading;
 use shoal::model::SteeringModel;
 use shoal::output::run_writer::{MARKER, Refusal, RunWriter, WriteError, WriteOptions};
-use shoal::output::viewers::Viewers;
 use shoal::run::{self, Timing};
 use shoal::scenario::{self, Invalid, Loaded, Override, OverrideError, PRESETS, ScenarioError};
 
-use super::ScenarioArgs;
+use shoal::output::limits::{self, Room};
+use shoal::output::run_writer::trace_size;
+
 use super::out::num;
+use super::{RunArgs, ScenarioArgs};
 
 /// Exit code: the simulation failed (it diverged).
 pub const EXIT_DIVERGED: i32 = 1;
@@ -139,13 +141,8 @@ fn load(args: &ScenarioArgs) -> Result<Input, Failure> {
     })
 }
 
-pub fn run(
-    args: &ScenarioArgs,
-    out: Option<PathBuf>,
-    every: Option<u64>,
-    no_plots: bool,
-    viewers: Viewers,
-) -> Result<(), Failure> {
+pub fn run(a: &RunArgs) -> Result<(), Failure> {
+    let (args, every, no_plots, viewers) = (&a.scenario, a.every, a.no_plots, a.viewers());
     let input = load(args)?;
     if every == Some(0) {
         return Err(bad_input("--every must be at least 1"));
@@ -155,11 +152,15 @@ pub fn run(
     if let Some(n) = every {
         sc.output.record_every = n;
     }
-    let out = out.unwrap_or_else(|| Path::new("out").join(sc.name()));
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(sc.name()));
     // Refuse the directory before running, not after.
     let writer = RunWriter::prepare(&out).map_err(|e| write_failure(e, "--out"))?;
     let started = Instant::now();
     let built = scenario::build(&sc).map_err(|e| input.build_failure(e))?;
+    check_room(&sc, &out, a).map_err(|e| bad_input(format!("{}: {e}", input.loaded.source)))?;
     // The trace streams into the staging directory as the run goes.
     let mut staged = writer
         .start(&sc, &built.world, sc.output.record_every)
@@ -185,6 +186,27 @@ pub fn run(
         .map_err(|e| write_failure(e, "--out"))?;
     super::summary::print_summary(&summary, &written);
     Ok(())
+}
+
+/// Refuses a run whose trace files could outgrow the cap `--max-output` or,
+/// unless `--allow-large`, the free disk space where they go.
+fn check_room(sc: &scenario::Scenario, out: &Path, a: &RunArgs) -> Result<(), String> {
+    if a.allow_large && a.max_output.is_none() {
+        return Ok(());
+    }
+    let size = trace_size(sc);
+    let mut room = Room::here(out);
+    if a.allow_large {
+        room.disk_bytes = None;
+    }
+    limits::check_disk(&size, &room, out, a.max_output).map_err(|e| {
+        let pass = if matches!(e, limits::TooLarge::Cap { .. }) {
+            "raise --max-output"
+        } else {
+            "pass --allow-large if the mission ends well before its time limit"
+        };
+        format!("{e}: record fewer steps (--every N), shorten simulation.duration_s, or {pass}")
+    })
 }
 
 /// A run that did not finish: a scenario that cannot be built is bad input,

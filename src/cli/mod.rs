@@ -35,28 +35,71 @@ pub struct ScenarioArgs {
     pub set: Vec<String>,
 }
 
+/// What `shoal run` takes.
+#[derive(Debug, clap::Args, Clone)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output directory (default: out/<scenario name>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Record every Nth step in the trace (overrides output.record_every).
+    #[arg(long, value_name = "N")]
+    pub every: Option<u64>,
+    /// Do not draw plots.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Also write report.html: an interactive replay with linked plots.
+    #[arg(long)]
+    pub html: bool,
+    /// Also write run.mcap for Foxglove.
+    #[arg(long)]
+    pub mcap: bool,
+    /// Refuse the run when its trace files could grow past SIZE (e.g. 500MB, 2GiB).
+    #[arg(long, value_name = "SIZE", value_parser = parse_bytes)]
+    pub max_output: Option<u64>,
+    /// Run even when the trace files could outgrow the free disk space (the
+    /// estimate assumes the run goes on to its time limit).
+    #[arg(long)]
+    pub allow_large: bool,
+}
+
+impl RunArgs {
+    /// `shoal run SCENARIO` with every flag at its default.
+    fn of(scenario: &str) -> RunArgs {
+        RunArgs {
+            scenario: ScenarioArgs {
+                scenario: scenario.into(),
+                set: vec![],
+            },
+            out: None,
+            every: None,
+            no_plots: false,
+            html: false,
+            mcap: false,
+            max_output: None,
+            allow_large: false,
+        }
+    }
+
+    /// The viewers asked for.
+    fn viewers(&self) -> Viewers {
+        Viewers {
+            html: self.html,
+            mcap: self.mcap,
+        }
+    }
+}
+
+/// A size in bytes as people type it: `500MB`, `2 GiB`, `1e9`.
+fn parse_bytes(s: &str) -> Result<u64, String> {
+    parse_size::parse_size(s).map_err(|e| format!("{e} (a size such as 500MB or 2GiB)"))
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run a scenario and write trace.csv, summary.json and plots.
-    Run {
-        #[command(flatten)]
-        scenario: ScenarioArgs,
-        /// Output directory (default: out/<scenario name>).
-        #[arg(long, value_name = "DIR")]
-        out: Option<std::path::PathBuf>,
-        /// Record every Nth step in the trace (overrides output.record_every).
-        #[arg(long, value_name = "N")]
-        every: Option<u64>,
-        /// Do not draw plots.
-        #[arg(long)]
-        no_plots: bool,
-        /// Also write report.html: an interactive replay with linked plots.
-        #[arg(long)]
-        html: bool,
-        /// Also write run.mcap for Foxglove.
-        #[arg(long)]
-        mcap: bool,
-    },
+    Run(RunArgs),
     /// Write the viewers for a finished run directory (report.html unless --mcap alone).
     Report {
         /// A run directory written by `shoal run`.
@@ -118,27 +161,8 @@ pub fn main() -> i32 {
         }
     };
     let result = match cli.command {
-        None => commands::run(
-            &ScenarioArgs {
-                scenario: "thesis".into(),
-                set: vec![],
-            },
-            None,
-            None,
-            false,
-            Viewers {
-                html: false,
-                mcap: false,
-            },
-        ),
-        Some(Command::Run {
-            scenario,
-            out,
-            every,
-            no_plots,
-            html,
-            mcap,
-        }) => commands::run(&scenario, out, every, no_plots, Viewers { html, mcap }),
+        None => commands::run(&RunArgs::of("thesis")),
+        Some(Command::Run(a)) => commands::run(&a),
         Some(Command::Report { dir, html, mcap }) => report::report(&dir, html, mcap),
         Some(Command::Model { scenario }) => commands::model(&scenario),
         Some(Command::Check { scenario }) => commands::check(&scenario),

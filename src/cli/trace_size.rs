@@ -18,13 +18,22 @@ pub fn print_trace_size(sc: &Scenario) {
     } else {
         ""
     };
+    let detections = if s.detections > 0 {
+        format!(
+            ", {} as detections.csv ({} detections)",
+            human_bytes(s.detections_csv_bytes),
+            s.detections
+        )
+    } else {
+        String::new()
+    };
     say!(
-        "  trace: at most {} rows ({} of {} steps recorded, {every}, x {} vehicles): about {} in memory, {} as trace.csv{hint}",
+        "  trace: at most {} rows ({} of {} steps recorded, {every}, x {} vehicles): about {} as trace.csv{detections}; {} in memory for Python's shoal.run{hint}",
         s.rows,
         s.recorded_steps,
         s.max_steps,
         s.vehicles,
-        human_bytes(s.memory_bytes),
-        human_bytes(s.csv_bytes)
+        human_bytes(s.csv_bytes),
+        human_bytes(s.memory_bytes)
     );
 }

@@ -8,6 +8,7 @@
 mod atomic;
 mod csv;
 pub mod html;
+pub mod limits;
 pub mod mcap;
 pub mod parquet;
 pub mod plots;
