@@ -44,6 +44,50 @@ fn record(world: &mut World) -> Table {
 /// step the caller reads the world's own measurement of the leader (the gate
 /// sensor's fix) and computes the thesis law (Eqs. 45, 49) itself. Same trace,
 /// bit for bit, as the built-in follower.
+/// The slot error now (`World::slot_error_m`, what the learning
+/// environments reward) is the one the record keeps at the next step's
+/// start and the summary averages, bit for bit; the nearest vehicle is the
+/// separation statistics' distance.
+#[test]
+fn the_slot_error_now_is_the_records_at_the_next_step() {
+    for preset in ["thesis", "wedge-5", "chain-10"] {
+        let sc = common::preset(preset, &[]);
+        let mut world = shoal::scenario::build(&sc).unwrap().world;
+        let followers: Vec<usize> = (0..world.vehicles().len())
+            .filter(|&i| world.vehicles()[i].role.is_some())
+            .collect();
+        assert!(!followers.is_empty(), "{preset}");
+        for _ in 0..400 {
+            world.step(&mut shoal::sim::NoObserver).unwrap();
+            let now: Vec<(Pose, f64)> = followers
+                .iter()
+                .map(|&f| (world.poses()[f], world.slot_error_m(f)))
+                .collect();
+            world.step(&mut shoal::sim::NoObserver).unwrap();
+            for (&f, (p, e)) in followers.iter().zip(now) {
+                let recorded = world.telemetry()[f].slot_error_m(p.x_m, p.y_m);
+                assert_eq!(recorded.to_bits(), e.to_bits(), "{preset} vehicle {f}");
+            }
+        }
+        let leader = (0..world.vehicles().len())
+            .find(|&i| world.vehicles()[i].role.is_none())
+            .unwrap();
+        assert!(world.slot_error_m(leader).is_nan());
+        let poses = world.poses();
+        let nearest = (0..poses.len())
+            .filter(|&j| j != leader)
+            .map(|j| {
+                let (dx, dy) = (
+                    poses[j].x_m - poses[leader].x_m,
+                    poses[j].y_m - poses[leader].y_m,
+                );
+                dx.hypot(dy)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!((world.nearest_other_m(leader) - nearest).abs() <= 1e-12 * nearest);
+    }
+}
+
 #[test]
 fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
     let sc = common::preset("thesis", &[]);

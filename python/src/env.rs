@@ -20,10 +20,11 @@
 //! The reward (per step, per agent) uses the truth, as rewards may:
 //! `-(slot_error_m / slot_scale_m) - effort_weight (rudder_rad /
 //! rudder_limit_rad)^2`, where the slot error is the distance from the
-//! follower to its slot after the step, minus `collision_penalty` on a
+//! follower to its slot after the step (the library's: `World::slot_error_m`,
+//! the slot error of the record and the summary), minus `collision_penalty` on a
 //! collision and `lost_penalty` on losing contact for good. An episode
 //! terminates on a collision (closer than the scenario's
-//! `separation.collision_m` to any vehicle), on contact lost for longer than
+//! `separation.collision_m` to any vehicle, by `World::nearest_other_m`), on contact lost for longer than
 //! `lost_after_s`, or if the simulation diverges; it is truncated at the
 //! mission's end, the time limit or `max_episode_steps`.
 
@@ -36,8 +37,6 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use shoal::angle::ssa;
 use shoal::control::Command;
-use shoal::formation::SlotGeometry;
-use shoal::model::Pose;
 use shoal::scenario::{self, Scenario};
 use shoal::sim::{NoObserver, StopReason, World};
 use shoal::spatial::VehicleId;
@@ -120,24 +119,13 @@ impl Config {
     }
 }
 
-/// The length of (dx, dy), as the core measures ranges (`f64::hypot` is
-/// several times slower and guards against overflows no pose has).
-#[inline]
-fn distance(dx: f64, dy: f64) -> f64 {
-    (dx * dx + dy * dy).sqrt()
-}
-
 /// One agent's follower in one world.
 #[derive(Debug, Clone, Copy)]
 struct Agent {
     id: VehicleId,
-    target: VehicleId,
-    slot: SlotGeometry,
     command: Command,
     since_contact_s: f64,
     last: Option<(f64, f64)>,
-    /// The target's pose at the start of the step (for its velocity).
-    target_before: Pose,
 }
 
 /// One world and its episode.
@@ -216,7 +204,6 @@ impl Episode {
             .iter()
             .map(|n| {
                 let id = world.id(n).expect("checked agents");
-                let role = world.vehicles()[id].role.expect("checked agents");
                 // The agent starts at its follow law's nominal speed, as the law does.
                 let speed = base.vehicles[n]
                     .follow
@@ -225,8 +212,6 @@ impl Episode {
                     .clamp(config.speed_min_mps, config.speed_max_mps);
                 Agent {
                     id,
-                    target: role.target,
-                    slot: role.slot,
                     command: Command {
                         rudder_rad: 0.0,
                         speed_mps: speed,
@@ -234,7 +219,6 @@ impl Episode {
                     },
                     since_contact_s: 0.0,
                     last: None,
-                    target_before: Pose::default(),
                 }
             })
             .collect::<Vec<_>>();
@@ -321,9 +305,6 @@ impl Episode {
             };
             self.world.set_command(a.id, a.command);
         }
-        for a in &mut self.agents {
-            a.target_before = self.world.poses()[a.target];
-        }
         let dt = self.world.dt_s();
         let result = self.world.step(&mut NoObserver);
         self.steps += 1;
@@ -344,21 +325,10 @@ impl Episode {
         self.world.sense();
         self.observe_contacts(dt);
         self.write_obs(config, out.obs);
-        let poses = self.world.poses();
         let mut any_end = false;
         for (k, a) in self.agents.iter().enumerate() {
-            let own = &poses[a.id];
-            let target = &poses[a.target];
-            let b = &a.target_before;
-            let velocity = ((target.x_m - b.x_m) / dt, (target.y_m - b.y_m) / dt);
-            let (sx, sy) = a.slot.of(own, target, velocity);
-            let slot_error = distance(sx - own.x_m, sy - own.y_m);
-            let closest = poses
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != a.id)
-                .map(|(_, p)| distance(p.x_m - own.x_m, p.y_m - own.y_m))
-                .fold(f64::INFINITY, f64::min);
+            let slot_error = self.world.slot_error_m(a.id);
+            let closest = self.world.nearest_other_m(a.id);
             let collided = closest < collision_m;
             let lost = a.since_contact_s > config.lost_after_s;
             let effort = a.command.rudder_rad / config.rudder_limit_rad;

@@ -208,8 +208,7 @@ impl Separation {
         let mut step_min = f64::INFINITY;
         for i in 0..poses.len() {
             for j in i + 1..poses.len() {
-                let (dx, dy) = (poses[j].x_m - poses[i].x_m, poses[j].y_m - poses[i].y_m);
-                let d = (dx * dx + dy * dy).sqrt();
+                let d = poses[i].distance_m(&poses[j]);
                 if d > r {
                     continue;
                 }

@@ -65,6 +65,14 @@ impl Pose {
     pub fn pitch_trig(&self) -> (f64, f64) {
         (self.cos_theta, self.sin_theta)
     }
+
+    /// The horizontal distance to `other`, m: the separation of two
+    /// vehicles, as the statistics and the environments measure it.
+    #[inline]
+    pub fn distance_m(&self, other: &Pose) -> f64 {
+        let (dx, dy) = (other.x_m - self.x_m, other.y_m - self.y_m);
+        (dx * dx + dy * dy).sqrt()
+    }
 }
 
 /// Where a vehicle starts, whatever its model (SI units, radians).

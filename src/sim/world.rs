@@ -42,6 +42,7 @@ trait Stepper: std::fmt::Debug + Send + Sync {
     fn vehicles(&self) -> &[Vehicle];
     fn vehicles_mut(&mut self) -> &mut [Vehicle];
     fn poses(&self) -> &[Pose];
+    fn velocities(&self) -> &[(f64, f64)];
     fn believed_poses(&self) -> &[Pose];
     fn telemetry(&self) -> &[Telemetry];
     fn clock(&self) -> &Clock;
@@ -77,6 +78,9 @@ impl<M: Model> Stepper for Arena<M> {
     }
     fn poses(&self) -> &[Pose] {
         &self.motion.poses
+    }
+    fn velocities(&self) -> &[(f64, f64)] {
+        &self.motion.velocities
     }
     fn believed_poses(&self) -> &[Pose] {
         Arena::believed_poses(self)
@@ -210,6 +214,42 @@ impl World {
     /// vehicles that do not navigate).
     pub fn believed_poses(&self) -> &[Pose] {
         self.arena.believed_poses()
+    }
+
+    /// Vehicle `id`'s distance from its slot now, m (NaN for a vehicle that
+    /// holds none): the slot of its follow law ([`SlotGeometry::of`] its
+    /// target's pose and velocity over ground), the one the record's
+    /// `slot_x_m`, `slot_y_m` and the summary's slot error are of, at the
+    /// current state rather than at the last step's start.
+    ///
+    /// [`SlotGeometry::of`]: crate::formation::SlotGeometry::of
+    pub fn slot_error_m(&self, id: VehicleId) -> f64 {
+        let Some(role) = self.vehicles()[id].role else {
+            return f64::NAN;
+        };
+        let poses = self.poses();
+        let (own, target) = (&poses[id], &poses[role.target]);
+        let (x, y) = role
+            .slot
+            .of(own, target, self.arena.velocities()[role.target]);
+        let t = Telemetry {
+            slot_x_m: x,
+            slot_y_m: y,
+            ..Telemetry::default()
+        };
+        t.slot_error_m(own.x_m, own.y_m)
+    }
+
+    /// Vehicle `id`'s distance to the nearest other vehicle now, m (infinite
+    /// when alone), measured as the separation statistics measure it ([`Pose::distance_m`]).
+    pub fn nearest_other_m(&self, id: VehicleId) -> f64 {
+        let poses = self.poses();
+        poses
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != id)
+            .map(|(_, p)| poses[id].distance_m(p))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// What each vehicle computed in the last step.
