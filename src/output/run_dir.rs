@@ -2,15 +2,20 @@
 //! `scenario.toml` and, when present, `detections.csv`. The report and MCAP
 //! writers read only what this module loads, so they work on any recorded run.
 //!
-//! Columns are found by header name; optional columns may be missing and unknown
-//! columns are ignored, so traces with more columns (measured range and bearing,
-//! slots) load unchanged.
+//! The trace's columns are found in its header by the names the record
+//! declares for them ([`record::Schema`](crate::record::Schema), through
+//! [`declared`]), in any order; a column may be missing (a trace of an older
+//! version, or of a run without the feature) and a column the declaration does
+//! not know is skipped, so traces with fewer or more columns load unchanged.
 
 use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use crate::angle::deg_to_rad;
+use crate::model::{DepthState, Vector};
+use crate::record::{Column, Kind, STEP, Schema, T_S, VEHICLE};
 use crate::scenario::Scenario;
 use crate::sensor::ContactState;
 use crate::sonar::SonarParams;
@@ -306,81 +311,83 @@ impl RunDir {
 
 type Trace = (Vec<u64>, Vec<f64>, Vec<Track>, Vec<String>);
 
-/// The optional numeric columns of `trace.csv`, in the order of a row's
-/// values after `x_m, y_m, psi_rad`.
-const OPTIONAL: [&str; 16] = [
-    "r_radps",
-    "rudder_rad",
-    "speed_mps",
-    "range_m",
-    "bearing_rad",
-    "range_meas_m",
-    "bearing_meas_rad",
-    "slot_x_m",
-    "slot_y_m",
-    "rudder_cmd_rad",
-    "speed_cmd_mps",
-    "reports",
-    "z_m",
-    "theta_rad",
-    "depth_cmd_m",
-    "altitude_m",
-];
+/// Every column a trace can have: the record's declaration
+/// ([`Schema::every`]) with the depth model's state, whose components
+/// include the horizontal model's.
+pub fn trace_schema() -> &'static Schema {
+    static EVERY: OnceLock<Schema> = OnceLock::new();
+    EVERY.get_or_init(|| Schema::every(&DepthState::declared()))
+}
 
-/// Where `trace.csv`'s columns are.
+/// The declared trace column `name` (of [`trace_schema`]). The reader, and
+/// the writers that mirror a trace column, name a column only through this,
+/// so a name they use is a declared one.
+///
+/// # Panics
+/// If no column of that name is declared (a caller's bug, met by its tests).
+pub fn declared(name: &str) -> &'static Column {
+    trace_schema()
+        .column(name)
+        .unwrap_or_else(|| panic!("no trace column '{name}' is declared"))
+}
+
+/// Where `trace.csv`'s columns are, by their declared names. `t_s`,
+/// `vehicle`, `x_m`, `y_m` and `psi_rad` are needed; every other column may
+/// be missing, and a column the declaration does not know is skipped.
 struct TraceColumns {
     t: usize,
     vehicle: usize,
-    x: usize,
-    y: usize,
-    psi: usize,
-    optional: [Option<usize>; 16],
-    contact: Option<usize>,
     step: Option<usize>,
+    contact: Option<usize>,
+    /// The declared numeric columns the header has (`t_s` and `step`
+    /// aside): name and position.
+    numbers: Vec<(&'static str, usize)>,
 }
 
 impl TraceColumns {
     fn new(path: &Path, head: &csv::StringRecord) -> Result<TraceColumns, RunDirError> {
         let cols = Columns::new(head);
-        let need = |c: &str| {
-            cols.get(c)
-                .ok_or_else(|| err(path, Some(1), format!("no column '{c}' in the header")))
+        let need = |c: &Column| {
+            cols.get(c.name).ok_or_else(|| {
+                err(
+                    path,
+                    Some(1),
+                    format!("no column '{}' in the header", c.name),
+                )
+            })
         };
+        let (t, vehicle) = (need(&T_S)?, need(&VEHICLE)?);
+        for c in ["x_m", "y_m", "psi_rad"] {
+            need(declared(c))?;
+        }
+        let numbers = head
+            .iter()
+            .enumerate()
+            .filter_map(|(i, name)| {
+                let c = trace_schema().column(name.trim())?;
+                let numeric = matches!(c.kind, Kind::Real | Kind::Count | Kind::Index);
+                (numeric && c.name != T_S.name && c.name != STEP.name).then_some((c.name, i))
+            })
+            .collect();
         Ok(TraceColumns {
-            t: need("t_s")?,
-            vehicle: need("vehicle")?,
-            x: need("x_m")?,
-            y: need("y_m")?,
-            psi: need("psi_rad")?,
-            optional: OPTIONAL.map(|c| cols.get(c)),
-            contact: cols.get("contact"),
-            step: cols.get("step"),
+            t,
+            vehicle,
+            step: cols.get(STEP.name),
+            contact: cols.get(declared("contact").name),
+            numbers,
         })
-    }
-
-    /// Measured range and bearing both present.
-    fn has_meas(&self) -> bool {
-        self.optional[5].is_some() && self.optional[6].is_some()
-    }
-
-    /// Slot coordinates both present.
-    fn has_slot(&self) -> bool {
-        self.optional[7].is_some() && self.optional[8].is_some()
-    }
-
-    /// Commanded rudder and speed present.
-    fn has_commands(&self) -> (bool, bool) {
-        (self.optional[9].is_some(), self.optional[10].is_some())
-    }
-
-    /// Depth and pitch present (a run with a vertical plane).
-    fn has_depth(&self) -> bool {
-        self.optional[12].is_some() && self.optional[13].is_some()
     }
 }
 
-/// One parsed row: its frame, vehicle, values and contact.
-type ParsedRow = (usize, usize, [f64; 19], ContactState);
+/// The rows read so far: each row's frame, vehicle and contact, and the
+/// values of each numeric column (in [`TraceColumns::numbers`]' order), a
+/// value a row.
+#[derive(Default)]
+struct Rows {
+    at: Vec<(usize, usize)>,
+    contact: Vec<ContactState>,
+    numbers: Vec<Vec<f64>>,
+}
 
 /// The frames seen so far: step numbers and times, by step (or time).
 #[derive(Default)]
@@ -402,12 +409,15 @@ fn read_trace(path: &Path, mut names: Vec<String>) -> Result<Trace, RunDirError>
     let cols = TraceColumns::new(path, &head)?;
     let mut frames = Frames::default();
     // Rows are placed once the frame count is known.
-    let mut rows: Vec<ParsedRow> = Vec::new();
+    let mut rows = Rows {
+        numbers: vec![Vec::new(); cols.numbers.len()],
+        ..Rows::default()
+    };
     let mut rec = csv::StringRecord::new();
     loop {
         match rd.read_record(&mut rec) {
             Ok(false) => break,
-            Ok(true) => rows.push(parse_row(path, &rec, &cols, &mut frames, &mut names)?),
+            Ok(true) => read_row(path, &rec, &cols, &mut frames, &mut names, &mut rows)?,
             Err(e) => {
                 let line = e.position().map(|p| p.line());
                 return Err(err(path, line, e.to_string()));
@@ -421,18 +431,19 @@ fn read_trace(path: &Path, mut names: Vec<String>) -> Result<Trace, RunDirError>
     Ok((frames.steps, frames.t_s, tracks, names))
 }
 
-/// Parses one row: its frame (a new one for a step not seen before), its
-/// vehicle (a new name is added), its values and contact state.
-fn parse_row(
+/// Reads one row into `rows`: its frame (a new one for a step not seen
+/// before), its vehicle (a new name is added), its values and contact state.
+fn read_row(
     path: &Path,
     rec: &csv::StringRecord,
     cols: &TraceColumns,
     frames: &mut Frames,
     names: &mut Vec<String>,
-) -> Result<ParsedRow, RunDirError> {
+    rows: &mut Rows,
+) -> Result<(), RunDirError> {
     let line = rec.position().map(|p| p.line()).unwrap_or(0);
     let cell = |i: usize| rec.get(i).unwrap_or("");
-    let t = number(path, line, "t_s", cell(cols.t))?;
+    let t = number(path, line, T_S.name, cell(cols.t))?;
     if !t.is_finite() {
         return Err(err(path, Some(line), "column 't_s': empty"));
     }
@@ -464,14 +475,8 @@ fn parse_row(
             names.len() - 1
         }
     };
-    let mut vals = [f64::NAN; 19];
-    vals[0] = number(path, line, "x_m", cell(cols.x))?;
-    vals[1] = number(path, line, "y_m", cell(cols.y))?;
-    vals[2] = number(path, line, "psi_rad", cell(cols.psi))?;
-    for (k, (c, i)) in OPTIONAL.iter().zip(cols.optional).enumerate() {
-        if let Some(i) = i {
-            vals[3 + k] = number(path, line, c, cell(i))?;
-        }
+    for (&(c, i), values) in cols.numbers.iter().zip(&mut rows.numbers) {
+        values.push(number(path, line, c, cell(i))?);
     }
     let contact = match cols.contact {
         Some(c) => ContactState::parse(cell(c)).ok_or_else(|| {
@@ -483,80 +488,88 @@ fn parse_row(
         })?,
         None => ContactState::None,
     };
-    Ok((frame, v, vals, contact))
+    rows.at.push((frame, v));
+    rows.contact.push(contact);
+    Ok(())
 }
 
-/// Places the parsed rows into per-vehicle tracks of `n` frames (NaN where a
-/// vehicle has no row).
-fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Vec<ParsedRow>) -> Vec<Track> {
-    let nan = || vec![f64::NAN; n];
-    let (has_meas, has_slot) = (cols.has_meas(), cols.has_slot());
-    let (has_rudder_cmd, has_speed_cmd) = cols.has_commands();
-    let has_reports = cols.optional[11].is_some();
-    let has_depth = cols.has_depth();
-    let has_altitude = has_depth && cols.optional[15].is_some();
-    let mut tracks: Vec<Track> = (0..vehicles)
-        .map(|_| Track {
-            x_m: nan(),
-            y_m: nan(),
-            psi_rad: nan(),
-            r_radps: nan(),
-            rudder_rad: nan(),
-            speed_mps: nan(),
-            range_m: nan(),
-            bearing_rad: nan(),
-            contact: vec![ContactState::None; n],
-            range_meas_m: has_meas.then(nan),
-            bearing_meas_rad: has_meas.then(nan),
-            slot_m: has_slot.then(|| vec![[f64::NAN; 2]; n]),
-            rudder_cmd_rad: has_rudder_cmd.then(nan),
-            speed_cmd_mps: has_speed_cmd.then(nan),
-            reports: has_reports.then(nan),
+/// The numeric columns spread into frames: per column (by declared name),
+/// per vehicle, a value a frame (NaN where a vehicle has no row).
+struct Spread {
+    frames: usize,
+    columns: HashMap<&'static str, Vec<Vec<f64>>>,
+}
+
+impl Spread {
+    /// Whether the trace has the column `name`.
+    fn has(&self, name: &str) -> bool {
+        self.columns.contains_key(declared(name).name)
+    }
+
+    /// Vehicle `v`'s values of the column `name`, if the trace has it.
+    fn take(&mut self, name: &str, v: usize) -> Option<Vec<f64>> {
+        let c = self.columns.get_mut(declared(name).name)?;
+        Some(std::mem::take(&mut c[v]))
+    }
+
+    /// Vehicle `v`'s values of the column `name`, NaN if the trace has none.
+    fn or_nan(&mut self, name: &str, v: usize) -> Vec<f64> {
+        let n = self.frames;
+        self.take(name, v).unwrap_or_else(|| vec![f64::NAN; n])
+    }
+}
+
+/// Places the rows read into per-vehicle tracks of `n` frames (NaN where a
+/// vehicle has no row), each track's field from its declared column.
+fn place_rows(n: usize, vehicles: usize, cols: &TraceColumns, rows: Rows) -> Vec<Track> {
+    let mut contacts = vec![vec![ContactState::None; n]; vehicles];
+    for (&(f, v), c) in rows.at.iter().zip(rows.contact) {
+        contacts[v][f] = c;
+    }
+    let mut s = Spread {
+        frames: n,
+        columns: HashMap::new(),
+    };
+    for (&(name, _), values) in cols.numbers.iter().zip(rows.numbers) {
+        let mut grid = vec![vec![f64::NAN; n]; vehicles];
+        for (&(f, v), x) in rows.at.iter().zip(values) {
+            grid[v][f] = x;
+        }
+        s.columns.insert(name, grid);
+    }
+    let has_meas = s.has("range_meas_m") && s.has("bearing_meas_rad");
+    let has_slot = s.has("slot_x_m") && s.has("slot_y_m");
+    let has_depth = s.has("z_m") && s.has("theta_rad");
+    contacts
+        .into_iter()
+        .enumerate()
+        .map(|(v, contact)| Track {
+            x_m: s.or_nan("x_m", v),
+            y_m: s.or_nan("y_m", v),
+            psi_rad: s.or_nan("psi_rad", v),
+            r_radps: s.or_nan("r_radps", v),
+            rudder_rad: s.or_nan("rudder_rad", v),
+            speed_mps: s.or_nan("speed_mps", v),
+            range_m: s.or_nan("range_m", v),
+            bearing_rad: s.or_nan("bearing_rad", v),
+            contact,
+            range_meas_m: has_meas.then(|| s.or_nan("range_meas_m", v)),
+            bearing_meas_rad: has_meas.then(|| s.or_nan("bearing_meas_rad", v)),
+            slot_m: has_slot.then(|| {
+                let (x, y) = (s.or_nan("slot_x_m", v), s.or_nan("slot_y_m", v));
+                x.into_iter().zip(y).map(|(x, y)| [x, y]).collect()
+            }),
+            rudder_cmd_rad: s.take("rudder_cmd_rad", v),
+            speed_cmd_mps: s.take("speed_cmd_mps", v),
+            reports: s.take("reports", v),
             depth: has_depth.then(|| DepthTrack {
-                z_m: nan(),
-                theta_rad: nan(),
-                depth_cmd_m: nan(),
-                altitude_m: has_altitude.then(nan),
+                z_m: s.or_nan("z_m", v),
+                theta_rad: s.or_nan("theta_rad", v),
+                depth_cmd_m: s.or_nan("depth_cmd_m", v),
+                altitude_m: s.take("altitude_m", v),
             }),
         })
-        .collect();
-    for (f, v, x, c) in rows {
-        let tr = &mut tracks[v];
-        tr.x_m[f] = x[0];
-        tr.y_m[f] = x[1];
-        tr.psi_rad[f] = x[2];
-        tr.r_radps[f] = x[3];
-        tr.rudder_rad[f] = x[4];
-        tr.speed_mps[f] = x[5];
-        tr.range_m[f] = x[6];
-        tr.bearing_rad[f] = x[7];
-        tr.contact[f] = c;
-        if let (Some(r), Some(b)) = (&mut tr.range_meas_m, &mut tr.bearing_meas_rad) {
-            r[f] = x[8];
-            b[f] = x[9];
-        }
-        if let Some(s) = &mut tr.slot_m {
-            s[f] = [x[10], x[11]];
-        }
-        if let Some(r) = &mut tr.rudder_cmd_rad {
-            r[f] = x[12];
-        }
-        if let Some(u) = &mut tr.speed_cmd_mps {
-            u[f] = x[13];
-        }
-        if let Some(r) = &mut tr.reports {
-            r[f] = x[14];
-        }
-        if let Some(d) = &mut tr.depth {
-            d.z_m[f] = x[15];
-            d.theta_rad[f] = x[16];
-            d.depth_cmd_m[f] = x[17];
-            if let Some(a) = &mut d.altitude_m {
-                a[f] = x[18];
-            }
-        }
-    }
-    tracks
+        .collect()
 }
 
 fn vehicle_info(sc: &Scenario, names: &[String]) -> Vec<VehicleInfo> {
