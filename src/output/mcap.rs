@@ -4,8 +4,13 @@
 //! (`schema encoding = "jsonschema"`). The scene topics use Foxglove's
 //! well-known schema names (`foxglove.FrameTransforms`, `foxglove.PoseInFrame`,
 //! `foxglove.SceneUpdate`), so its 3D panel draws them; the numeric topics
-//! (`shoal.VehicleState`, `shoal.FollowerSonar`) feed plot panels. The schema
-//! texts here describe the fields written, no more.
+//! (`shoal.VehicleState`, `shoal.FollowerSonar`) feed plot panels. The
+//! `foxglove.*` schemas embedded give the names and types of Foxglove's
+//! published schemas for the fields written, no more. The `shoal.*`
+//! message types are declared once, field by field (`mcap/shoal.rs`), and
+//! their messages and schemas are both made from that declaration: every
+//! declared field is in every message, `null` where its value is missing, and
+//! its schema type says so (`["number", "null"]`).
 //!
 //! Frames: `map` is east-north-up (x east, y north, z up, as Foxglove and
 //! REP-103 expect), so a top-down view shows north up and east right. Each
@@ -18,9 +23,11 @@
 //! Topics (one message per kept frame unless noted):
 //! - `/tf`: `foxglove.FrameTransforms`, `map` -> every vehicle;
 //! - `/vehicles/<name>/pose`: `foxglove.PoseInFrame` in `map`;
-//! - `/vehicles/<name>/state`: `shoal.VehicleState` (position, heading, speed, rudder);
-//! - `/followers/<name>/sonar`: `shoal.FollowerSonar` (range, bearing, contact
-//!   state, slot error, commands, modem reports received);
+//! - `/vehicles/<name>/state`: `shoal.VehicleState` (position, heading, yaw
+//!   rate, speed, rudder; depth, pitch, commanded depth and altitude in a run
+//!   with a vertical plane);
+//! - `/followers/<name>/sonar`: `shoal.FollowerSonar` (range, bearing, commands,
+//!   slot error, contact state, measured range and bearing, modem reports received);
 //! - `/scene/static` (once, at the start): waypoints, mission tracks, every
 //!   vehicle's recorded track and the outline of every obstacle as lines;
 //! - `/scene/vehicles` (once): hulls, names and sonar fans, locked to the vehicles' frames;
@@ -41,11 +48,11 @@ use serde_json::{Value, json};
 use super::html::stride_for;
 
 use super::run_dir::RunDir;
-use crate::angle::{rad_to_deg, ssa};
 use crate::sensor::ContactState;
 
 mod layout;
 mod messages;
+mod shoal;
 use messages as m;
 
 pub use layout::foxglove_layout;
@@ -151,9 +158,10 @@ fn sphere(x_m: f64, y_m: f64, size: f64, c: Value) -> Value {
     })
 }
 
-/// JSON Schemas for what is written (field names and types of Foxglove's
-/// schemas for the `foxglove.*` names); `depth`: the run has a vertical plane.
-fn schemas(depth: bool) -> Vec<(&'static str, Value)> {
+/// JSON Schemas for the `foxglove.*` messages written: the field names and
+/// types of Foxglove's schemas, for the fields written (the `shoal.*` ones
+/// are made from their messages' declarations, [`shoal::Message::schema`]).
+fn foxglove_schemas() -> Vec<(&'static str, Value)> {
     let num = json!({"type": "number"});
     let time = json!({"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}});
     let vec3 = json!({"type": "object", "properties": {"x": num, "y": num, "z": num}});
@@ -204,35 +212,6 @@ fn schemas(depth: bool) -> Vec<(&'static str, Value)> {
             obj(json!({
                 "deletions": arr(&obj(json!({"timestamp": time, "type": {"type": "integer"}, "id": {"type": "string"}}))),
                 "entities": arr(&entity),
-            })),
-        ),
-        ("shoal.VehicleState", {
-            let mut state = obj(json!({
-                "t_s": num, "x_m": num, "y_m": num, "heading_deg": num, "yaw_rate_degps": num,
-                "speed_mps": num, "rudder_deg": num,
-            }));
-            if depth {
-                let props = state["properties"].as_object_mut().expect("an object");
-                for (k, d) in [
-                    ("depth_m", "depth, m, positive down"),
-                    ("pitch_deg", "pitch, deg, positive nose up"),
-                    ("depth_cmd_m", "commanded depth, m"),
-                    ("altitude_m", "height over the seabed, m (null without one)"),
-                ] {
-                    props.insert(k.into(), json!({"type": "number", "description": d}));
-                }
-            }
-            state
-        }),
-        (
-            "shoal.FollowerSonar",
-            obj(json!({
-                "t_s": num, "range_m": num, "bearing_deg": num, "range_cmd_m": num, "bearing_cmd_deg": num,
-                "slot_error_m": num,
-                "contact": {"type": "integer", "description": "0 none, 1 direct, 2 unseen, 3 tentative, 4 tracking, 5 coasting, 6 lost, 7 searching, 8 reported, 9 reckoned, 10 no-track"},
-                "contact_state": {"type": "string"},
-                "range_meas_m": num, "bearing_meas_deg": num,
-                "reports": {"type": "number", "description": "modem reports of the target received in the step (runs with a modem)"},
             })),
         ),
     ]
@@ -289,8 +268,10 @@ impl Sink {
 }
 
 /// The channels: the scene topics, and per vehicle its pose, state and (for a
-/// follower) sonar.
+/// follower) sonar, and the `shoal.*` message types.
 struct Channels {
+    vehicle_state: shoal::Message,
+    follower_sonar: shoal::Message,
     tf: u16,
     scene_static: u16,
     scene_vehicles: u16,
@@ -309,8 +290,11 @@ impl Channels {
         w: &mut mcap::Writer<Cursor<Vec<u8>>>,
         run: &RunDir,
     ) -> Result<Channels, mcap::McapError> {
+        let vehicle_state = shoal::vehicle_state(run.has_depth());
+        let follower_sonar = shoal::follower_sonar();
         let mut ids = BTreeMap::new();
-        for (name, schema) in schemas(run.has_depth()) {
+        let shoal_schemas = [&vehicle_state, &follower_sonar].map(|m| (m.name, m.schema()));
+        for (name, schema) in foxglove_schemas().into_iter().chain(shoal_schemas) {
             let text = serde_json::to_vec(&schema).expect("schema serialises");
             ids.insert(name, w.add_schema(name, "jsonschema", &text)?);
         }
@@ -344,6 +328,8 @@ impl Channels {
             }
         }
         Ok(Channels {
+            vehicle_state,
+            follower_sonar,
             tf,
             scene_static,
             scene_vehicles,
@@ -397,24 +383,10 @@ fn write_frame<'a>(
             pose,
         };
         out.put(ch.pose[v], t, &msg)?;
-        let state = m::VehicleState {
-            t_s: t,
-            x_m: x,
-            y_m: y,
-            heading_deg: rad_to_deg(psi),
-            yaw_rate_degps: m::finite(rad_to_deg(tr.r_radps[f])),
-            speed_mps: m::finite(tr.speed_mps[f]),
-            rudder_deg: m::finite(rad_to_deg(tr.rudder_rad[f])),
-            vertical: tr.depth.as_ref().map(|d| m::VerticalState {
-                depth_m: m::finite(d.z_m[f]),
-                pitch_deg: m::finite(rad_to_deg(d.theta_rad[f])),
-                depth_cmd_m: m::finite(d.depth_cmd_m[f]),
-                altitude_m: d.altitude_m.as_ref().and_then(|a| m::finite(a[f])),
-            }),
-        };
-        out.put(ch.state[v], t, &state)?;
+        let at = shoal::At { run, v, f };
+        out.put(ch.state[v], t, &ch.vehicle_state.at(at))?;
         if let Some(c) = ch.sonar[v] {
-            out.put(c, t, &follower_sonar(run, v, f))?;
+            out.put(c, t, &ch.follower_sonar.at(at))?;
         }
     }
     out.put(
@@ -428,27 +400,6 @@ fn write_frame<'a>(
         out.put(c, t, &sonar_scene(run, &ch.followers, f, run.frame_dt_s()))?;
     }
     Ok(())
-}
-
-/// A follower's range, bearing, commands, slot error and contact at a frame.
-fn follower_sonar(run: &RunDir, v: usize, f: usize) -> m::FollowerSonar<'static> {
-    let tr = &run.tracks[v];
-    let c = tr.contact[f];
-    let (rc, bc) = run.vehicles[v].command.unwrap_or((f64::NAN, f64::NAN));
-    let meas = |col: &Option<Vec<f64>>| col.as_ref().map_or(f64::NAN, |c| c[f]);
-    m::FollowerSonar {
-        t_s: run.t_s[f],
-        range_m: m::finite(tr.range_m[f]),
-        bearing_deg: m::finite(rad_to_deg(ssa(tr.bearing_rad[f]))),
-        range_cmd_m: m::finite(rc),
-        bearing_cmd_deg: m::finite(rad_to_deg(bc)),
-        slot_error_m: m::finite(run.slot_error_m(v, f)),
-        contact: c as u8,
-        contact_state: c.as_str(),
-        range_meas_m: m::finite(meas(&tr.range_meas_m)),
-        bearing_meas_deg: m::finite(rad_to_deg(meas(&tr.bearing_meas_rad))),
-        reports: tr.reports.as_ref().map(|r| r[f]),
-    }
 }
 
 /// The run's own description beside the messages: its scenario and summary

@@ -1,6 +1,7 @@
-//! Typed forms of the per-frame messages, serialised straight to JSON (the
-//! field names of Foxglove's schemas, and of `shoal.*`). The once-only scene
-//! messages are built as `serde_json::Value`s in the parent module.
+//! Typed forms of the per-frame `foxglove.*` messages, serialised straight to
+//! JSON (the field names of Foxglove's schemas). The once-only scene messages
+//! are built as `serde_json::Value`s in the parent module; the `shoal.*` ones
+//! are declared in [`shoal`](super::shoal).
 
 use serde::Serialize;
 
@@ -143,48 +144,6 @@ pub struct PoseInFrame<'a> {
 }
 
 #[derive(Debug, Serialize)]
-pub struct VehicleState {
-    pub t_s: f64,
-    pub x_m: f64,
-    pub y_m: f64,
-    pub heading_deg: f64,
-    pub yaw_rate_degps: Option<f64>,
-    pub speed_mps: Option<f64>,
-    pub rudder_deg: Option<f64>,
-    /// The vertical plane, in a run with one (absent otherwise).
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    pub vertical: Option<VerticalState>,
-}
-
-/// A vehicle's vertical plane at a frame (`shoal.VehicleState` of a depth run).
-#[derive(Debug, Serialize)]
-pub struct VerticalState {
-    /// Depth, m, positive down.
-    pub depth_m: Option<f64>,
-    /// Pitch, degrees, positive nose up.
-    pub pitch_deg: Option<f64>,
-    /// Commanded depth, m.
-    pub depth_cmd_m: Option<f64>,
-    /// Height over the seabed, m (null without a seabed).
-    pub altitude_m: Option<f64>,
-}
-
-#[derive(Debug, Serialize)]
-pub struct FollowerSonar<'a> {
-    pub t_s: f64,
-    pub range_m: Option<f64>,
-    pub bearing_deg: Option<f64>,
-    pub range_cmd_m: Option<f64>,
-    pub bearing_cmd_deg: Option<f64>,
-    pub slot_error_m: Option<f64>,
-    pub contact: u8,
-    pub contact_state: &'a str,
-    pub range_meas_m: Option<f64>,
-    pub bearing_meas_deg: Option<f64>,
-    pub reports: Option<f64>,
-}
-
-#[derive(Debug, Serialize)]
 pub struct Sphere {
     pub pose: Pose,
     pub size: Vec3,
@@ -245,9 +204,4 @@ pub struct SceneEntity<'a> {
 pub struct SceneUpdate<'a> {
     pub deletions: [u8; 0],
     pub entities: Vec<SceneEntity<'a>>,
-}
-
-/// A finite number, or None (JSON null).
-pub fn finite(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
 }
