@@ -6,7 +6,8 @@
 //! `foxglove.SceneUpdate`), so its 3D panel draws them; the numeric topics
 //! (`shoal.VehicleState`, `shoal.FollowerSonar`) feed plot panels. The
 //! `foxglove.*` schemas embedded give the names and types of Foxglove's
-//! published schemas for the fields written, no more. The `shoal.*`
+//! published schemas for the fields written, no more (every message also
+//! validates against Foxglove's own, `tests/mcap_schemas.rs`). The `shoal.*`
 //! message types are declared once, field by field (`mcap/shoal.rs`), and
 //! their messages and schemas are both made from that declaration: every
 //! declared field is in every message, `null` where its value is missing, and
