@@ -2,6 +2,8 @@
 //! model and a second sensor each run through the unchanged pipeline.
 
 mod common;
+#[path = "common/mcap_check.rs"]
+mod mcap_check;
 
 use nalgebra::{Matrix3, Vector3};
 use shoal::control::{Command, SlidingModeHeading, SlidingModeParams};
@@ -86,7 +88,10 @@ fn the_thesis_follower_flown_from_outside_gives_the_same_trace_bit_for_bit() {
 
 /// An FLS follower flown from outside keeps its tracker but not its search:
 /// its contact is `no-track` while it has no track, and the run directory of
-/// its trace reads back, with its replay and recording.
+/// its trace reads back, with its replay and recording (`write_mcap`, and
+/// `shoal report --html --mcap DIR` writing both), every message of the
+/// recording valid against the schema it embeds (and Foxglove's, for
+/// `foxglove.*`), the follower's `no-track` among them (code 10).
 #[test]
 fn an_fls_follower_flown_from_outside_writes_a_trace_its_viewers_read() {
     let p = shoal::scenario::preset("thesis-sonar").unwrap();
@@ -121,7 +126,34 @@ fn an_fls_follower_flown_from_outside_writes_a_trace_its_viewers_read() {
             .contains(&ContactState::NoTrack)
     );
     assert!(report_html(&run, Budgets::default()).contains("\"no-track\""));
-    write_mcap(&run, 1000).unwrap();
+    let check = |bytes: &[u8]| {
+        let mut no_track = 0;
+        let checked = mcap_check::check_mcap(bytes, &mcap_check::foxglove_schemas(), |topic, m| {
+            if topic == "/followers/follower/sonar" && m["contact_state"] == "no-track" {
+                assert_eq!(m["contact"], 10, "{m}");
+                no_track += 1;
+            }
+        });
+        assert!(checked.messages() > 0);
+        let failures = checked.failures("no-track run");
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
+        assert!(no_track > 0, "no no-track sonar message");
+    };
+    check(&write_mcap(&run, 1000).unwrap());
+    // The command line: the page and the recording of the same directory.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shoal"))
+        .args(["report", "--html", "--mcap"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "shoal report: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+    assert!(html.contains("\"no-track\""));
+    check(&std::fs::read(tmp.path().join("run.mcap")).unwrap());
 }
 
 /// A second dynamics model: a kinematic unicycle steered through a

@@ -2,7 +2,8 @@
 //! embeds for its channel, and for a `foxglove.*` message Foxglove's own
 //! published schema (vendored in `tests/data/foxglove-schemas/`, whose README
 //! names the source), with the `jsonschema` crate: for the integration tests
-//! that check a recording (`tests/mcap_schemas.rs`, every preset's file).
+//! that check a recording (`tests/mcap_schemas.rs`, every preset's file;
+//! `tests/seams.rs`, the file of a follower flown from outside).
 
 use std::collections::BTreeMap;
 use std::path::Path;
