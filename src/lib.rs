@@ -18,8 +18,12 @@
 //! The core does no IO and reads no clock. Its step is a pipeline of stages
 //! (sense, estimate, command, actuate, advance, observe; [`sim`] gives the
 //! order and why), and each plug point is one trait with its built-in kinds:
-//! - [`model`]: vehicle dynamics behind [`model::Dynamics`]; the REMUS
-//!   horizontal-plane steering model from its coefficients (Ch. II) is the first;
+//! - [`model`]: vehicle dynamics behind [`model::Model`] (a declared state
+//!   vector, inputs for every surface and the propeller, actuator and
+//!   propulsion dynamics inside), and the kinds a scenario names behind
+//!   [`model::ModelKind`], registered in one list; the REMUS horizontal-plane
+//!   steering model from its coefficients (Ch. II), with or without the
+//!   vertical plane and propulsion, is the `linear` kind;
 //! - [`sensor`]: what a vehicle measures, behind [`sensor::Sensor`]; the
 //!   sensors themselves are in [`sonar`] (Ch. III, V.C): the thesis's geometric
 //!   gate, and a real FLS with pings, noise, clutter and occlusion, and in
@@ -37,9 +41,13 @@
 //! - [`spatial`]: the uniform grids those queries, the separation metric and
 //!   the obstacle index use (points dense or hashed; boxes);
 //! - [`sim`]: the [`World`](sim::World) arena, its pilots (a mission, a follow
-//!   law, or commands set from outside), the integration schemes, the stages;
+//!   law, or commands set from outside, behind [`sim::Controller`]), the
+//!   integration schemes, the stages;
+//! - [`record`]: the run's columns declared once ([`record::Schema`]), and
+//!   the recorder that streams them in chunks to its sinks (CSV files, a
+//!   table in memory);
 //! - [`metrics`]: statistics computed as the run goes; [`run`]: a run with its
-//!   trace recorder and statistics, and its summary.
+//!   recorder and statistics, and its summary.
 //!
 //! The edges: [`scenario`] (files, presets, overrides, validation), [`sweep`]
 //! (plans of many runs, their table) and [`output`]: the run directory,

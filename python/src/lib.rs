@@ -3,7 +3,7 @@
 //!
 //! It builds on the core's public API only: scenarios are loaded with
 //! `scenario::load` (errors worded as the command line words them), runs
-//! step a `World` with the core's `TraceRecorder` and `Metrics` and end in
+//! step a `World` with the core's `record::Recorder` and `Metrics` and end in
 //! `run::summarize`, run directories are written by `output::run_writer`,
 //! sweeps are `sweep::Sweep`'s points, and a vehicle flown from Python goes
 //! through `World::sense`, `World::set_command` and `World::step`.

@@ -18,7 +18,7 @@
 //! neutrally buoyant hull). A positive stern plane lifts the tail
 //! (`Zds < 0`) and pitches the nose down (`Mds < 0`): the vehicle dives.
 //!
-//! The vehicle itself ([`crate::model::Remus3d`]) uses the restoring moment
+//! The vehicle itself ([`crate::model::SteeringDepth`]) uses the restoring moment
 //! `-zG W sin(theta)` and the depth kinematics `zdot = -U sin(theta) + w cos(theta)`;
 //! this module's A and B are their linearisation at theta = 0.
 

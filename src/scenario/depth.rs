@@ -1,6 +1,6 @@
 //! The vertical plane in a scenario: a vehicle's `[vehicles.NAME.depth]`
-//! table, its validation, and the build of a world in both planes
-//! ([`Remus3d`]). A scenario with no `depth` table is the horizontal-plane
+//! table and its validation; the one builder then gives each vehicle the
+//! model in both planes ([`SteeringDepth`](crate::model::SteeringDepth)). A scenario with no `depth` table is the horizontal-plane
 //! world it always was; with one, every vehicle needs one.
 //!
 //! ```toml

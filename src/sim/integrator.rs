@@ -1,4 +1,4 @@
-//! Integration schemes: one step of any [`Dynamics`], with the input held over
+//! Integration schemes: one step of any [`Model`], with the input held over
 //! the step (zero-order hold).
 //!
 //! The schemes see a model only through its [`State`] arithmetic and its

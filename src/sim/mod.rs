@@ -19,9 +19,9 @@
 //!    (lag and rate limit), and propulsion's speed controller turns the
 //!    commanded speed into thrust;
 //! 5. **advance** (`stages::advance`): every state moves through the
-//!    [`Integrator`] under its vehicle's [`Dynamics`](crate::model::Dynamics),
+//!    [`Integrator`] under its vehicle's [`Model`](crate::model::Model),
 //!    the input and the current; with propulsion, its speed is a state
-//!    advanced with the others ([`WithSurge`](crate::model::WithSurge));
+//!    advanced with the others ([`Propelled`](crate::model::Propelled));
 //! 6. **observe** (`stages::observe`): the [`Observer`]s see every sensor's
 //!    delivery, the step (each start-of-step state with what was computed from
 //!    it, its [`Telemetry`]) and the waypoints reached; then a non-finite state
