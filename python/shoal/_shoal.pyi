@@ -40,14 +40,18 @@ class Scenario:
     @staticmethod
     def presets() -> Dict[str, str]:
         """The built-in scenarios: name to a line on what each is."""
-    def set(self, key: str, value: Any = None) -> "Scenario":
+    def set(self, key: Union[str, Mapping[str, Any]], value: Any = None) -> "Scenario":
         """Sets a key by its dotted path, as ``--set KEY=VALUE`` does, and
         returns the scenario (changed in place, so that calls chain).
 
         ``value`` is a bool, int, float, str, list or dict (a str is a string,
         not TOML text). Given one ``"KEY=VALUE"`` text instead, the value is
         read as the command line reads it (TOML, or a bare word as a string).
-        A bad key or value raises ``shoal.ScenarioError`` and changes nothing.
+        Given a mapping of keys to values, sets them all at once, as several
+        ``--set`` on one command line do: checked together, so that keys
+        which only agree with each other (every vehicle's ``model.kind``)
+        change in one call. A bad key or value raises ``shoal.ScenarioError``
+        and changes nothing.
         """
     def unset(self, key: str) -> "Scenario":
         """Removes a key or a whole table by its dotted path (from the text

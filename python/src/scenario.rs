@@ -89,9 +89,10 @@ impl PyScenario {
         )))
     }
 
-    fn with_override(&self, o: Override) -> PyResult<PyScenario> {
+    /// The scenario with `new` set after its own overrides.
+    fn with_overrides(&self, new: Vec<Override>) -> PyResult<PyScenario> {
         let mut overrides = self.overrides.clone();
-        overrides.push(o);
+        overrides.extend(new);
         PyScenario::load(
             self.text.clone(),
             self.source.clone(),
@@ -254,23 +255,42 @@ impl PyScenario {
     /// `value` is a bool, int, float, str, list or dict (a str is a string,
     /// not TOML text). Given one `"KEY=VALUE"` text instead, the value is read
     /// as the command line reads it (TOML, or a bare word as a string).
-    /// A bad key or value raises `shoal.ScenarioError` and changes nothing.
+    /// Given a mapping of keys to values, sets them all at once, as several
+    /// `--set` on one command line do: checked together, so that keys which
+    /// only agree with each other (every vehicle's `model.kind`) change in
+    /// one call. A bad key or value raises `shoal.ScenarioError` and changes
+    /// nothing.
     #[pyo3(signature = (key, value = None))]
     fn set<'py>(
         mut slf: PyRefMut<'py, Self>,
-        key: &str,
+        key: &Bound<'py, PyAny>,
         value: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<PyRefMut<'py, Self>> {
         let next = guard(|| {
-            let o = match value {
-                None => Override::parse(key).map_err(|e| errors::override_error(&e))?,
-                Some(v) => {
-                    let value = values::to_toml(v)?;
-                    let key = check_key(key, &value).map_err(|e| errors::override_error(&e))?;
-                    Override { key, value }
+            let one = |key: &str, value: Option<&Bound<'py, PyAny>>| -> PyResult<Override> {
+                match value {
+                    None => Override::parse(key).map_err(|e| errors::override_error(&e)),
+                    Some(v) => {
+                        let value = values::to_toml(v)?;
+                        let key = check_key(key, &value).map_err(|e| errors::override_error(&e))?;
+                        Ok(Override { key, value })
+                    }
                 }
             };
-            slf.with_override(o)
+            let new = match key.cast::<PyDict>() {
+                Ok(map) => {
+                    if value.is_some() {
+                        return Err(pyo3::exceptions::PyTypeError::new_err(
+                            "set(mapping) takes no value: the mapping holds the values",
+                        ));
+                    }
+                    map.iter()
+                        .map(|(k, v)| one(&k.extract::<String>()?, Some(&v)))
+                        .collect::<PyResult<Vec<_>>>()?
+                }
+                Err(_) => vec![one(&key.extract::<String>()?, value)?],
+            };
+            slf.with_overrides(new)
         })?;
         *slf = next;
         Ok(slf)

@@ -13,6 +13,8 @@ pub mod tanh;
 pub use depth::{DepthParams, SlidingModeDepth};
 pub use pole_placement::{ControlDesignError, ackermann};
 pub use reference::AngleReference;
-pub use sliding::{SlidingModeHeading, SlidingModeParams, SurfaceSign, sliding_surface};
+pub use sliding::{
+    SlidingModeHeading, SlidingModeParams, SurfaceSign, has_no_sway, sliding_surface,
+};
 
 pub use crate::model::Command;

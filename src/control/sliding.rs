@@ -15,11 +15,18 @@
 //! chosen by that rule, not by whatever an eigen solver returns. The surface is
 //! found for any number of states ([`sliding_surface`]; the depth autopilot's
 //! has 4).
+//!
+//! A model without a sway state (a first-order Nomoto model) gives its plant
+//! with the sway row, column and input zero ([`has_no_sway`]): its sway is no
+//! mode the rudder can place, so the design places the poles on `[r, psi]`
+//! alone, leaving out the first pole that is not 0 (listed for `v`). That is
+//! the design a sway mode sitting at that pole would give (`k1 = 0`,
+//! `S1 = 0`), so the law, which drops the `v` terms, is the design exactly.
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{
-    Const, DefaultAllocator, DimDiff, DimMin, DimSub, Matrix3, RowVector3, SMatrix, SVector, U1,
-    Vector3,
+    Const, DefaultAllocator, DimDiff, DimMin, DimSub, Matrix2, Matrix3, RowVector3, SMatrix,
+    SVector, U1, Vector2, Vector3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -89,12 +96,20 @@ where
     Ok(s)
 }
 
+/// Whether the plant `(a, b)` on `[v, r, psi]` has no sway: its sway row and
+/// column zero and the rudder not acting on it, as a model without a sway
+/// state gives it (the heading design is then on `[r, psi]`).
+pub fn has_no_sway(a: &Matrix3<f64>, b: &Vector3<f64>) -> bool {
+    b[0] == 0.0 && (0..3).all(|j| a[(0, j)] == 0.0 && a[(j, 0)] == 0.0)
+}
+
 /// The heading autopilot's design parameters, as a scenario gives them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SlidingModeParams {
     /// Closed-loop poles for [v, r, psi], rad/s; one must be 0 (the sliding
-    /// constraint). Appendix: [-1.4, -1.45, 0.0].
+    /// constraint). Appendix: [-1.4, -1.45, 0.0]. For a plant without sway
+    /// ([`has_no_sway`]) the first that is not 0 is left out.
     pub poles: [f64; 3],
     /// Switching gain eta, rad (appendix `Eta_FlightHeading` = 0.5).
     pub eta: f64,
@@ -138,14 +153,32 @@ pub struct SlidingModeHeading {
 }
 
 impl SlidingModeHeading {
-    /// Designs k and S from the model's A, B.
+    /// Designs k and S from the model's A, B (on `[r, psi]` for a plant
+    /// without sway, see the module docs).
     pub fn design(
         a: &Matrix3<f64>,
         b: &Vector3<f64>,
         p: &SlidingModeParams,
     ) -> Result<Self, ControlDesignError> {
-        let k = ackermann(a, b, p.poles)?;
-        let s = sliding_surface(a, b, &k, SurfaceSign::Negative)?;
+        let (k, s) = if has_no_sway(a, b) {
+            let sway = p.poles.iter().position(|&x| x != 0.0).unwrap_or(0);
+            let mut poles = [0.0; 2];
+            let rest = p.poles.iter().enumerate().filter(|&(i, _)| i != sway);
+            for (slot, (_, &x)) in poles.iter_mut().zip(rest) {
+                *slot = x;
+            }
+            let a2: Matrix2<f64> = a.fixed_view::<2, 2>(1, 1).into_owned();
+            let b2 = Vector2::new(b[1], b[2]);
+            let k2 = ackermann(&a2, &b2, poles)?;
+            let s2 = sliding_surface(&a2, &b2, &k2, SurfaceSign::Negative)?;
+            (
+                RowVector3::new(0.0, k2[0], k2[1]),
+                Vector3::new(0.0, s2[0], s2[1]),
+            )
+        } else {
+            let k = ackermann(a, b, p.poles)?;
+            (k, sliding_surface(a, b, &k, SurfaceSign::Negative)?)
+        };
         Ok(SlidingModeHeading {
             k,
             s,
@@ -284,6 +317,50 @@ mod tests {
         // sigma > 0 gives delta < 0 gives rdot = B2 delta > 0.
         assert!(c.rudder(0.0, 0.01) < 0.0);
         assert!(m.b[1] * c.rudder(0.0, 0.01) > 0.0);
+    }
+
+    /// A first-order Nomoto plant (`T r' + r = K delta`) given with a zero
+    /// sway row: the design is the one on `[r, psi]` with the poles but the
+    /// first, which is the design with a sway mode at that pole, and its
+    /// closed loop (the law in its boundary layer) is stable.
+    #[test]
+    fn a_plant_without_sway_is_designed_on_yaw_and_heading() {
+        let (k_gain, t) = (-2.812, 3.426);
+        let a = Matrix3::new(0.0, 0.0, 0.0, 0.0, -1.0 / t, 0.0, 0.0, 1.0, 0.0);
+        let b = Vector3::new(0.0, k_gain / t, 0.0);
+        assert!(has_no_sway(&a, &b));
+        let m = SteeringModel::new(SteeringParams::REMUS100).unwrap();
+        assert!(!has_no_sway(&m.a, &m.b));
+        let p = SlidingModeParams::default();
+        let c = SlidingModeHeading::design(&a, &b, &p).unwrap();
+        assert_eq!((c.k[0], c.s[0]), (0.0, 0.0));
+        // By hand: u = -k x places s^2 + (1/T + K k_r / T) s + K k_psi / T
+        // at (s - p2) s, so k_r = (-p2 T - 1) / K, k_psi = 0.
+        let p2 = p.poles[1];
+        assert!((c.k[1] - (-p2 * t - 1.0) / k_gain).abs() < 1e-12, "{}", c.k);
+        assert!(c.k[2].abs() < 1e-12, "{}", c.k);
+        // S' Ac = 0 on [r, psi]: S_psi = -p2 S_r, and S . B < 0.
+        assert!((c.s[2] + p2 * c.s[1]).abs() < 1e-12, "{}", c.s);
+        assert!((c.s.norm() - 1.0).abs() < 1e-12);
+        assert!(c.s.dot(&b) < 0.0);
+        // The same as a sway mode at the left-out pole.
+        let mut with_sway = a;
+        with_sway[(0, 0)] = p.poles[0];
+        let mut b_sway = b;
+        b_sway[0] = 1.0;
+        let d = SlidingModeHeading::design(&with_sway, &b_sway, &p).unwrap();
+        assert!(
+            (d.k - c.k).norm() < 1e-9 && (d.s - c.s).norm() < 1e-9,
+            "{d:?} {c:?}"
+        );
+        // The closed loop `delta = (eta/phi S2 - k2) r + (eta/phi) S3 psi`
+        // (see scenario::stability) on the Nomoto plant: both poles stable.
+        let g = c.eta / c.phi();
+        let (kr, kp) = (g * c.s[1] - c.k[1], g * c.s[2]);
+        let closed = Matrix2::new(-1.0 / t + k_gain / t * kr, k_gain / t * kp, 1.0, 0.0);
+        for z in closed.complex_eigenvalues().iter() {
+            assert!(z.re < 0.0, "{closed}");
+        }
     }
 
     #[test]

@@ -135,7 +135,10 @@ pub trait Model: Debug + Clone + Send + Sync + 'static {
     }
 
     /// The linear steering plant `xdot = A x + B delta` on `[v, r, psi]`
-    /// that the heading autopilots are designed on (thesis Ch. IV.C).
+    /// that the heading autopilots are designed on (thesis Ch. IV.C). A
+    /// model without sway gives its sway row, column and input zero: the
+    /// design is then on `[r, psi]`
+    /// ([`has_no_sway`](crate::control::has_no_sway)).
     fn heading_plant(&self) -> (Matrix3<f64>, Vector3<f64>);
 
     /// The linear vertical plant on `[w, q, theta, z]` that the depth

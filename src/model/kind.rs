@@ -62,7 +62,8 @@ pub trait ModelKind: 'static {
 
     /// The linear steering plant on `[v, r, psi]` the heading autopilots are
     /// designed on ([`Model::heading_plant`], before the vehicle's actuators
-    /// are known).
+    /// are known; its sway row, column and input zero for a model without
+    /// sway).
     fn heading_plant(params: &Self::Params) -> Result<(Matrix3<f64>, Vector3<f64>), String>;
 
     /// The linear vertical plant on `[w, q, theta, z]` the depth autopilot is
@@ -90,11 +91,21 @@ pub trait KindVisitor {
     fn visit<K: ModelKind>(self) -> Self::Out;
 }
 
-/// Lists the model kinds: the one place a kind is registered. Generates
-/// [`with_kind`], [`KINDS`] and [`DEFAULT_KIND`] (the first listed).
+/// Lists the model kinds: the one place a kind is registered. Each entry is
+/// `module::Kind`: the macro declares the module (the file
+/// `src/model/module.rs`) and re-exports the kind from `model`, and
+/// generates [`with_kind`], [`KINDS`] and [`DEFAULT_KIND`] (the first
+/// listed).
 #[macro_export]
 macro_rules! models {
-    ($first:path $(, $kind:path)* $(,)?) => {
+    ($first_mod:ident :: $first:ident $(, $module:ident :: $kind:ident)* $(,)?) => {
+        pub mod $first_mod;
+        pub use $first_mod::$first;
+        $(
+            pub mod $module;
+            pub use $module::$kind;
+        )*
+
         /// The kinds' names, the default first.
         pub const KINDS: &[(&str, &str)] = &[
             (<$first as $crate::model::ModelKind>::NAME, <$first as $crate::model::ModelKind>::SUMMARY),

@@ -11,6 +11,12 @@
 //! ([`VerticalModel`]: heave, pitch, depth) with the stern planes.
 //! [`kinematics`] turns body velocities into north/east motion.
 //!
+//! The kinds of model a scenario names (`[vehicles.NAME.model] kind`) are
+//! listed once, in the `models!` list at the end of this file, the default
+//! first (`linear`, [`Linear`], the thesis's vehicle); [`KINDS`] names them
+//! all. A kind is one file here and one entry there (docs/core.md, "Adding a
+//! vehicle model").
+//!
 //! The actuators' physics: a control [`Surface`] (a deflection limit, and a
 //! [`Fin`] servo's lag and rate limit) and [`Surge`], forward speed as a
 //! state driven by thrust against drag and added mass, run with a body
@@ -23,7 +29,6 @@ mod fin;
 mod horizontal;
 mod kind;
 mod kinematics;
-mod linear;
 mod pose;
 mod propelled;
 mod propulsion;
@@ -40,7 +45,6 @@ pub use fin::{Fin, FinParams};
 pub use horizontal::{Steering, SteeringInput, VehicleState};
 pub use kind::{Assemble, KindVisitor, ModelKind, Parts};
 pub use kinematics::kinematics;
-pub use linear::Linear;
 pub use pose::{Pose, Start};
 pub use propelled::{Propelled, PropelledState, SurgeState};
 pub use propulsion::{PropulsionParams, Surge};
@@ -50,6 +54,8 @@ pub use steering::{Envelope, SteadyTurn, SteeringDerivative, SteeringModel};
 pub use surface::Surface;
 pub use vertical::{SteadyDive, VerticalChoice, VerticalModel, VerticalParams, VerticalSet};
 
+// The model kinds a scenario can name, the default first: one line a kind.
 crate::models! {
     linear::Linear,
+    nomoto::Nomoto,
 }

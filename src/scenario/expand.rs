@@ -45,6 +45,9 @@ impl Scenario {
             hold_m: None,
             ..d
         });
+        // A scenario's vehicles share one model kind: the followers are of
+        // the leader's, with that kind's default parameters.
+        let model = super::ModelSpec::of_kind(leader.model.kind());
         let (s, c) = crate::angle::deg_to_rad(start.heading_deg).sin_cos();
         for m in f.expand() {
             if self.vehicles.contains_key(&m.name) {
@@ -62,7 +65,7 @@ impl Scenario {
                     heading_deg: start.heading_deg,
                     ..StartSpec::default()
                 },
-                model: Default::default(),
+                model: model.clone(),
                 autopilot: f.autopilot,
                 mission: None,
                 follow: Some(m.follow),

@@ -1,9 +1,9 @@
 //! Whether a scenario's step is within its integrator's stability limit for
 //! its vehicles' poles (`shoal check` warns when it is not).
 
-use nalgebra::{Matrix3, RowVector3};
+use nalgebra::{Matrix2, Matrix3, RowVector3};
 
-use crate::control::SlidingModeHeading;
+use crate::control::{SlidingModeHeading, has_no_sway};
 use crate::formation::SlotFrame;
 use crate::sim::Integrator;
 
@@ -12,7 +12,8 @@ use super::{Scenario, VehicleSpec};
 /// A vehicle whose poles the scenario's step is too long for.
 ///
 /// The poles are those of its closed loop, linearised: the sway-yaw-heading
-/// model `x' = A x + B delta` (state `[v, r, psi]`) under the rudder law
+/// model `x' = A x + B delta` (state `[v, r, psi]`; `[r, psi]` for a model
+/// without sway) under the rudder law
 /// `delta = K x` of its pilot,
 /// - the thesis's follower law (Eq. 49), `delta = -k_b B_err + k_r r`, with
 ///   the bearing error falling as the heading rises (`dB/dpsi = -1`), no
@@ -75,13 +76,18 @@ pub fn closed_loop_poles(v: &VehicleSpec) -> Option<Vec<(f64, f64)>> {
         }
     };
     let closed: Matrix3<f64> = a + b * k;
-    Some(
-        closed
-            .complex_eigenvalues()
+    // A plant without sway: its sway row is zero, a pole at 0 that is no
+    // mode of the vehicle; the poles are those of [r, psi].
+    let eigenvalues = if has_no_sway(&a, &b) {
+        let yaw: Matrix2<f64> = closed.fixed_view::<2, 2>(1, 1).into_owned();
+        yaw.complex_eigenvalues()
             .iter()
-            .map(|z| (z.re, z.im))
-            .collect(),
-    )
+            .copied()
+            .collect::<Vec<_>>()
+    } else {
+        closed.complex_eigenvalues().iter().copied().collect()
+    };
+    Some(eigenvalues.iter().map(|z| (z.re, z.im)).collect())
 }
 
 /// Every vehicle whose closed-loop poles the step is too long for.
