@@ -122,6 +122,8 @@ fn detections_header(out: &mut Vec<u8>) {
     out.push(b'\n');
 }
 
+// Out of line (called once a chunk), so that profiles name the CSV's share of a run.
+#[inline(never)]
 fn trace_rows(schema: &Schema, names: &[String], chunk: &Chunk, out: &mut Vec<u8>) {
     let cols = schema.columns();
     for i in 0..chunk.len() {
@@ -130,6 +132,7 @@ fn trace_rows(schema: &Schema, names: &[String], chunk: &Chunk, out: &mut Vec<u8
     }
 }
 
+#[inline(never)]
 fn detection_rows(names: &[String], rows: &[DetectionRow], out: &mut Vec<u8>) {
     for r in rows {
         write_row(detection_values(r, names).into_iter(), out);
