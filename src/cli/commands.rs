@@ -161,9 +161,14 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let built = scenario::build(&sc).map_err(|e| input.build_failure(e))?;
     check_room(&sc, &out, a).map_err(|e| bad_input(format!("{}: {e}", input.loaded.source)))?;
+    let opts = WriteOptions {
+        plots: !no_plots,
+        html: viewers.html,
+        mcap: viewers.mcap,
+    };
     // The trace streams into the staging directory as the run goes.
     let mut staged = writer
-        .start(&sc, &built.world, sc.output.record_every)
+        .start(&sc, &built.world, sc.output.record_every, opts)
         .map_err(|e| write_failure(e, "--out"))?;
     let mut done = run::execute(&sc, built, Some(staged.recording()), None)
         .map_err(|e| run_failure(&input.loaded.source, e))?;
@@ -175,14 +180,9 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         real_time_factor: s.end_time_s / wall.max(1e-12),
         vehicle_steps_per_s: s.steps as f64 * n / wall.max(1e-12),
     });
-    let opts = WriteOptions {
-        plots: !no_plots,
-        html: viewers.html,
-        mcap: viewers.mcap,
-    };
     let summary = done.summary.clone();
     let written = staged
-        .finish(&sc, done, opts)
+        .finish(&sc, done)
         .map_err(|e| write_failure(e, "--out"))?;
     super::summary::print_summary(&summary, &written);
     Ok(())

@@ -54,6 +54,16 @@ impl<W: Write + Send> CsvSink<W> {
         })
     }
 
+    /// The columns it writes.
+    pub fn schema(&self) -> &Schema {
+        &self.schema
+    }
+
+    /// The vehicles' names, in arena order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
     /// Bytes written so far.
     pub fn bytes(&self) -> u64 {
         self.bytes

@@ -27,9 +27,9 @@
 //! let writer = RunWriter::prepare(&dir).unwrap(); // refuses before running, not after
 //! let built = shoal::scenario::build(&sc).unwrap();
 //! // The trace streams into the staging directory as the run goes.
-//! let mut staged = writer.start(&sc, &built.world, 100).unwrap();
+//! let mut staged = writer.start(&sc, &built.world, 100, WriteOptions::data_only()).unwrap();
 //! let done = shoal::run::execute(&sc, built, Some(staged.recording()), None).unwrap();
-//! let written = staged.finish(&sc, done, WriteOptions::data_only()).unwrap();
+//! let written = staged.finish(&sc, done).unwrap();
 //! assert_eq!(written.files, ["trace.csv", "summary.json", "scenario.toml"]);
 //! let back = shoal::output::run_dir::RunDir::load(&dir).unwrap();
 //! assert_eq!(back.frames(), 87);
@@ -157,9 +157,17 @@ impl RunWriter {
     }
 
     /// Opens the staging directory for a run of `sc` in `world`, recorded
-    /// every `every` steps: `trace.csv` (and `detections.csv` with an fls
-    /// sonar) are written into it as the run goes ([`Staged::recording`]).
-    pub fn start(&self, sc: &Scenario, world: &World, every: u64) -> Result<Staged, WriteError> {
+    /// every `every` steps, to be written with `opts`: `trace.csv` (and
+    /// `detections.csv` with an fls sonar) are written into it as the run
+    /// goes ([`Staged::recording`]); the trace is kept in memory as well
+    /// only when there are plots to draw from it.
+    pub fn start(
+        &self,
+        sc: &Scenario,
+        world: &World,
+        every: u64,
+        opts: WriteOptions,
+    ) -> Result<Staged, WriteError> {
         let dir = OutputDir::create(&self.target).map_err(|source| WriteError::Io {
             path: self.target.clone(),
             source,
@@ -183,14 +191,14 @@ impl RunWriter {
                     source,
                 }
             })?;
+        let plots =
+            (opts.plots && sc.output.plots).then(|| Table::new(schema, names, every, PLOT_ROWS));
         Ok(Staged {
             target: self.target.clone(),
             dir,
             every,
-            files: Files {
-                csv,
-                table: Table::new(schema, names, every, PLOT_ROWS),
-            },
+            opts,
+            files: Files { csv, plots },
         })
     }
 
@@ -227,23 +235,31 @@ pub struct Staged {
     target: PathBuf,
     dir: OutputDir,
     every: u64,
+    opts: WriteOptions,
     files: Files,
 }
 
-/// The sinks a run's record goes to: the CSV files and the table.
+/// The sinks a run's record goes to: the CSV files, and the table the plots
+/// are drawn from when there are plots.
 struct Files {
     csv: CsvSink<BufWriter<File>>,
-    table: Table,
+    plots: Option<Table>,
 }
 
 impl Sink for Files {
     fn trace(&mut self, chunk: &Chunk) -> Result<(), SinkError> {
         self.csv.trace(chunk)?;
-        Sink::trace(&mut self.table, chunk)
+        match &mut self.plots {
+            Some(t) => Sink::trace(t, chunk),
+            None => Ok(()),
+        }
     }
     fn detections(&mut self, rows: &[DetectionRow]) -> Result<(), SinkError> {
         self.csv.detections(rows)?;
-        Sink::detections(&mut self.table, rows)
+        match &mut self.plots {
+            Some(t) => Sink::detections(t, rows),
+            None => Ok(()),
+        }
     }
 }
 
@@ -262,15 +278,12 @@ impl Staged {
     }
 
     /// Closes the trace's files, writes the rest of the run directory for the
-    /// finished run `done` of `sc` (summary, scenario, plots, viewers) and
-    /// moves it into place.
-    pub fn finish(
-        self,
-        sc: &Scenario,
-        done: Finished,
-        opts: WriteOptions,
-    ) -> Result<Written, WriteError> {
-        let Files { csv, table } = self.files;
+    /// finished run `done` of `sc` (summary, scenario, and the plots and
+    /// viewers asked for at the start) and moves it into place.
+    pub fn finish(self, sc: &Scenario, done: Finished) -> Result<Written, WriteError> {
+        let Files { csv, plots } = self.files;
+        let table =
+            plots.unwrap_or_else(|| Table::empty(csv.schema().clone(), csv.names().to_vec()));
         let io = |name: &str| {
             let path = self.target.join(name);
             move |source| WriteError::Io { path, source }
@@ -287,7 +300,7 @@ impl Staged {
             fleet: done.fleet,
             summary: done.summary,
         };
-        finish(&self.target, self.dir, files, &run, sc, opts)
+        finish(&self.target, self.dir, files, &run, sc, self.opts)
     }
 }
 
