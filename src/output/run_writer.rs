@@ -44,7 +44,7 @@ pub use size::{TraceSize, human_bytes, trace_size};
 pub use target::{MARKER, MARKER_FORMAT, Refusal, check_target, is_marked};
 
 use std::fs::File;
-use std::io::{self, BufWriter};
+use std::io;
 use std::path::{Path, PathBuf};
 
 use super::OutputDir;
@@ -172,13 +172,12 @@ impl RunWriter {
             path: self.target.clone(),
             source,
         })?;
+        // Unbuffered: the CSV sink writes a chunk's rows at a time.
         let open = |name: &str| {
-            File::create(dir.path(name))
-                .map(|f| BufWriter::with_capacity(1 << 20, f))
-                .map_err(|source| WriteError::Io {
-                    path: self.target.join(name),
-                    source,
-                })
+            File::create(dir.path(name)).map_err(|source| WriteError::Io {
+                path: self.target.join(name),
+                source,
+            })
         };
         let trace = open("trace.csv")?;
         let detections = has_fls(sc).then(|| open("detections.csv")).transpose()?;
@@ -242,7 +241,7 @@ pub struct Staged {
 /// The sinks a run's record goes to: the CSV files, and the table the plots
 /// are drawn from when there are plots.
 struct Files {
-    csv: CsvSink<BufWriter<File>>,
+    csv: CsvSink<File>,
     plots: Option<Table>,
 }
 
@@ -304,9 +303,9 @@ impl Staged {
     }
 }
 
-/// Flushes a buffered file and syncs it to disk.
-fn sync(w: BufWriter<File>) -> io::Result<()> {
-    w.into_inner().map_err(|e| e.into_error())?.sync_all()
+/// Syncs a file to disk.
+fn sync(f: File) -> io::Result<()> {
+    f.sync_all()
 }
 
 /// The rest of a staged run directory after its trace files: the marker,
