@@ -11,7 +11,8 @@
 use std::io::Write;
 
 use crate::record::{
-    Chunk, DETECTION_COLUMNS, DetectionRow, Schema, Sink, SinkError, Table, Value, detection_values,
+    Chunk, DETECTION_COLUMNS, DetectionRow, Schema, Sink, SinkError, Source, Table, Value,
+    detection_values,
 };
 
 /// Writes a run's record as CSV into `trace` (and its detections into
@@ -105,9 +106,8 @@ impl<W: Write + Send> Sink for CsvSink<W> {
 pub fn trace_csv(table: &Table) -> String {
     let mut out = Vec::with_capacity(table.len() * 160 + 512);
     trace_header(table.schema(), &mut out);
-    let cols = table.schema().columns();
-    for (_, row) in table.rows() {
-        write_row(cols.iter().map(|c| c.value(&row)), &mut out);
+    for chunk in table.chunks() {
+        trace_rows(table.schema(), table.names(), chunk, &mut out);
     }
     String::from_utf8(out).expect("CSV is UTF-8")
 }
@@ -136,9 +136,50 @@ fn detections_header(out: &mut Vec<u8>) {
 #[inline(never)]
 fn trace_rows(schema: &Schema, names: &[String], chunk: &Chunk, out: &mut Vec<u8>) {
     let cols = schema.columns();
+    let mut reals = zmij::Buffer::new();
+    let mut counts = itoa::Buffer::new();
+    // The rows of a step share its time, formatted once.
+    let mut time: (Option<u64>, Vec<u8>) = (None, Vec::with_capacity(32));
     for i in 0..chunk.len() {
         let row = chunk.row(i, names);
-        write_row(cols.iter().map(|c| c.value(&row)), out);
+        // Each cell straight from its source, then its comma; the row's last
+        // comma becomes its newline.
+        for c in cols {
+            match c.source {
+                Source::Time => {
+                    if time.0 != Some(row.step) {
+                        time.1.clear();
+                        real(row.t_s, &mut reals, &mut time.1);
+                        time.0 = Some(row.step);
+                    }
+                    out.extend_from_slice(&time.1);
+                }
+                Source::Vehicle => out.extend_from_slice(row.vehicle.as_bytes()),
+                Source::Step => out.extend_from_slice(counts.format(row.step).as_bytes()),
+                Source::State(k) => real(row.state[k], &mut reals, out),
+                Source::Real(get) => real(get(row.telemetry), &mut reals, out),
+                Source::Index(get) => match get(row.telemetry) {
+                    0 => {}
+                    n => out.extend_from_slice(counts.format(n).as_bytes()),
+                },
+                Source::Count(get) => {
+                    out.extend_from_slice(counts.format(get(row.telemetry)).as_bytes())
+                }
+                Source::Word(get) => out.extend_from_slice(get(row.telemetry).as_bytes()),
+            }
+            out.push(b',');
+        }
+        if let Some(end) = out.last_mut() {
+            *end = b'\n';
+        }
+    }
+}
+
+/// A real number's cell: empty for NaN.
+#[inline(always)]
+fn real(x: f64, buf: &mut zmij::Buffer, out: &mut Vec<u8>) {
+    if !x.is_nan() {
+        out.extend_from_slice(buf.format(x).as_bytes());
     }
 }
 

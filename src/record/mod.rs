@@ -11,6 +11,7 @@ mod schema;
 mod table;
 
 pub use chunk::{Chunk, DetectionRow};
+pub(crate) use column::Source;
 pub use column::{Column, Kind, Provider, Row, Value};
 pub use recorder::{CHUNK_ROWS, Recorder, Sink, SinkError, Tee};
 pub use schema::{DETECTION_COLUMNS, STEP, Schema, T_S, VEHICLE, detection_values};

@@ -82,6 +82,11 @@ impl Table {
         self.rows == 0
     }
 
+    /// The rows in order, a chunk at a time.
+    pub(crate) fn chunks(&self) -> &[Chunk] {
+        &self.chunks
+    }
+
     /// The rows in order, with each one's vehicle index.
     pub fn rows(&self) -> impl Iterator<Item = (usize, Row<'_>)> + '_ {
         self.chunks
