@@ -7,6 +7,7 @@
 #   benches/callgrind.sh loop       that run's step loop with its recorder, a step
 #   benches/callgrind.sh sweep      a sweep's run: (21 runs - 2 runs) / 19, one thread
 #   benches/callgrind.sh bare       the bare step loop, and with the statistics, a step
+#   benches/callgrind.sh fleet      fleet-1000's first 5 s on one thread, a vehicle-step
 #
 # Needs valgrind (callgrind_annotate comes with it). Builds the release
 # binary and the `thesis_loop` example first.
@@ -31,15 +32,22 @@ total() {
     callgrind_annotate "$1" 2>/dev/null | awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1; exit }'
 }
 # incl PROFILE FUNCTION: instructions in FUNCTION and what it calls (0 if it
-# never ran).
+# never ran): the largest of the lines that name it (the others are the
+# parts of it inlined from other files).
 incl() {
     callgrind_annotate --inclusive=yes --threshold=100 "$1" 2>/dev/null |
-        awk -v f=":$2 [" 'index($0, f) { gsub(",", "", $1); print $1; found = 1; exit }
+        awk -v f=":$2" '{ line = $0; sub(/ \[[^]]*\]$/, "", line) }
+            substr(line, length(line) - length(f) + 1) == f {
+                gsub(",", "", $1); print $1; found = 1; exit }
             END { if (!found) print 0 }'
 }
 # steps SUMMARY_JSON: the run's steps.
 steps() {
     sed -n 's/^  "steps": \([0-9]*\),$/\1/p' "$1"
+}
+# vehicles SUMMARY_JSON: the run's vehicle count.
+vehicles() {
+    awk '/^  "vehicles": \[/ { on = 1; next } on && /^  \]/ { print n; exit } on { n++ }' "$1"
 }
 # per NUMBER DIVISOR: NUMBER / DIVISOR, to the unit.
 per() {
@@ -61,6 +69,17 @@ if [ "$what" = all ] || [ "$what" = loop ]; then
     dets=$(incl "$tmp/loop.out" 'shoal::output::csv::detection_rows')
     echo "step loop with statistics and recorder, CSV formatting left out: $(per $((step - rows - dets)) "$n") a step ($n steps)"
     echo "  the same with the CSV formatting: $(per "$step" "$n") a step"
+fi
+
+if [ "$what" = all ] || [ "$what" = fleet ]; then
+    RAYON_NUM_THREADS=1 cg "$tmp/fleet.out" "$bin" run fleet-1000 --no-plots \
+        --set simulation.duration_s=5 --out "$tmp/fleet"
+    n=$(($(steps "$tmp/fleet/summary.json") * $(vehicles "$tmp/fleet/summary.json")))
+    step=$(incl "$tmp/fleet.out" '<shoal::sim::arena::Arena<M> as shoal::sim::world::Stepper>::step')
+    rows=$(incl "$tmp/fleet.out" 'shoal::output::csv::trace_rows')
+    dets=$(incl "$tmp/fleet.out" 'shoal::output::csv::detection_rows')
+    fls=$(incl "$tmp/fleet.out" '<shoal::sonar::fls::Fls as shoal::sensor::Sensor>::sense')
+    echo "fleet-1000 (5 s, one thread): step loop, CSV formatting left out, $(per $((step - rows - dets)) "$n") a vehicle-step ($n); the FLS pings $(per "$fls" "$n")"
 fi
 
 if [ "$what" = all ] || [ "$what" = sweep ]; then
