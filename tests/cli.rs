@@ -3,21 +3,9 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-use common::Csv;
-
-fn shoal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shoal"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("shoal runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{Csv, shoal, stderr, stdout};
 
 #[test]
 fn no_arguments_runs_the_thesis_into_out_thesis() {
@@ -368,10 +356,6 @@ fn a_sonar_fleet_prints_its_false_associations_and_track_losses() {
         )),
         "{text}"
     );
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
 fn entries(dir: &Path) -> Vec<String> {

@@ -9,32 +9,13 @@
 //! (`shoal run P --no-plots --mcap`), `fleet-1000` shortened as in
 //! `tests/preset_values.rs`. Every message of every file is checked.
 
+mod common;
 #[path = "common/mcap_check.rs"]
 mod mcap_check;
 
 use std::process::Command;
 
 const SHOAL: &str = env!("CARGO_BIN_EXE_shoal");
-
-/// Overrides a preset is run with (its full run is too long for the test).
-const SHORTENED: &[(&str, &[&str])] = &[(
-    "fleet-1000",
-    &["simulation.duration_s=10", "output.record_every=8"],
-)];
-
-/// The presets the binary lists.
-fn presets() -> Vec<String> {
-    let out = Command::new(SHOAL)
-        .arg("presets")
-        .output()
-        .expect("shoal presets runs");
-    assert!(out.status.success());
-    String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
-        .collect()
-}
 
 /// Runs a preset with `--mcap` and returns its `run.mcap`.
 fn run_mcap(preset: &str) -> Vec<u8> {
@@ -43,8 +24,7 @@ fn run_mcap(preset: &str) -> Vec<u8> {
     let mut cmd = Command::new(SHOAL);
     cmd.args(["run", preset, "--no-plots", "--mcap", "--out"])
         .arg(&out);
-    let sets = SHORTENED.iter().find(|(p, _)| *p == preset);
-    for s in sets.map_or(&[][..], |(_, s)| *s) {
+    for s in common::shortening(preset) {
         cmd.args(["--set", s]);
     }
     let r = cmd.output().expect("shoal run runs");
@@ -59,7 +39,7 @@ fn run_mcap(preset: &str) -> Vec<u8> {
 #[test]
 fn every_message_matches_its_embedded_schema_and_foxglove_s() {
     let foxglove = mcap_check::foxglove_schemas();
-    let presets = presets();
+    let presets = common::preset_names();
     assert!(presets.len() > 1, "presets: {presets:?}");
     let mut failures = Vec::new();
     for preset in &presets {

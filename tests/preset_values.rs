@@ -15,18 +15,13 @@
 //! from the binary under test: only for a preset that is new or whose change
 //! is intended, and the commit says which.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
 
 use sha2::{Digest, Sha256};
-
-/// Overrides a preset is run with here instead of none (its full run is too
-/// long for the test).
-const SHORTENED: &[(&str, &[&str])] = &[(
-    "fleet-1000",
-    &["simulation.duration_s=10", "output.record_every=8"],
-)];
 
 /// Runs beyond the presets as they are: other integrators, wraps, models.
 const VARIANTS: &[(&str, &[&str])] = &[
@@ -56,30 +51,13 @@ const VARIANTS: &[(&str, &[&str])] = &[
 
 const REFERENCE: &str = "tests/data/preset_values.txt";
 
-/// The presets the binary lists.
-fn presets() -> Vec<String> {
-    let out = Command::new(env!("CARGO_BIN_EXE_shoal"))
-        .arg("presets")
-        .output()
-        .expect("shoal presets runs");
-    assert!(out.status.success());
-    String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
-        .collect()
-}
-
 /// Every run of the test: each preset (shortened where listed), then the variants.
 fn runs() -> Vec<(String, Vec<String>)> {
-    let mut runs: Vec<(String, Vec<String>)> = presets()
+    let mut runs: Vec<(String, Vec<String>)> = common::preset_names()
         .into_iter()
         .map(|p| {
-            let sets = SHORTENED
-                .iter()
-                .find(|(q, _)| *q == p)
-                .map_or(&[][..], |(_, s)| *s);
-            (p, sets.iter().map(|s| s.to_string()).collect())
+            let sets = common::shortening(&p).iter().map(|s| s.to_string());
+            (p, sets.collect())
         })
         .collect();
     runs.extend(

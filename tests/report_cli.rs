@@ -1,17 +1,10 @@
 //! `shoal report DIR` and the `--html`/`--mcap` flags of `shoal run`, end to end.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
 
-const SHOAL: &str = env!("CARGO_BIN_EXE_shoal");
-
-fn shoal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(SHOAL)
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
-}
+use common::shoal;
 
 fn files(dir: &Path) -> Vec<String> {
     let mut f: Vec<String> = std::fs::read_dir(dir)

@@ -1,20 +1,12 @@
 //! A run's memory is bounded whatever its duration, and a run whose files
 //! could not fit is refused before it starts, naming the size.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn shoal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shoal"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("shoal runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{shoal, stderr};
 
 /// The thesis flown to a waypoint 1e9 m away for 1e9 s: 1.6e10 steps, about
 /// 7 TB of trace.csv, more than any disk here.

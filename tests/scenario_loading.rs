@@ -5,9 +5,11 @@
     reason = "test helpers pass load's result on"
 )]
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
+
 use std::time::Instant;
+
+use common::{shoal, stderr};
 
 use shoal::scenario::{
     self, ErrorKind, Loaded, NameProblem, Origin, Override, OverrideErrorKind, ScenarioError,
@@ -24,18 +26,6 @@ fn preset(name: &str, sets: &[&str]) -> Result<Loaded, ScenarioError> {
     let p = scenario::preset(name).unwrap();
     let o: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
     scenario::load(p.toml, &format!("preset {name}"), name, &o)
-}
-
-fn shoal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shoal"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("shoal runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The thesis with its follower's table renamed.

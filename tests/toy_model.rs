@@ -11,17 +11,18 @@
 //! the gain K and the time constant T of a hand calculation. The Python
 //! side is `python/tests/test_toy_model.py`.
 
+mod common;
+
 use std::collections::HashMap;
 use std::path::Path;
-use std::process::{Command, Output};
+
+use common::shoal;
 
 use shoal::model::nomoto::{NomotoParams, NomotoState};
 use shoal::model::{self, Vector};
 use shoal::output::run_dir::RunDir;
 use shoal::scenario::{self, Override};
 use shoal::sim::NoObserver;
-
-const SHOAL: &str = env!("CARGO_BIN_EXE_shoal");
 
 /// The thesis preset with both vehicles of the new kind.
 const KIND: [&str; 4] = [
@@ -33,14 +34,6 @@ const KIND: [&str; 4] = [
 
 /// The leader's parameters, not the defaults: the run shows they arrive.
 const LEADER: (f64, f64) = (2.5, -2.0);
-
-fn shoal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(SHOAL)
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("shoal runs")
-}
 
 fn ok(args: &[&str], cwd: &Path) -> String {
     let o = shoal(args, cwd);

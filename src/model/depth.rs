@@ -58,21 +58,15 @@ crate::state_vector! {
 impl State for DepthState {
     #[inline]
     fn pose(&self) -> Pose {
-        let (cos_psi, sin_psi) = crate::angle::cos_sin(self.psi_rad);
         let (cos_theta, sin_theta) = crate::angle::cos_sin(self.theta_rad);
         Pose {
-            x_m: self.x_m,
-            y_m: self.y_m,
-            psi_rad: self.psi_rad,
-            cos_psi,
-            sin_psi,
-            r_radps: self.r_radps,
             z_m: self.z_m,
             theta_rad: self.theta_rad,
             cos_theta,
             sin_theta,
             w_mps: self.w_mps,
             q_radps: self.q_radps,
+            ..Pose::level(self.x_m, self.y_m, self.psi_rad, self.r_radps)
         }
     }
 }

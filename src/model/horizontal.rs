@@ -38,16 +38,7 @@ crate::state_vector! {
 impl State for VehicleState {
     #[inline]
     fn pose(&self) -> Pose {
-        let (cos_psi, sin_psi) = crate::angle::cos_sin(self.psi_rad);
-        Pose {
-            x_m: self.x_m,
-            y_m: self.y_m,
-            psi_rad: self.psi_rad,
-            cos_psi,
-            sin_psi,
-            r_radps: self.r_radps,
-            ..Pose::default()
-        }
+        Pose::level(self.x_m, self.y_m, self.psi_rad, self.r_radps)
     }
 }
 

@@ -29,12 +29,13 @@ use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::command::Command;
-use super::dynamics::{ActuatorInfo, Applied, Breach, Model, SpeedInput};
+use super::dynamics::{ActuatorInfo, Applied, Breach, Model};
 use super::kind::{Assemble, ModelKind, Parts};
 use super::pose::{Pose, Start};
 use super::propelled::Propelled;
 use super::propulsion::{PropulsionParams, Surge};
 use super::state::State;
+use super::horizontal::SteeringInput;
 use super::surface::Surface;
 use super::vertical::VerticalChoice;
 
@@ -101,39 +102,7 @@ crate::state_vector! {
 impl State for NomotoState {
     #[inline]
     fn pose(&self) -> Pose {
-        let (cos_psi, sin_psi) = crate::angle::cos_sin(self.psi_rad);
-        Pose {
-            x_m: self.x_m,
-            y_m: self.y_m,
-            psi_rad: self.psi_rad,
-            cos_psi,
-            sin_psi,
-            r_radps: self.r_radps,
-            ..Pose::default()
-        }
-    }
-}
-
-/// What a Nomoto hull sees over a step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct NomotoInput {
-    /// Rudder angle, rad.
-    pub rudder_rad: f64,
-    /// Forward speed through the water U, m/s.
-    pub speed_mps: f64,
-}
-
-impl SpeedInput for NomotoInput {
-    #[inline]
-    fn speed_mps(&self) -> f64 {
-        self.speed_mps
-    }
-    #[inline]
-    fn with_speed(self, u_mps: f64) -> Self {
-        NomotoInput {
-            speed_mps: u_mps,
-            ..self
-        }
+        Pose::level(self.x_m, self.y_m, self.psi_rad, self.r_radps)
     }
 }
 
@@ -160,7 +129,7 @@ impl NomotoVehicle {
 
 impl Model for NomotoVehicle {
     type State = NomotoState;
-    type Input = NomotoInput;
+    type Input = SteeringInput;
 
     /// The start's position, heading and yaw rate (a start's sway is not a
     /// state of this model).
@@ -174,8 +143,8 @@ impl Model for NomotoVehicle {
     }
 
     #[inline]
-    fn actuate(&mut self, command: &Command, _state: &NomotoState) -> NomotoInput {
-        NomotoInput {
+    fn actuate(&mut self, command: &Command, _state: &NomotoState) -> SteeringInput {
+        SteeringInput {
             rudder_rad: self.rudder.step(command.rudder_rad),
             speed_mps: command.speed_mps.clamp(0.0, f64::INFINITY),
         }
@@ -186,7 +155,7 @@ impl Model for NomotoVehicle {
         &self,
         s: &NomotoState,
         pose: &Pose,
-        input: &NomotoInput,
+        input: &SteeringInput,
         current_mps: (f64, f64),
     ) -> NomotoState {
         let p = &self.params;
@@ -204,7 +173,7 @@ impl Model for NomotoVehicle {
         &self,
         _s: &NomotoState,
         pose: &Pose,
-        input: &NomotoInput,
+        input: &SteeringInput,
         current_mps: (f64, f64),
     ) -> (f64, f64) {
         (
@@ -214,7 +183,7 @@ impl Model for NomotoVehicle {
     }
 
     #[inline]
-    fn applied(&self, input: &NomotoInput, _state: &NomotoState) -> Applied {
+    fn applied(&self, input: &SteeringInput, _state: &NomotoState) -> Applied {
         Applied {
             rudder_rad: input.rudder_rad,
             speed_mps: input.speed_mps,
@@ -472,7 +441,7 @@ mod tests {
             psi_rad: std::f64::consts::FRAC_PI_2,
             ..Default::default()
         };
-        let input = NomotoInput {
+        let input = SteeringInput {
             rudder_rad: 0.0,
             speed_mps: 2.0,
         };

@@ -54,6 +54,23 @@ impl Default for Pose {
 }
 
 impl Pose {
+    /// The pose of a vehicle in the horizontal plane: at (`x_m`, `y_m`),
+    /// heading `psi_rad` (its cosine and sine by [`cos_sin`](crate::angle::cos_sin))
+    /// and turning at `r_radps`; level, at the surface.
+    #[inline]
+    pub fn level(x_m: f64, y_m: f64, psi_rad: f64, r_radps: f64) -> Pose {
+        let (cos_psi, sin_psi) = crate::angle::cos_sin(psi_rad);
+        Pose {
+            x_m,
+            y_m,
+            psi_rad,
+            cos_psi,
+            sin_psi,
+            r_radps,
+            ..Pose::default()
+        }
+    }
+
     /// The heading's (cos, sin).
     #[inline]
     pub fn trig(&self) -> (f64, f64) {

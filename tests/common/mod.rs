@@ -2,6 +2,8 @@
 #![allow(dead_code)]
 
 use std::collections::HashMap;
+use std::path::Path;
+use std::process::{Command, Output};
 
 use shoal::run::RunOutput;
 use shoal::scenario::{self, Override, Scenario};
@@ -144,4 +146,45 @@ impl Csv {
     pub fn f(&self, row: usize, name: &str) -> f64 {
         self.rows[row][self.col(name)].parse().unwrap()
     }
+}
+
+/// Runs the `shoal` binary with `args` in `cwd`, as a user would.
+pub fn shoal(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shoal"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("shoal runs")
+}
+
+/// What a run printed on standard error.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// What a run printed on standard output.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Every preset, by name, as `shoal presets` lists them.
+pub fn preset_names() -> Vec<String> {
+    scenario::PRESETS
+        .iter()
+        .map(|p| p.name.to_string())
+        .collect()
+}
+
+/// Presets too long to run whole in a test, and the overrides that shorten them.
+pub const SHORTENED: &[(&str, &[&str])] = &[(
+    "fleet-1000",
+    &["simulation.duration_s=10", "output.record_every=8"],
+)];
+
+/// The overrides that shorten `preset` for a test (none for most).
+pub fn shortening(preset: &str) -> &'static [&'static str] {
+    SHORTENED
+        .iter()
+        .find(|(p, _)| *p == preset)
+        .map_or(&[][..], |(_, s)| *s)
 }
